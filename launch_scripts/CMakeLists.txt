@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.10)
+project(launch_scripts)
+
+find_package(catkin REQUIRED)
+catkin_python_setup()
+catkin_package()
+
+catkin_install_python(PROGRAMS scripts/joint_sweep scripts/demo_recorder
+                      DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch rviz config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(PROGRAMS setup demo test lint env.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES debian-packages.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch)
+
+  # Python unit tests (pytest, JUnit results counted by catkin_test_results).
+  foreach(t test_package_list test_robot_model test_junit)
+    catkin_run_tests_target("pytest" ${t} "pytest-${t}.xml"
+      COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/${t}.py \
+--junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-${t}.xml")
+  endforeach()
+
+  # Lint of the whole repository: clang-format and flake8, one result each.
+  foreach(tool clang_format flake8)
+    catkin_run_tests_target("lint" ${tool} "lint-${tool}.xml"
+      COMMAND "${PROJECT_SOURCE_DIR}/lint --junit ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME} ${tool}")
+  endforeach()
+endif()

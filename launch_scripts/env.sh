@@ -1,0 +1,38 @@
+# Environment for building, running and testing tbnpb on Debian 12. Sourced by setup, demo,
+# test and bench; source it yourself to run nodes by hand:  . launch_scripts/env.sh
+#
+# Fixes what bites on these machines (see the README): a pyenv python3 first on PATH, ROS
+# state written into $HOME, and ROS listening beyond this host.
+
+TBNPB_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+export TBNPB_ROOT
+export TBNPB_BUILD="$TBNPB_ROOT/build"
+export TBNPB_DEVEL="$TBNPB_ROOT/devel"
+export TBNPB_RESULTS="${TBNPB_RESULTS:-$TBNPB_ROOT/results}"
+
+# Debian's python3 (the one with rospy, catkin_pkg, numpy) before any pyenv/venv shim.
+export PATH="/usr/bin:/bin:/usr/sbin:/sbin:$PATH"
+export PYTHON_EXECUTABLE=/usr/bin/python3
+unset PYTHONHOME
+
+# ROS writes its logs and state into the build tree, and stays on this host unless told.
+export ROS_HOME="${ROS_HOME:-$TBNPB_BUILD/ros_home}"
+export ROS_LOG_DIR="${ROS_LOG_DIR:-$ROS_HOME/log}"
+export ROS_IP="${ROS_IP:-127.0.0.1}"
+export ROS_MASTER_URI="${ROS_MASTER_URI:-http://127.0.0.1:11311}"
+unset ROS_HOSTNAME
+export ROS_PYTHON_VERSION=3
+mkdir -p "$ROS_LOG_DIR" 2>/dev/null || true
+
+# Matplotlib never needs a display here (plots are written to files).
+export MPLBACKEND=Agg
+export MPLCONFIGDIR="$TBNPB_BUILD/mplconfig"
+
+if [ -f "$TBNPB_DEVEL/setup.bash" ]; then
+  # catkin's setup scripts read unset variables: source them without `set -u`.
+  case $- in *u*) _tbnpb_nounset=1; set +u ;; *) _tbnpb_nounset=0 ;; esac
+  # shellcheck disable=SC1091
+  . "$TBNPB_DEVEL/setup.bash"
+  [ "$_tbnpb_nounset" = 1 ] && set -u
+  unset _tbnpb_nounset
+fi

@@ -1,0 +1,8 @@
+<launch>
+  <!-- The PR2 model on /robot_description and its tf tree from /joint_states. -->
+  <arg name="urdf" default="$(find tbnpb_sim)/urdf/pr2_arm.urdf"/>
+  <param name="robot_description" textfile="$(arg urdf)"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+    <param name="publish_frequency" value="50.0"/>
+  </node>
+</launch>

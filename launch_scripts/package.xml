@@ -1,0 +1,21 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>launch_scripts</name>
+  <version>0.1.0</version>
+  <description>Entry points of the tbnpb stack: setup, demo, test and lint scripts, launch files, rviz configuration and the experiment runners.</description>
+  <maintainer email="maintainers@users.noreply.tbnpb.example">tbnpb maintainers</maintainer>
+  <license>BSD</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>tbnpb_msgs</exec_depend>
+  <exec_depend>tbnpb_sim</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <test_depend>rostest</test_depend>
+</package>

@@ -1,0 +1,1 @@
+"""Python helpers shared by the tbnpb launch scripts, experiment runners and tests."""

@@ -1,0 +1,11 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>tbnpb_control</name>
+  <version>0.1.0</version>
+  <description>Tool-tip control: optimises the joint command through the TBNPB network (library, no ROS), the ReachToolTip action server, and the geometric-model baseline.</description>
+  <maintainer email="maintainers@users.noreply.tbnpb.example">tbnpb maintainers</maintainer>
+  <license>BSD</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>tbnpb_msgs</depend>
+</package>

@@ -1,0 +1,33 @@
+# The learning node's current implicit grasping state (parametric bias, PB) and the state of
+# its online updater. Published latched on /tbnpb/grasping_state.
+#
+# header.stamp    time `p` last changed (or the node started).
+# header.frame_id the model frame (frame of the tips the model predicts).
+std_msgs/Header header
+
+# Current parametric bias p, dim(p) values (unitless; the PB space of the loaded model).
+float64[] p
+
+# The trained grasping state whose PB p_k is nearest to p, and the Euclidean distance
+# ||p - p_k|| in PB space (unitless). Empty label and NaN distance if the model has no PB table.
+string nearest_label
+float64 nearest_distance
+
+# Samples in the updater's ring buffer now, and its capacity N_max.
+uint32 buffered_samples
+uint32 buffer_capacity
+
+# True when the updater is enabled and has collected more than N_thre samples, i.e. every new
+# sample runs an update.
+bool updater_active
+
+# What the updater adapts: "p" (the method: W fixed, p updated) or "W" (the baseline: p fixed,
+# weights updated).
+string update_mode
+
+# Number of updates run since the last reset.
+uint32 update_count
+
+# Mean tool-tip residual ||h(u_i, p) - x_i|| over the buffered samples [m], with the current
+# model and p. NaN when the buffer is empty.
+float64 mean_residual

@@ -1,0 +1,7 @@
+cmake_minimum_required(VERSION 3.10)
+project(tbnpb_sim)
+
+find_package(catkin REQUIRED COMPONENTS tbnpb_msgs)
+catkin_package(CATKIN_DEPENDS tbnpb_msgs)
+
+install(DIRECTORY urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

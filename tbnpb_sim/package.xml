@@ -1,0 +1,12 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>tbnpb_sim</name>
+  <version>0.1.0</version>
+  <description>ODE simulators: a PR2 arm holding a duster with the head depth camera, the musculoskeletal MusashiLarm with its muscle-length service and LCM low level; and the robot model (URDF) they share.</description>
+  <maintainer email="maintainers@users.noreply.tbnpb.example">tbnpb maintainers</maintainer>
+  <license>BSD</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>tbnpb_msgs</depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+</package>
