@@ -1,0 +1,88 @@
+// The online grasping-state updater: collects (u, x_tool) samples by the method's rule and,
+// once enough are buffered, adapts p (W fixed) by momentum SGD on the whole buffer after
+// every new sample. The baseline mode adapts the weights instead (p fixed).
+#pragma once
+
+#include <deque>
+#include <string>
+
+#include "tbnpb_learning/model.h"
+
+namespace tbnpb {
+
+enum class UpdateMode { kP, kW };
+std::string updateModeName(UpdateMode m);
+UpdateMode updateModeFromName(const std::string& name);  // "p" or "W"; throws std::invalid_argument
+
+struct UpdaterConfig {
+  bool enabled = true;
+  double c_collect = 10.0 * M_PI / 180.0;  // collect when ||u - u_prev|| > this [rad]
+  int n_thre = 10;                         // update once more than this many samples are buffered
+  int n_max = 20;                          // ring buffer size (oldest dropped first)
+  int n_epoch = 3;                         // gradient steps per update, batch = whole buffer
+  double lr_p = 0.1;                       // momentum SGD on p (mode p)
+  double lr_w = 0.01;                      // momentum SGD on W (mode W, the baseline)
+  double momentum = 0.9;
+  UpdateMode mode = UpdateMode::kP;
+
+  std::string validate() const;  // empty when usable
+};
+
+class GraspingStateUpdater {
+ public:
+  struct Outcome {
+    bool collected = false;  // the sample entered the buffer
+    bool updated = false;    // an update ran
+    double loss_before = 0;  // mean tip residual over the buffer before / after [m]
+    double loss_after = 0;
+    std::string reason;  // why a sample was not collected / no update ran
+  };
+
+  // Works on its own copy of the model (mode W changes that copy's weights). p0 is the
+  // starting PB (dim_p values). Throws std::invalid_argument.
+  GraspingStateUpdater(const TbnpbModel& model, const VectorD& p0, const UpdaterConfig& config = {});
+
+  // The method's rule: collect when the buffer is empty or ||u - u_prev|| > C_collect
+  // (u_prev = the last collected command), then update if more than N_thre are buffered.
+  // Throws std::invalid_argument on wrong sizes or NaN; the state is then unchanged.
+  Outcome offer(const VectorD& u, const VectorD& x);
+  // Adds a sample without the collection rule and without updating.
+  void add(const VectorD& u, const VectorD& x);
+  // Runs one update (N_epoch steps) on the current buffer, whatever its size (> 0).
+  Outcome update();
+
+  // Clears the buffer and momentum; p back to p0 (and, in mode W, the weights to the original).
+  void reset();
+  void clearBuffer();
+  void setP(const VectorD& p);                  // throws std::invalid_argument
+  void setConfig(const UpdaterConfig& config);  // throws; a smaller n_max drops the oldest
+
+  const VectorD& p() const { return p_; }
+  const VectorD& initialP() const { return p0_; }
+  const TbnpbModel& model() const { return model_; }
+  const UpdaterConfig& config() const { return config_; }
+  int buffered() const { return static_cast<int>(buffer_u_.size()); }
+  int updateCount() const { return update_count_; }
+  bool active() const { return config_.enabled && buffered() > config_.n_thre; }
+  // Mean ||h(u_i, p) - x_i|| over the buffer [m]; NaN when empty.
+  double meanResidual() const;
+
+ private:
+  void checkSample(const VectorD& u, const VectorD& x) const;
+  void push(const VectorD& u, const VectorD& x);
+
+  TbnpbModel original_;
+  TbnpbModel model_;
+  UpdaterConfig config_;
+  VectorD p0_, p_, velocity_p_;
+  std::vector<Matrix> velocity_w_;
+  std::vector<Vector> velocity_b_;
+  std::deque<VectorD> buffer_u_, buffer_x_;
+  VectorD u_prev_;
+  bool has_prev_ = false;
+  int update_count_ = 0;
+  MlpWorkspace ws_;
+  MlpGradients grads_;
+};
+
+}  // namespace tbnpb

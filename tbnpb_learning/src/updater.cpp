@@ -1,0 +1,200 @@
+#include "tbnpb_learning/updater.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace tbnpb {
+
+std::string updateModeName(UpdateMode m) { return m == UpdateMode::kP ? "p" : "W"; }
+
+UpdateMode updateModeFromName(const std::string& name) {
+  if (name == "p") return UpdateMode::kP;
+  if (name == "W" || name == "w") return UpdateMode::kW;
+  throw std::invalid_argument("unknown update mode '" + name + "' (known: p, W)");
+}
+
+std::string UpdaterConfig::validate() const {
+  if (!(c_collect >= 0) || !std::isfinite(c_collect)) return "C_collect must be >= 0";
+  if (n_thre < 0) return "N_thre must be >= 0";
+  if (n_max < 1) return "N_max must be >= 1";
+  if (n_epoch < 1) return "N_epoch must be >= 1";
+  if (!(lr_p >= 0) || !(lr_w >= 0) || !std::isfinite(lr_p) || !std::isfinite(lr_w)) {
+    return "learning rates must be >= 0";
+  }
+  if (!(momentum >= 0 && momentum < 1)) return "momentum must be within [0, 1)";
+  return "";
+}
+
+GraspingStateUpdater::GraspingStateUpdater(const TbnpbModel& model, const VectorD& p0, const UpdaterConfig& config)
+    : original_(model), model_(model), config_(config), p0_(p0), p_(p0) {
+  if (model.empty()) throw std::invalid_argument("the updater needs a model");
+  if (p0.size() != model.dimP() || !p0.allFinite()) {
+    throw std::invalid_argument("the initial p needs " + std::to_string(model.dimP()) + " finite values");
+  }
+  const std::string why = config.validate();
+  if (!why.empty()) throw std::invalid_argument("updater configuration: " + why);
+  velocity_p_ = VectorD::Zero(p0.size());
+  grads_ = model_.network().zeroGradients();
+  const MlpGradients zero = model_.network().zeroGradients();
+  velocity_w_ = zero.weights;
+  velocity_b_ = zero.biases;
+}
+
+void GraspingStateUpdater::checkSample(const VectorD& u, const VectorD& x) const {
+  if (u.size() != model_.dimU()) {
+    throw std::invalid_argument("u has " + std::to_string(u.size()) + " values, the model takes " +
+                                std::to_string(model_.dimU()));
+  }
+  if (x.size() != 3) throw std::invalid_argument("a tip has 3 coordinates, got " + std::to_string(x.size()));
+  if (!u.allFinite()) throw std::invalid_argument("u contains NaN or Inf");
+  if (!x.allFinite()) throw std::invalid_argument("the tip contains NaN or Inf");
+}
+
+void GraspingStateUpdater::push(const VectorD& u, const VectorD& x) {
+  buffer_u_.push_back(u);
+  buffer_x_.push_back(x);
+  while (static_cast<int>(buffer_u_.size()) > config_.n_max) {
+    buffer_u_.pop_front();
+    buffer_x_.pop_front();
+  }
+  u_prev_ = u;
+  has_prev_ = true;
+}
+
+void GraspingStateUpdater::add(const VectorD& u, const VectorD& x) {
+  checkSample(u, x);
+  push(u, x);
+}
+
+GraspingStateUpdater::Outcome GraspingStateUpdater::offer(const VectorD& u, const VectorD& x) {
+  checkSample(u, x);
+  Outcome out;
+  if (!config_.enabled) {
+    out.reason = "the updater is disabled";
+    return out;
+  }
+  if (has_prev_) {
+    const double moved = (u - u_prev_).norm();
+    if (!(moved > config_.c_collect)) {
+      out.reason = "the command moved " + std::to_string(moved) + " rad since the last sample (C_collect " +
+                   std::to_string(config_.c_collect) + ")";
+      return out;
+    }
+  }
+  push(u, x);
+  out.collected = true;
+  if (buffered() <= config_.n_thre) {
+    out.reason = std::to_string(buffered()) +
+                 " samples buffered, updates start above N_thre = " + std::to_string(config_.n_thre);
+    out.loss_before = out.loss_after = meanResidual();
+    return out;
+  }
+  const Outcome upd = update();
+  out.updated = upd.updated;
+  out.loss_before = upd.loss_before;
+  out.loss_after = upd.loss_after;
+  return out;
+}
+
+GraspingStateUpdater::Outcome GraspingStateUpdater::update() {
+  Outcome out;
+  const int n = buffered();
+  if (n == 0) {
+    out.reason = "the buffer is empty";
+    out.loss_before = out.loss_after = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
+  const int dim_u = model_.dimU(), dim_p = model_.dimP();
+  MatrixD U(dim_u, n), X(3, n);
+  for (int i = 0; i < n; ++i) {
+    U.col(i) = buffer_u_[static_cast<size_t>(i)];
+    X.col(i) = buffer_x_[static_cast<size_t>(i)];
+  }
+  Matrix in = model_.networkInput(U, p_.replicate(1, n));
+  const Matrix y = model_.normalizeOutput(X);
+  const Eigen::Array<Scalar, 3, 1> out_std = model_.normalization().output_std.cast<Scalar>().array();
+  Mlp& net = model_.network();
+  Matrix dy, dx;
+  const Scalar scale = Scalar(2) / static_cast<Scalar>(3 * n);  // d(MSE)/d(out)
+
+  for (int e = 0; e < config_.n_epoch; ++e) {
+    net.forward(in, ws_);
+    dy = ws_.activations.back() - y;
+    if (e == 0) out.loss_before = (dy.array().colwise() * out_std).matrix().colwise().norm().mean();
+    dy *= scale;
+    if (config_.mode == UpdateMode::kP) {
+      net.backward(ws_, dy, nullptr, &dx);
+      // p enters every column the same: its gradient is the sum over the batch
+      const VectorD g = dx.bottomRows(dim_p).rowwise().sum().cast<double>();
+      velocity_p_ = config_.momentum * velocity_p_ - config_.lr_p * g;
+      p_ += velocity_p_;
+      in.bottomRows(dim_p) = p_.cast<Scalar>().replicate(1, n);
+    } else {
+      net.backward(ws_, dy, &grads_, nullptr);
+      const Scalar mom = static_cast<Scalar>(config_.momentum), lr = static_cast<Scalar>(config_.lr_w);
+      for (int l = 0; l < net.numLayers(); ++l) {
+        velocity_w_[l] = mom * velocity_w_[l] - lr * grads_.weights[l];
+        velocity_b_[l] = mom * velocity_b_[l] - lr * grads_.biases[l];
+        net.weights()[l] += velocity_w_[l];
+        net.biases()[l] += velocity_b_[l];
+      }
+    }
+  }
+  out.updated = true;
+  out.loss_after = meanResidual();
+  ++update_count_;
+  return out;
+}
+
+double GraspingStateUpdater::meanResidual() const {
+  const int n = buffered();
+  if (n == 0) return std::numeric_limits<double>::quiet_NaN();
+  MatrixD U(model_.dimU(), n), X(3, n);
+  for (int i = 0; i < n; ++i) {
+    U.col(i) = buffer_u_[static_cast<size_t>(i)];
+    X.col(i) = buffer_x_[static_cast<size_t>(i)];
+  }
+  return (model_.estimateBatch(U, p_.replicate(1, n)) - X).colwise().norm().mean();
+}
+
+void GraspingStateUpdater::clearBuffer() {
+  buffer_u_.clear();
+  buffer_x_.clear();
+  has_prev_ = false;
+}
+
+void GraspingStateUpdater::reset() {
+  clearBuffer();
+  p_ = p0_;
+  velocity_p_.setZero();
+  model_ = original_;
+  for (auto& v : velocity_w_) v.setZero();
+  for (auto& v : velocity_b_) v.setZero();
+  update_count_ = 0;
+}
+
+void GraspingStateUpdater::setP(const VectorD& p) {
+  if (p.size() != model_.dimP() || !p.allFinite()) {
+    throw std::invalid_argument("p needs " + std::to_string(model_.dimP()) + " finite values");
+  }
+  p_ = p;
+  velocity_p_.setZero();
+}
+
+void GraspingStateUpdater::setConfig(const UpdaterConfig& config) {
+  const std::string why = config.validate();
+  if (!why.empty()) throw std::invalid_argument("updater configuration: " + why);
+  if (config.mode != config_.mode) {
+    velocity_p_.setZero();
+    for (auto& v : velocity_w_) v.setZero();
+    for (auto& v : velocity_b_) v.setZero();
+  }
+  config_ = config;
+  while (static_cast<int>(buffer_u_.size()) > config_.n_max) {
+    buffer_u_.pop_front();
+    buffer_x_.pop_front();
+  }
+}
+
+}  // namespace tbnpb
