@@ -112,14 +112,21 @@ void Mlp::backward(MlpWorkspace& ws, const Eigen::Ref<const Matrix>& dy, MlpGrad
 }
 
 Matrix Mlp::jacobian(const Eigen::Ref<const Vector>& x) const {
-  // Forward once, then backward with one seed per output (outputSize is small: 3).
+  // One forward pass of the single sample, then a backward pass seeded with the identity (one
+  // column per output). The backward products have only outputSize() (3) columns: one
+  // matrix-vector product per column beats a packed matrix-matrix product there.
   MlpWorkspace ws;
-  const int out = outputSize();
-  Matrix xs = x.replicate(1, out);
-  forward(xs, ws);
-  Matrix dx;
-  backward(ws, Matrix::Identity(out, out), nullptr, &dx);
-  return dx.transpose();
+  forward(x, ws);
+  const int n_layers = numLayers();
+  Matrix delta = Matrix::Identity(outputSize(), outputSize()), prev;
+  for (int l = n_layers - 1; l >= 0; --l) {
+    const size_t li = static_cast<size_t>(l);
+    prev.resize(weights_[li].cols(), delta.cols());
+    for (Eigen::Index c = 0; c < delta.cols(); ++c) prev.col(c).noalias() = weights_[li].transpose() * delta.col(c);
+    if (l > 0) prev.array().colwise() *= (Scalar(1) - ws.activations[li].col(0).array().square());
+    delta.swap(prev);
+  }
+  return delta.transpose();
 }
 
 }  // namespace tbnpb

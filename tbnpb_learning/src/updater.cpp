@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+
+#include <omp.h>
 #include <stdexcept>
 
 namespace tbnpb {
@@ -115,22 +117,21 @@ GraspingStateUpdater::Outcome GraspingStateUpdater::update() {
   const Matrix y = model_.normalizeOutput(X);
   const Eigen::Array<Scalar, 3, 1> out_std = model_.normalization().output_std.cast<Scalar>().array();
   Mlp& net = model_.network();
-  Matrix dy, dx;
+  Matrix dy;
   const Scalar scale = Scalar(2) / static_cast<Scalar>(3 * n);  // d(MSE)/d(out)
 
   for (int e = 0; e < config_.n_epoch; ++e) {
-    net.forward(in, ws_);
-    dy = ws_.activations.back() - y;
-    if (e == 0) out.loss_before = (dy.array().colwise() * out_std).matrix().colwise().norm().mean();
-    dy *= scale;
     if (config_.mode == UpdateMode::kP) {
-      net.backward(ws_, dy, nullptr, &dx);
-      // p enters every column the same: its gradient is the sum over the batch
-      const VectorD g = dx.bottomRows(dim_p).rowwise().sum().cast<double>();
+      // p enters every column the same: its gradient is the sum over the batch.
+      const VectorD g = pGradient(in, y, out_std, e == 0 ? &out.loss_before : nullptr);
       velocity_p_ = config_.momentum * velocity_p_ - config_.lr_p * g;
       p_ += velocity_p_;
       in.bottomRows(dim_p) = p_.cast<Scalar>().replicate(1, n);
     } else {
+      net.forward(in, ws_);
+      dy = ws_.activations.back() - y;
+      if (e == 0) out.loss_before = (dy.array().colwise() * out_std).matrix().colwise().norm().mean();
+      dy *= scale;
       net.backward(ws_, dy, &grads_, nullptr);
       const Scalar mom = static_cast<Scalar>(config_.momentum), lr = static_cast<Scalar>(config_.lr_w);
       for (int l = 0; l < net.numLayers(); ++l) {
@@ -145,6 +146,34 @@ GraspingStateUpdater::Outcome GraspingStateUpdater::update() {
   out.loss_after = meanResidual();
   ++update_count_;
   return out;
+}
+
+VectorD GraspingStateUpdater::pGradient(const Matrix& in, const Matrix& y, const Eigen::Array<Scalar, 3, 1>& out_std,
+                                        double* loss) {
+  // d(MSE)/dp over the batch. The columns are split between two threads when there are enough:
+  // each runs its half single-threaded and the halves' sums are added.
+  const Eigen::Index n = in.cols();
+  const int dim_p = model_.dimP();
+  const int chunks = (n >= 8 && omp_get_max_threads() >= 2) ? 2 : 1;
+  Eigen::Matrix<double, Eigen::Dynamic, 2> g = Eigen::Matrix<double, Eigen::Dynamic, 2>::Zero(dim_p, 2);
+  double err[2] = {0, 0};
+  const Scalar scale = Scalar(2) / static_cast<Scalar>(3 * n);
+  if (ws_chunks_.size() < 2) ws_chunks_.resize(2);
+#pragma omp parallel for num_threads(chunks) schedule(static, 1)
+  for (int c = 0; c < chunks; ++c) {
+    const Eigen::Index begin = n * c / chunks, end = n * (c + 1) / chunks;
+    MlpWorkspace& ws = ws_chunks_[static_cast<size_t>(c)];
+    const Mlp& net = model_.network();
+    net.forward(in.middleCols(begin, end - begin), ws);
+    Matrix dy = ws.activations.back() - y.middleCols(begin, end - begin);
+    if (loss) err[c] = (dy.array().colwise() * out_std).matrix().colwise().norm().sum();
+    dy *= scale;
+    Matrix dx;
+    net.backward(ws, dy, nullptr, &dx);
+    g.col(c) = dx.bottomRows(dim_p).rowwise().sum().cast<double>();
+  }
+  if (loss) *loss = (err[0] + err[1]) / static_cast<double>(n);
+  return g.rowwise().sum();
 }
 
 double GraspingStateUpdater::meanResidual() const {

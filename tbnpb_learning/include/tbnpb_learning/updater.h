@@ -70,6 +70,7 @@ class GraspingStateUpdater {
  private:
   void checkSample(const VectorD& u, const VectorD& x) const;
   void push(const VectorD& u, const VectorD& x);
+  VectorD pGradient(const Matrix& in, const Matrix& y, const Eigen::Array<Scalar, 3, 1>& out_std, double* loss);
 
   TbnpbModel original_;
   TbnpbModel model_;
@@ -82,6 +83,7 @@ class GraspingStateUpdater {
   bool has_prev_ = false;
   int update_count_ = 0;
   MlpWorkspace ws_;
+  std::vector<MlpWorkspace> ws_chunks_;
   MlpGradients grads_;
 };
 
