@@ -4,7 +4,10 @@ project(tbnpb_learning)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS tbnpb_msgs)
+set(ROS_DEPS roscpp rosbag actionlib dynamic_reconfigure tf2_ros tf2_geometry_msgs geometry_msgs sensor_msgs
+             trajectory_msgs visualization_msgs std_srvs tbnpb_msgs)
+find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Eigen3 REQUIRED)
 # Eigen runs its large matrix products (training batches) on OpenMP threads.
 find_package(OpenMP REQUIRED)
@@ -12,8 +15,11 @@ find_package(OpenMP REQUIRED)
 # The network's GEMMs are the hot path of training, the online update and control: build the
 # core with AVX2 + FMA when this machine has them. x86-64-v3 measured faster here than
 # -march=native with AVX-512 (Eigen's float GEMM: ~44 vs ~31 GMAC/s on a 300x300 product).
-# EIGEN_MAX_ALIGN_BYTES=16 keeps Eigen's memory layout the same as in code built without these
-# flags (PCL, the nodes), so objects can cross between them.
+# Eigen objects cross between the core and code built without these flags (the nodes, other
+# packages): EIGEN_MAX_ALIGN_BYTES=16 keeps fixed-size layouts the same, and
+# EIGEN_MALLOC_ALREADY_ALIGNED=0 makes every translation unit allocate and free Eigen's heap
+# memory the same way (with AVX, Eigen would otherwise mix its own aligned allocator with
+# plain malloc/free across the boundary).
 option(TBNPB_SIMD "build the TBNPB core for AVX2 + FMA when the CPU has them" ON)
 set(TBNPB_CORE_FLAGS -Wall -Wextra)
 if(TBNPB_SIMD AND EXISTS /proc/cpuinfo)
@@ -23,12 +29,14 @@ if(TBNPB_SIMD AND EXISTS /proc/cpuinfo)
     message(STATUS "tbnpb_learning: core built with -march=x86-64-v3 (AVX2, FMA)")
   endif()
 endif()
-set(TBNPB_EIGEN_DEFS EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+set(TBNPB_EIGEN_DEFS EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=0)
+
+generate_dynamic_reconfigure_options(cfg/Updater.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES tbnpb_core
-  CATKIN_DEPENDS tbnpb_msgs
+  LIBRARIES tbnpb_core tbnpb_learning_ros
+  CATKIN_DEPENDS ${ROS_DEPS}
   DEPENDS EIGEN3
   CFG_EXTRAS tbnpb_learning-extras.cmake)
 
@@ -43,6 +51,23 @@ target_compile_options(tbnpb_core PRIVATE ${TBNPB_CORE_FLAGS})
 target_compile_definitions(tbnpb_core PUBLIC ${TBNPB_EIGEN_DEFS})
 target_link_libraries(tbnpb_core PUBLIC OpenMP::OpenMP_CXX)
 
+# The ROS side: bag I/O, plots, the learning node and the command-line tools.
+add_library(tbnpb_learning_ros src/bag_io.cpp src/plot.cpp src/learning_node.cpp)
+target_include_directories(tbnpb_learning_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(tbnpb_learning_ros tbnpb_core ${catkin_LIBRARIES} ${OpenCV_LIBS})
+target_compile_options(tbnpb_learning_ros PRIVATE ${TBNPB_CORE_FLAGS})
+add_dependencies(tbnpb_learning_ros ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_gencfg)
+
+foreach(tool tbnpb_learning_node:learning_node_main train:train_main inspect:inspect_main
+             make_kinematic_dataset:make_dataset_main)
+  string(REPLACE ":" ";" pair ${tool})
+  list(GET pair 0 exe)
+  list(GET pair 1 src)
+  add_executable(${exe} src/${src}.cpp)
+  target_link_libraries(${exe} tbnpb_learning_ros)
+  target_compile_options(${exe} PRIVATE ${TBNPB_CORE_FLAGS})
+endforeach()
+
 # Benchmark (rosrun tbnpb_learning bench runs it beside the PyTorch reference).
 add_executable(bench_core bench/bench_core.cpp)
 target_link_libraries(bench_core tbnpb_core)
@@ -52,11 +77,14 @@ add_executable(schedule_study bench/schedule_study.cpp)
 target_link_libraries(schedule_study tbnpb_core)
 target_compile_options(schedule_study PRIVATE ${TBNPB_CORE_FLAGS})
 
-install(TARGETS tbnpb_core bench_core schedule_study
+install(TARGETS tbnpb_core tbnpb_learning_ros tbnpb_learning_node train inspect make_kinematic_dataset bench_core schedule_study
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES bench/torch_reference.py DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/bench)
+catkin_install_python(PROGRAMS scripts/bench DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # The same core in float64, for gradient checks against finite differences.
@@ -76,6 +104,24 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(tbnpb_core_test tbnpb_core)
   target_compile_options(tbnpb_core_test PRIVATE ${TBNPB_CORE_FLAGS})
   target_compile_definitions(tbnpb_core_test PRIVATE TBNPB_TEST_DATA="${PROJECT_SOURCE_DIR}/test/data")
+
+  # Test data built with the package's own tools: a kinematic-duster dataset (CSV and bag) and a
+  # small model trained on it, for the node's rostest.
+  set(TD ${PROJECT_BINARY_DIR}/test_data)
+  add_custom_command(
+    OUTPUT ${TD}/kinematic.csv ${TD}/kinematic.bag
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${TD}
+    COMMAND make_kinematic_dataset --out ${TD}/kinematic.csv --out ${TD}/kinematic.bag --per-state 150 --seed 3
+    DEPENDS make_kinematic_dataset)
+  add_custom_command(
+    OUTPUT ${TD}/small.tbnpb
+    COMMAND train --data ${TD}/kinematic.bag --out ${TD}/small.tbnpb --epochs 400 --hidden-units 64 --hidden-layers 2
+            --lr 3e-3 --quiet
+    DEPENDS train ${TD}/kinematic.bag)
+  add_custom_target(tbnpb_learning_test_data DEPENDS ${TD}/kinematic.csv ${TD}/small.tbnpb)
+  add_dependencies(tests tbnpb_learning_test_data)
+  find_package(rostest REQUIRED)
+  add_rostest(test/learning_node.test ARGS test_data:=${TD} DEPENDENCIES tbnpb_learning_test_data)
 
   catkin_add_gtest(tbnpb_core_training_test test/training_test.cpp)
   target_link_libraries(tbnpb_core_training_test tbnpb_core)

@@ -35,8 +35,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--updates")) updates = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--estimates")) estimates = std::atoi(argv[i + 1]);
   }
-  const Dataset data =
-      kinematicDusterDataset(Pr2ArmGeometry(), {0.3, 0.5, 0.7}, {0.0, M_PI / 6, M_PI / 3}, 1000, 1);
+  const Dataset data = kinematicDusterDataset(Pr2ArmGeometry(), {0.3, 0.5, 0.7}, {0.0, M_PI / 6, M_PI / 3}, 1000, 1);
 
   // Training: seconds per epoch, median over the epochs after the first.
   TrainerConfig cfg;

@@ -34,7 +34,9 @@ int main(int argc, char** argv) {
   std::vector<int> all(static_cast<size_t>(test.size()));
   std::iota(all.begin(), all.end(), 0);
 
-  std::printf("| schedule | epochs | train error [mm] | held-out error [mm] | update: before -> after 20 samples [mm] | time [s] |\n");
+  std::printf(
+      "| schedule | epochs | train error [mm] | held-out error [mm] | update: before -> after 20 samples [mm] | time "
+      "[s] |\n");
   std::printf("|---|---|---|---|---|---|\n");
   std::stringstream list(configs);
   std::string item;
@@ -51,8 +53,8 @@ int main(int argc, char** argv) {
 
     // Online update, the paper's two grasp changes: (500, 60) -> (500, 0), (700, 30) -> (300, 30).
     double before_sum = 0, after_sum = 0;
-    const std::pair<std::string, std::pair<double, double>> cases[] = {
-        {"l500_phi60", {0.5, 0.0}}, {"l700_phi30", {0.3, M_PI / 6}}};
+    const std::pair<std::string, std::pair<double, double>> cases[] = {{"l500_phi60", {0.5, 0.0}},
+                                                                       {"l700_phi30", {0.3, M_PI / 6}}};
     std::mt19937_64 rng(seed + 7);
     for (const auto& c : cases) {
       const VectorD p0 = m.pbTable().values.col(m.pbTable().find(c.first));
@@ -70,8 +72,8 @@ int main(int argc, char** argv) {
       after_sum += a / held.size();
     }
     std::printf("| %s | %d | %.1f | %.1f | %.1f -> %.1f | %.0f |\n", scheduleName(cfg.schedule).c_str(), cfg.epochs,
-                1e3 * r.final_train_error, 1e3 * meanTipError(m, test, all), 1e3 * before_sum / 2,
-                1e3 * after_sum / 2, secs);
+                1e3 * r.final_train_error, 1e3 * meanTipError(m, test, all), 1e3 * before_sum / 2, 1e3 * after_sum / 2,
+                secs);
     std::fflush(stdout);
   }
   return 0;

@@ -64,6 +64,8 @@ class GraspingStateUpdater {
   int buffered() const { return static_cast<int>(buffer_u_.size()); }
   int updateCount() const { return update_count_; }
   bool active() const { return config_.enabled && buffered() > config_.n_thre; }
+  const std::deque<VectorD>& bufferU() const { return buffer_u_; }
+  const std::deque<VectorD>& bufferX() const { return buffer_x_; }
   // Mean ||h(u_i, p) - x_i|| over the buffer [m]; NaN when empty.
   double meanResidual() const;
 

@@ -1,0 +1,675 @@
+#include "tbnpb_learning/learning_node.h"
+
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "tbnpb_learning/bag_io.h"
+#include "tbnpb_learning/model_io.h"
+#include "tbnpb_learning/trainer.h"
+#include "tbnpb_msgs/GraspingState.h"
+
+namespace tbnpb {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+VectorD toVector(const std::vector<double>& v) {
+  return Eigen::Map<const VectorD>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+std::vector<double> toStd(const VectorD& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+// Reads "p: [a, b, ...]" from a state file; false when absent or unreadable.
+bool readStateFile(const std::string& path, VectorD& p, std::string& model) {
+  std::ifstream in(path);
+  if (!in) return false;
+  std::string line;
+  bool have_p = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("model_path:", 0) == 0) model = line.substr(line.find(':') + 1);
+    if (line.rfind("p:", 0) != 0) continue;
+    const size_t a = line.find('['), b = line.find(']');
+    if (a == std::string::npos || b == std::string::npos || b < a) return false;
+    std::stringstream s(line.substr(a + 1, b - a - 1));
+    std::vector<double> v;
+    std::string item;
+    while (std::getline(s, item, ',')) {
+      char* end = nullptr;
+      const double d = std::strtod(item.c_str(), &end);
+      if (end == item.c_str() || !std::isfinite(d)) return false;
+      v.push_back(d);
+    }
+    p = toVector(v);
+    have_p = true;
+  }
+  while (!model.empty() && model.front() == ' ') model.erase(0, 1);
+  return have_p;
+}
+
+}  // namespace
+
+LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_) {
+  if (!pnh_.getParam("model_path", model_path_) || model_path_.empty()) {
+    throw std::runtime_error("need a '~model_path' parameter (a model file written by `rosrun tbnpb_learning train`)");
+  }
+  pnh_.param<std::string>("state_path", state_path_, "");
+  pnh_.param<std::string>("command_source", command_source_, "joint_states");
+  pnh_.param("pairing_tolerance", pairing_tolerance_, 0.1);
+  pnh_.param("max_tip_age", max_tip_age_, 1.0);
+  double estimate_rate = 10.0;
+  pnh_.param("estimate_rate", estimate_rate, 10.0);
+  if (command_source_ != "joint_states" && command_source_ != "command") {
+    throw std::runtime_error("'~command_source' must be joint_states or command, not '" + command_source_ + "'");
+  }
+  if (!(pairing_tolerance_ > 0) || !(max_tip_age_ > 0) || !(estimate_rate > 0)) {
+    throw std::runtime_error("'~pairing_tolerance', '~max_tip_age' and '~estimate_rate' must be > 0");
+  }
+  estimate_period_ = 1.0 / estimate_rate;
+
+  // The updater's values: parameters first (dynamic_reconfigure then starts from them).
+  double c_deg = 10.0;
+  pnh_.param("c_collect_deg", c_deg, 10.0);
+  updater_config_.c_collect = c_deg * kDeg;
+  pnh_.param("n_thre", updater_config_.n_thre, updater_config_.n_thre);
+  pnh_.param("n_max", updater_config_.n_max, updater_config_.n_max);
+  pnh_.param("n_epoch", updater_config_.n_epoch, updater_config_.n_epoch);
+  pnh_.param("lr_p", updater_config_.lr_p, updater_config_.lr_p);
+  pnh_.param("lr_w", updater_config_.lr_w, updater_config_.lr_w);
+  pnh_.param("momentum", updater_config_.momentum, updater_config_.momentum);
+  pnh_.param("enabled", updater_config_.enabled, true);
+  std::string mode = "p";
+  pnh_.param<std::string>("mode", mode, "p");
+  try {
+    updater_config_.mode = updateModeFromName(mode);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("'~mode': ") + e.what());
+  }
+  const std::string why = updater_config_.validate();
+  if (!why.empty()) throw std::runtime_error("updater parameters: " + why);
+
+  std::shared_ptr<const TbnpbModel> model;
+  try {
+    model = std::make_shared<const TbnpbModel>(loadModel(model_path_));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("cannot load the model: ") + e.what());
+  }
+  std::vector<std::string> names;
+  if (pnh_.getParam("joint_names", names)) {
+    if (static_cast<int>(names.size()) != model->dimU()) {
+      throw std::runtime_error("'~joint_names' has " + std::to_string(names.size()) + " names, the model's dim(u) is " +
+                               std::to_string(model->dimU()));
+    }
+    TbnpbModel named = *model;
+    named.joint_names = names;
+    model = std::make_shared<const TbnpbModel>(std::move(named));
+  }
+  if (model->joint_names.empty()) {
+    throw std::runtime_error("model " + model_path_ +
+                             " has no joint names: set '~joint_names' (or train with --joint-names)");
+  }
+  VectorD p0 = initialP(*model);
+  if (!state_path_.empty()) {
+    VectorD saved;
+    std::string saved_model;
+    if (readStateFile(state_path_, saved, saved_model)) {
+      if (saved.size() == model->dimP()) {
+        p0 = saved;
+        ROS_INFO_NAMED("tbnpb_learning", "resuming p from %s", state_path_.c_str());
+      } else {
+        ROS_WARN_NAMED("tbnpb_learning", "state file %s has %ld values of p, the model %d: starting afresh",
+                       state_path_.c_str(), static_cast<long>(saved.size()), model->dimP());
+      }
+    }
+  }
+  state_pub_ = nh_.advertise<tbnpb_msgs::GraspingState>("grasping_state", 1, true);
+  estimate_pub_ = nh_.advertise<geometry_msgs::PointStamped>("estimated_tool_tip", 10);
+  marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("markers", 1);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    installModel(model, p0);
+  }
+
+  reconfigure_server_ =
+      std::make_unique<dynamic_reconfigure::Server<tbnpb_learning::UpdaterConfig>>(reconfigure_mutex_, pnh_);
+  tbnpb_learning::UpdaterConfig rc;
+  rc.enabled = updater_config_.enabled;
+  rc.c_collect_deg = c_deg;
+  rc.n_thre = updater_config_.n_thre;
+  rc.n_max = updater_config_.n_max;
+  rc.n_epoch = updater_config_.n_epoch;
+  rc.lr_p = updater_config_.lr_p;
+  rc.lr_w = updater_config_.lr_w;
+  rc.momentum = updater_config_.momentum;
+  rc.mode = updateModeName(updater_config_.mode);
+  {
+    boost::recursive_mutex::scoped_lock lock(reconfigure_mutex_);
+    reconfigure_server_->updateConfig(rc);
+  }
+  reconfigure_server_->setCallback([this](tbnpb_learning::UpdaterConfig& c, uint32_t l) { reconfigure(c, l); });
+
+  if (command_source_ == "joint_states") {
+    command_sub_ = nh_.subscribe("joint_states", 10, &LearningNode::onJointState, this);
+  } else {
+    command_sub_ = nh_.subscribe("command", 10, &LearningNode::onCommand, this);
+  }
+  tip_sub_ = nh_.subscribe("tool_tip/measured", 10, &LearningNode::onTip, this);
+  estimate_srv_ = pnh_.advertiseService("estimate", &LearningNode::estimate, this);
+  update_srv_ = pnh_.advertiseService("update", &LearningNode::update, this);
+  set_pb_srv_ = pnh_.advertiseService("set_parametric_bias", &LearningNode::setParametricBias, this);
+  info_srv_ = pnh_.advertiseService("get_model_info", &LearningNode::getModelInfo, this);
+  save_srv_ = pnh_.advertiseService("save_state", &LearningNode::saveState, this);
+  train_server_ = std::make_unique<actionlib::SimpleActionServer<tbnpb_msgs::TrainAction>>(
+      pnh_, "train", [this](const tbnpb_msgs::TrainGoalConstPtr& g) { train(g); }, false);
+  train_server_->start();
+  ROS_INFO_NAMED("tbnpb_learning", "model %s: dim(u) %d, dim(p) %d, %d trained states; pairing tips with %s",
+                 model_path_.c_str(), model->dimU(), model->dimP(), model->pbTable().size(), command_source_.c_str());
+}
+
+LearningNode::~LearningNode() {
+  if (train_server_) train_server_->shutdown();
+  std::lock_guard<std::mutex> lock(mutex_);
+  persistState();
+}
+
+VectorD LearningNode::initialP(const TbnpbModel& model) const {
+  std::string label;
+  pnh_.param<std::string>("initial_label", label, "");
+  std::vector<double> p;
+  if (pnh_.getParam("initial_p", p)) {
+    if (static_cast<int>(p.size()) != model.dimP() || !toVector(p).allFinite()) {
+      throw std::runtime_error("'~initial_p' needs " + std::to_string(model.dimP()) + " finite values");
+    }
+    return toVector(p);
+  }
+  if (!label.empty()) {
+    const int k = model.pbTable().find(label);
+    if (k < 0) throw std::runtime_error("'~initial_label' " + label + " is not a trained state of the model");
+    return model.pbTable().values.col(k);
+  }
+  // No hint: the centre of the trained states.
+  if (model.pbTable().size() > 0) return model.pbTable().values.rowwise().mean();
+  return VectorD::Zero(model.dimP());
+}
+
+void LearningNode::installModel(std::shared_ptr<const TbnpbModel> model, const VectorD& p0) {
+  std::unique_ptr<GraspingStateUpdater> next = std::make_unique<GraspingStateUpdater>(*model, p0, updater_config_);
+  if (updater_ && updater_->model().dimU() == model->dimU()) {
+    for (size_t i = 0; i < updater_->bufferU().size(); ++i) next->add(updater_->bufferU()[i], updater_->bufferX()[i]);
+  }
+  model_ = std::move(model);
+  updater_ = std::move(next);
+  publishState();
+}
+
+bool LearningNode::commandFromNames(const std::vector<std::string>& names, const std::vector<double>& positions,
+                                    VectorD& u, std::string& why) const {
+  if (names.size() != positions.size()) {
+    why = std::to_string(names.size()) + " names for " + std::to_string(positions.size()) + " positions";
+    return false;
+  }
+  const auto& want = model_->joint_names;
+  u.resize(static_cast<Eigen::Index>(want.size()));
+  for (size_t j = 0; j < want.size(); ++j) {
+    const auto it = std::find(names.begin(), names.end(), want[j]);
+    if (it == names.end()) {
+      why = "no joint " + want[j];
+      return false;
+    }
+    u[static_cast<Eigen::Index>(j)] = positions[static_cast<size_t>(it - names.begin())];
+  }
+  if (!u.allFinite()) {
+    why = "NaN or Inf in the joint positions";
+    return false;
+  }
+  return true;
+}
+
+void LearningNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  VectorD u;
+  std::string why;
+  if (!commandFromNames(msg->name, msg->position, u, why)) {
+    // Joint states from other sources (grippers, head) may come without the arm: only complain
+    // about messages that name some of our joints.
+    if (why.rfind("no joint", 0) != 0 ||
+        std::find_first_of(msg->name.begin(), msg->name.end(), model_->joint_names.begin(),
+                           model_->joint_names.end()) != msg->name.end()) {
+      ROS_WARN_THROTTLE_NAMED(5.0, "tbnpb_learning", "ignoring a joint state: %s", why.c_str());
+    }
+    return;
+  }
+  onCommandVector(msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp, u);
+}
+
+void LearningNode::onCommand(const trajectory_msgs::JointTrajectory::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (msg->points.empty()) {
+    ROS_WARN_THROTTLE_NAMED(5.0, "tbnpb_learning", "ignoring a trajectory without points");
+    return;
+  }
+  VectorD u;
+  std::string why;
+  if (!commandFromNames(msg->joint_names, msg->points.back().positions, u, why)) {
+    ROS_WARN_THROTTLE_NAMED(5.0, "tbnpb_learning", "ignoring a command: %s", why.c_str());
+    return;
+  }
+  const ros::Time start = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
+  onCommandVector(start + msg->points.back().time_from_start, u);
+}
+
+void LearningNode::onCommandVector(const ros::Time& stamp, const VectorD& u) {
+  commands_.push_back({stamp, u});
+  while (commands_.size() > 2 && (stamp - commands_.front().stamp).toSec() > 10.0) commands_.pop_front();
+  while (commands_.size() > 2000) commands_.pop_front();
+  last_u_ = u;
+  have_u_ = true;
+  const ros::Time now = ros::Time::now();
+  if ((now - last_estimate_pub_).toSec() < estimate_period_ && !last_estimate_pub_.isZero()) return;
+  last_estimate_pub_ = now;
+  const VectorD x = updater_->model().estimate(u, updater_->p());
+  geometry_msgs::PointStamped out;
+  out.header.stamp = stamp;
+  out.header.frame_id = model_->frame_id;
+  out.point.x = x[0];
+  out.point.y = x[1];
+  out.point.z = x[2];
+  estimate_pub_.publish(out);
+  publishMarkers(x, have_measured_ ? &last_measured_ : nullptr);
+}
+
+bool LearningNode::toModelFrame(const geometry_msgs::PointStamped& in, VectorD& x, std::string& why) const {
+  geometry_msgs::PointStamped p = in;
+  if (!in.header.frame_id.empty() && in.header.frame_id != model_->frame_id) {
+    try {
+      p = tf_buffer_.transform(in, model_->frame_id, ros::Duration(0.05));
+    } catch (const tf2::TransformException& e) {
+      why = "cannot transform the tip from '" + in.header.frame_id + "' to '" + model_->frame_id + "': " + e.what();
+      return false;
+    }
+  }
+  x.resize(3);
+  x << p.point.x, p.point.y, p.point.z;
+  if (!x.allFinite()) {
+    why = "the tip contains NaN or Inf";
+    return false;
+  }
+  return true;
+}
+
+void LearningNode::onTip(const geometry_msgs::PointStamped::ConstPtr& msg) {
+  VectorD x;
+  std::string why;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::Time stamp = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
+    if (!last_tip_stamp_.isZero() && stamp <= last_tip_stamp_) {
+      ROS_WARN_THROTTLE_NAMED(5.0, "tbnpb_learning", "ignoring a tip stamped %.3f: not newer than the last (%.3f)",
+                              stamp.toSec(), last_tip_stamp_.toSec());
+      return;
+    }
+    if ((ros::Time::now() - stamp).toSec() > max_tip_age_) {
+      ROS_WARN_THROTTLE_NAMED(5.0, "tbnpb_learning", "ignoring a stale tip: %.2f s old (~max_tip_age %.2f s)",
+                              (ros::Time::now() - stamp).toSec(), max_tip_age_);
+      return;
+    }
+    if (!toModelFrame(*msg, x, why)) {
+      ROS_WARN_THROTTLE_NAMED(5.0, "tbnpb_learning", "ignoring a tip: %s", why.c_str());
+      return;
+    }
+    // The command in effect when the tip was seen: the nearest joint state, or for trajectory
+    // commands the latest one due before the tip.
+    const TimedCommand* best = nullptr;
+    double best_dt = 1e9;
+    for (const auto& c : commands_) {
+      const double dt = (stamp - c.stamp).toSec();
+      const double cost = command_source_ == "joint_states" ? std::abs(dt) : (dt >= -pairing_tolerance_ ? dt : 1e9);
+      if (cost < best_dt) {
+        best_dt = cost;
+        best = &c;
+      }
+    }
+    if (!best || (command_source_ == "joint_states" && best_dt > pairing_tolerance_)) {
+      ROS_WARN_THROTTLE_NAMED(5.0, "tbnpb_learning", "ignoring a tip: no command within %.3f s of its stamp %.3f",
+                              pairing_tolerance_, stamp.toSec());
+      return;
+    }
+    last_tip_stamp_ = stamp;
+    last_measured_ = x;
+    have_measured_ = true;
+    const GraspingStateUpdater::Outcome out = updater_->offer(best->u, x);
+    if (out.collected) {
+      ROS_DEBUG_NAMED("tbnpb_learning", "sample %d collected%s: residual %.1f -> %.1f mm", updater_->buffered(),
+                      out.updated ? ", p updated" : "", 1e3 * out.loss_before, 1e3 * out.loss_after);
+      publishState();
+      if (out.updated) persistState();
+    }
+  }
+}
+
+void LearningNode::publishState() {
+  tbnpb_msgs::GraspingState s;
+  s.header.stamp = ros::Time::now();
+  s.header.frame_id = model_->frame_id;
+  s.p = toStd(updater_->p());
+  const auto nearest = model_->pbTable().nearest(updater_->p());
+  s.nearest_label = nearest.first >= 0 ? model_->pbTable().labels[static_cast<size_t>(nearest.first)] : "";
+  s.nearest_distance = nearest.second;
+  s.buffered_samples = static_cast<uint32_t>(updater_->buffered());
+  s.buffer_capacity = static_cast<uint32_t>(updater_->config().n_max);
+  s.updater_active = updater_->active();
+  s.update_mode = updateModeName(updater_->config().mode);
+  s.update_count = static_cast<uint32_t>(updater_->updateCount());
+  s.mean_residual = updater_->meanResidual();
+  state_pub_.publish(s);
+}
+
+void LearningNode::persistState() {
+  if (state_path_.empty() || !updater_) return;
+  std::ostringstream out;
+  out.precision(17);
+  out << "# tbnpb learning node state (written atomically; read at start-up)\nmodel_path: " << model_path_ << "\np: [";
+  for (Eigen::Index i = 0; i < updater_->p().size(); ++i) out << (i ? ", " : "") << updater_->p()[i];
+  out << "]\n";
+  try {
+    writeFileAtomically(state_path_, out.str());
+  } catch (const std::exception& e) {
+    ROS_WARN_THROTTLE_NAMED(10.0, "tbnpb_learning", "cannot save the state: %s", e.what());
+  }
+}
+
+void LearningNode::publishMarkers(const VectorD& estimated, const VectorD* measured) {
+  if (marker_pub_.getNumSubscribers() == 0) return;
+  visualization_msgs::MarkerArray arr;
+  auto sphere = [&](int id, const VectorD& x, float r, float g, float b) {
+    visualization_msgs::Marker m;
+    m.header.frame_id = model_->frame_id;
+    m.header.stamp = ros::Time();
+    m.ns = "tbnpb_tool_tip";
+    m.id = id;
+    m.type = visualization_msgs::Marker::SPHERE;
+    m.pose.position.x = x[0];
+    m.pose.position.y = x[1];
+    m.pose.position.z = x[2];
+    m.pose.orientation.w = 1.0;
+    m.scale.x = m.scale.y = m.scale.z = 0.04;
+    m.color.r = r;
+    m.color.g = g;
+    m.color.b = b;
+    m.color.a = 0.9f;
+    return m;
+  };
+  arr.markers.push_back(sphere(0, estimated, 0.1f, 0.8f, 0.2f));  // estimated: green
+  if (measured) {
+    arr.markers.push_back(sphere(1, *measured, 0.9f, 0.2f, 0.1f));  // measured: red
+    visualization_msgs::Marker line = sphere(2, estimated, 1.0f, 1.0f, 0.2f);
+    line.type = visualization_msgs::Marker::LINE_LIST;  // the residual
+    line.pose.position.x = line.pose.position.y = line.pose.position.z = 0;
+    line.scale.x = 0.006;
+    geometry_msgs::Point a, b;
+    a.x = estimated[0];
+    a.y = estimated[1];
+    a.z = estimated[2];
+    b.x = (*measured)[0];
+    b.y = (*measured)[1];
+    b.z = (*measured)[2];
+    line.points = {a, b};
+    arr.markers.push_back(line);
+  }
+  marker_pub_.publish(arr);
+}
+
+bool LearningNode::estimate(tbnpb_msgs::EstimateToolTip::Request& req, tbnpb_msgs::EstimateToolTip::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  try {
+    const VectorD u = toVector(req.u);
+    const VectorD p = req.p.empty() ? updater_->p() : toVector(req.p);
+    MatrixD j;
+    const VectorD x = updater_->model().estimate(u, p, &j);
+    res.success = true;
+    res.tip.x = x[0];
+    res.tip.y = x[1];
+    res.tip.z = x[2];
+    res.frame_id = model_->frame_id;
+    res.jacobian.resize(static_cast<size_t>(j.size()));
+    for (Eigen::Index r = 0; r < j.rows(); ++r)
+      for (Eigen::Index c = 0; c < j.cols(); ++c) res.jacobian[static_cast<size_t>(r * j.cols() + c)] = j(r, c);
+    res.p = toStd(p);
+  } catch (const std::invalid_argument& e) {
+    res.success = false;
+    res.message = e.what();
+  }
+  return true;
+}
+
+bool LearningNode::update(tbnpb_msgs::UpdateGraspingState::Request& req,
+                          tbnpb_msgs::UpdateGraspingState::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  // Check every sample first, so a bad request changes nothing.
+  std::vector<VectorD> us, xs;
+  for (size_t i = 0; i < req.samples.size(); ++i) {
+    const auto& s = req.samples[i];
+    VectorD u;
+    std::string why;
+    const bool named = !s.joint_names.empty();
+    if (named && !commandFromNames(s.joint_names, s.u, u, why)) {
+      // why is set
+    } else if (!named && static_cast<int>(s.u.size()) != model_->dimU()) {
+      why = "u has " + std::to_string(s.u.size()) + " values, the model takes " + std::to_string(model_->dimU());
+    } else {
+      if (!named) u = toVector(s.u);
+      geometry_msgs::PointStamped tip;
+      tip.header = s.header;
+      tip.point = s.tip;
+      VectorD x;
+      if (!u.allFinite())
+        why = "u contains NaN or Inf";
+      else if (toModelFrame(tip, x, why)) {
+        us.push_back(u);
+        xs.push_back(x);
+      }
+    }
+    if (!why.empty()) {
+      res.success = false;
+      res.message = "sample " + std::to_string(i) + ": " + why + " (nothing was changed)";
+      res.p = toStd(updater_->p());
+      res.loss_before = res.loss_after = updater_->meanResidual();
+      res.buffered_samples = static_cast<uint32_t>(updater_->buffered());
+      return true;
+    }
+  }
+  if (req.reset) updater_->reset();
+  for (size_t i = 0; i < us.size(); ++i) updater_->add(us[i], xs[i]);
+  res.loss_before = res.loss_after = updater_->meanResidual();
+  if (req.run_update) {
+    if (updater_->buffered() == 0) {
+      res.success = false;
+      res.message = "no update: the buffer is empty";
+    } else {
+      const auto out = updater_->update();
+      res.loss_before = out.loss_before;
+      res.loss_after = out.loss_after;
+      res.success = true;
+      persistState();
+    }
+  } else {
+    res.success = true;
+  }
+  if (res.success) {
+    res.message = std::to_string(us.size()) + " samples added" + (req.reset ? " after a reset" : "") +
+                  (req.run_update ? ", updated" : "");
+  }
+  res.p = toStd(updater_->p());
+  res.buffered_samples = static_cast<uint32_t>(updater_->buffered());
+  publishState();
+  return true;
+}
+
+bool LearningNode::setParametricBias(tbnpb_msgs::SetParametricBias::Request& req,
+                                     tbnpb_msgs::SetParametricBias::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  VectorD p;
+  if (!req.p.empty()) {
+    p = toVector(req.p);
+  } else if (!req.label.empty()) {
+    const int k = model_->pbTable().find(req.label);
+    if (k < 0) {
+      res.success = false;
+      std::string known;
+      for (const auto& l : model_->pbTable().labels) known += (known.empty() ? "" : ", ") + l;
+      res.message = "unknown label '" + req.label + "' (trained: " + known + ")";
+      res.p = toStd(updater_->p());
+      return true;
+    }
+    p = model_->pbTable().values.col(k);
+  } else {
+    res.success = false;
+    res.message = "give p or a label";
+    res.p = toStd(updater_->p());
+    return true;
+  }
+  try {
+    updater_->setP(p);
+  } catch (const std::invalid_argument& e) {
+    res.success = false;
+    res.message = e.what();
+    res.p = toStd(updater_->p());
+    return true;
+  }
+  if (req.clear_buffer) updater_->clearBuffer();
+  res.success = true;
+  res.message = req.p.empty() ? "p set from " + req.label : "p set";
+  res.p = toStd(updater_->p());
+  persistState();
+  publishState();
+  return true;
+}
+
+bool LearningNode::getModelInfo(tbnpb_msgs::GetModelInfo::Request&, tbnpb_msgs::GetModelInfo::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const TbnpbModel& m = *model_;
+  res.success = true;
+  res.model_path = model_path_;
+  res.frame_id = m.frame_id;
+  res.dim_u = static_cast<uint32_t>(m.dimU());
+  res.dim_p = static_cast<uint32_t>(m.dimP());
+  for (int s : m.network().layerSizes()) res.layer_sizes.push_back(static_cast<uint32_t>(s));
+  res.activation = activationName(m.network().activation());
+  res.joint_names = m.joint_names;
+  res.labels = m.pbTable().labels;
+  for (int k = 0; k < m.pbTable().size(); ++k)
+    for (int i = 0; i < m.dimP(); ++i) res.pb_table.push_back(m.pbTable().values(i, k));
+  res.input_mean = toStd(m.normalization().input_mean);
+  res.input_std = toStd(m.normalization().input_std);
+  res.output_mean = toStd(m.normalization().output_mean);
+  res.output_std = toStd(m.normalization().output_std);
+  return true;
+}
+
+bool LearningNode::saveState(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (state_path_.empty()) {
+    res.success = false;
+    res.message = "no '~state_path' parameter: nowhere to save";
+    return true;
+  }
+  persistState();
+  res.success = true;
+  res.message = "state saved to " + state_path_;
+  return true;
+}
+
+void LearningNode::train(const tbnpb_msgs::TrainGoalConstPtr& goal) {
+  tbnpb_msgs::TrainResult result;
+  auto abort = [&](const std::string& why) {
+    result.success = false;
+    result.message = why;
+    ROS_WARN_NAMED("tbnpb_learning", "training aborted: %s", why.c_str());
+    train_server_->setAborted(result, why);
+  };
+  if (goal->dataset_paths.empty()) return abort("no dataset_paths");
+  if (goal->output_path.empty()) return abort("no output_path");
+  TrainerConfig cfg;
+  if (goal->epochs > 0) cfg.epochs = static_cast<int>(goal->epochs);
+  if (goal->batch_size > 0) cfg.batch_size = static_cast<int>(goal->batch_size);
+  if (goal->learning_rate > 0) cfg.learning_rate = goal->learning_rate;
+  if (goal->seed > 0) cfg.seed = goal->seed;
+  if (!std::isfinite(goal->learning_rate) || goal->learning_rate < 0) return abort("learning_rate must be >= 0");
+  const std::string why = cfg.validate();
+  if (!why.empty()) return abort(why);
+  try {
+    Dataset data;
+    for (const auto& p : goal->dataset_paths) data.append(readDataset(p));
+    auto feedback = [&](const EpochReport& e) {
+      if (train_server_->isPreemptRequested() || !ros::ok()) return false;
+      tbnpb_msgs::TrainFeedback fb;
+      fb.epoch = static_cast<uint32_t>(e.epoch);
+      fb.epochs = static_cast<uint32_t>(e.epochs);
+      fb.loss = e.train_error;
+      fb.validation_loss = e.validation_error;
+      fb.eta = e.seconds / e.epoch * (e.epochs - e.epoch);
+      train_server_->publishFeedback(fb);
+      return true;
+    };
+    TrainResult r = goal->fine_tune_from.empty() ? tbnpb::train(data, cfg, feedback)
+                                                 : fineTune(loadModel(goal->fine_tune_from), data, cfg, feedback);
+    if (r.stopped) {
+      result.success = false;
+      result.message = "preempted after " + std::to_string(r.curve.size()) + " epochs; nothing written";
+      train_server_->setPreempted(result, result.message);
+      return;
+    }
+    r.model.metadata["epochs"] = std::to_string(cfg.epochs);
+    r.model.metadata["seed"] = std::to_string(cfg.seed);
+    r.model.metadata["final_train_error_m"] = std::to_string(r.final_train_error);
+    if (!goal->fine_tune_from.empty()) r.model.metadata["fine_tuned_from"] = goal->fine_tune_from;
+    saveModel(r.model, goal->output_path);
+    result.final_loss = r.final_train_error;
+    result.dim_p = static_cast<uint32_t>(r.model.dimP());
+    result.labels = r.model.pbTable().labels;
+    for (int k = 0; k < r.model.pbTable().size(); ++k)
+      for (int i = 0; i < r.model.dimP(); ++i) result.pb_table.push_back(r.model.pbTable().values(i, k));
+    result.model_path = goal->output_path;
+    std::string swapped;
+    if (goal->output_path == model_path_) {
+      // Swap the new model in: estimates never see half a model.
+      auto next = std::make_shared<const TbnpbModel>(std::move(r.model));
+      std::lock_guard<std::mutex> lock(mutex_);
+      const VectorD p = updater_->p().size() == next->dimP() ? updater_->p() : initialP(*next);
+      installModel(next, p);
+      swapped = "; now in use";
+    }
+    result.success = true;
+    result.message = "trained on " + std::to_string(data.size()) + " samples, mean error " +
+                     std::to_string(1e3 * result.final_loss) + " mm, written to " + goal->output_path + swapped;
+    train_server_->setSucceeded(result, result.message);
+  } catch (const std::exception& e) {
+    return abort(e.what());
+  }
+}
+
+void LearningNode::reconfigure(tbnpb_learning::UpdaterConfig& c, uint32_t) {
+  UpdaterConfig next;
+  next.enabled = c.enabled;
+  next.c_collect = c.c_collect_deg * kDeg;
+  next.n_thre = c.n_thre;
+  next.n_max = c.n_max;
+  next.n_epoch = c.n_epoch;
+  next.lr_p = c.lr_p;
+  next.lr_w = c.lr_w;
+  next.momentum = c.momentum;
+  try {
+    next.mode = updateModeFromName(c.mode);
+    std::lock_guard<std::mutex> lock(mutex_);
+    updater_->setConfig(next);
+    updater_config_ = next;
+    publishState();
+  } catch (const std::invalid_argument& e) {
+    ROS_WARN_NAMED("tbnpb_learning", "rejected updater configuration: %s", e.what());
+  }
+}
+
+}  // namespace tbnpb

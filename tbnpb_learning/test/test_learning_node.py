@@ -1,0 +1,226 @@
+#!/usr/bin/python3
+"""The learning node's services, online updater, train action and error handling."""
+import csv
+import math
+import os
+import threading
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from dynamic_reconfigure.client import Client as ReconfigureClient
+from geometry_msgs.msg import PointStamped
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
+
+from tbnpb_msgs.msg import GraspingState, ToolTipSample, TrainAction, TrainGoal
+from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, SetParametricBias, UpdateGraspingState
+
+TIMEOUT = 10.0  # [s] per wait: every answer comes in milliseconds
+NS = '/tbnpb/learning/'
+
+
+def load_samples(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    header, rows = rows[0], rows[1:]
+    n_u = len(header) - 4
+    return [(r[0], [float(v) for v in r[1:1 + n_u]], [float(v) for v in r[1 + n_u:]]) for r in rows]
+
+
+class LearningNode(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        cls.data = rospy.get_param('~test_data')
+        cls.samples = load_samples(os.path.join(cls.data, 'kinematic.csv'))
+        for name in ('estimate', 'update', 'set_parametric_bias', 'get_model_info', 'save_state'):
+            rospy.wait_for_service(NS + name, timeout=TIMEOUT)
+        cls.estimate = rospy.ServiceProxy(NS + 'estimate', EstimateToolTip)
+        cls.update = rospy.ServiceProxy(NS + 'update', UpdateGraspingState)
+        cls.set_pb = rospy.ServiceProxy(NS + 'set_parametric_bias', SetParametricBias)
+        cls.info = rospy.ServiceProxy(NS + 'get_model_info', GetModelInfo)()
+        cls.state = None
+        cls.state_event = threading.Event()
+        rospy.Subscriber('/tbnpb/grasping_state', GraspingState, cls.on_state)
+
+    @classmethod
+    def on_state(cls, msg):
+        cls.state = msg
+        cls.state_event.set()
+
+    def of_label(self, label, n):
+        return [s for s in self.samples if s[0] == label][:n]
+
+    def sample_msg(self, s, frame='base_link'):
+        m = ToolTipSample()
+        m.header.frame_id = frame
+        m.joint_names = list(self.info.joint_names)
+        m.u = list(s[1])  # a copy: tests modify it
+        m.tip.x, m.tip.y, m.tip.z = s[2]
+        return m
+
+    def wait_state(self, pred, what):
+        deadline = rospy.Time.now() + rospy.Duration(TIMEOUT)
+        while rospy.Time.now() < deadline:
+            if self.state is not None and pred(self.state):
+                return self.state
+            rospy.sleep(0.05)
+        self.fail('grasping state never showed %s (last: %s)' % (what, self.state))
+
+    def test_1_model_info(self):
+        i = self.info
+        self.assertTrue(i.success, i.message)
+        self.assertEqual((i.dim_u, i.dim_p), (7, 2))
+        self.assertEqual(list(i.layer_sizes), [9, 64, 64, 3])
+        self.assertEqual(len(i.labels), 9)
+        self.assertEqual(len(i.pb_table), 18)
+        self.assertEqual(i.joint_names[0], 'r_shoulder_pan_joint')
+        self.assertTrue(i.model_path.endswith('small.tbnpb'))
+
+    def test_2_estimate_and_bad_requests(self):
+        u = self.samples[0][1]
+        r = self.estimate(u=u, p=[])
+        self.assertTrue(r.success, r.message)
+        self.assertEqual(len(r.jacobian), 21)
+        self.assertEqual(r.frame_id, 'base_link')
+        self.assertTrue(all(math.isfinite(v) for v in r.jacobian))
+        # the Jacobian predicts a small step (tolerance: the network's curvature over 1e-3 rad)
+        du = [0.0] * 7
+        du[1] = 1e-3
+        r2 = self.estimate(u=[a + b for a, b in zip(u, du)], p=list(r.p))
+        pred = [r.tip.x + r.jacobian[1] * 1e-3, r.tip.y + r.jacobian[8] * 1e-3, r.tip.z + r.jacobian[15] * 1e-3]
+        for a, b in zip(pred, (r2.tip.x, r2.tip.y, r2.tip.z)):
+            self.assertAlmostEqual(a, b, delta=1e-5)
+        bad = self.estimate(u=u[:6], p=[])
+        self.assertFalse(bad.success)
+        self.assertIn('6 values', bad.message)
+        bad = self.estimate(u=[float('nan')] + u[1:], p=[])
+        self.assertFalse(bad.success)
+        self.assertIn('NaN', bad.message)
+        bad = self.estimate(u=u, p=[1.0])
+        self.assertFalse(bad.success)
+
+    def test_3_set_parametric_bias(self):
+        k = list(self.info.labels).index('l700_phi30')
+        r = self.set_pb(p=[], label='l700_phi30', clear_buffer=True)
+        self.assertTrue(r.success, r.message)
+        self.assertEqual(list(r.p), list(self.info.pb_table[2 * k:2 * k + 2]))
+        bad = self.set_pb(p=[], label='l999_phi0', clear_buffer=False)
+        self.assertFalse(bad.success)
+        self.assertIn('l999_phi0', bad.message)
+        self.assertEqual(list(bad.p), list(r.p), 'a refused request changed p')
+        bad = self.set_pb(p=[0.0, float('inf')], label='', clear_buffer=False)
+        self.assertFalse(bad.success)
+        self.wait_state(lambda s: list(s.p) == list(r.p) and s.nearest_label == 'l700_phi30', 'p of l700_phi30')
+
+    def test_4_update_service(self):
+        self.set_pb(p=[], label='l500_phi0', clear_buffer=True)
+        truth = self.of_label('l500_phi60', 20)
+        before = self.update(samples=[], reset=False, run_update=False)
+        ok = self.update(samples=[self.sample_msg(s) for s in truth], reset=False, run_update=True)
+        self.assertTrue(ok.success, ok.message)
+        self.assertEqual(ok.buffered_samples, 20)
+        self.assertLess(ok.loss_after, ok.loss_before)
+        for _ in range(5):
+            last = self.update(samples=[], reset=False, run_update=True)
+        self.assertLess(last.loss_after, ok.loss_after, 'further updates did not lower the residual')
+        # a bad sample anywhere refuses the whole request and changes nothing
+        samples = [self.sample_msg(s) for s in truth[:3]]
+        samples[1].u[2] = float('nan')
+        bad = self.update(samples=samples, reset=False, run_update=True)
+        self.assertFalse(bad.success)
+        self.assertIn('sample 1', bad.message)
+        self.assertEqual(bad.buffered_samples, 20)
+        self.assertEqual(list(bad.p), list(last.p))
+        unknown = self.update(samples=[self.sample_msg(truth[0], frame='no_such_frame')], reset=False, run_update=False)
+        self.assertFalse(unknown.success)
+        self.assertIn('no_such_frame', unknown.message)
+        reset = self.update(samples=[], reset=True, run_update=False)
+        self.assertTrue(reset.success)
+        self.assertEqual(reset.buffered_samples, 0)
+        self.assertIsNotNone(before)
+
+    def test_5_online_pairing(self):
+        self.set_pb(p=[], label='l500_phi0', clear_buffer=True)
+        start = self.wait_state(lambda s: s.buffered_samples == 0, 'an empty buffer').update_count
+        js = rospy.Publisher('/joint_states', JointState, queue_size=10)
+        tips = rospy.Publisher('/tool_tip/measured', PointStamped, queue_size=10)
+        estimates = []
+        rospy.Subscriber('/tbnpb/estimated_tool_tip', PointStamped, estimates.append)
+        deadline = rospy.Time.now() + rospy.Duration(TIMEOUT)
+        while (js.get_num_connections() == 0 or tips.get_num_connections() == 0) and rospy.Time.now() < deadline:
+            rospy.sleep(0.05)
+        self.assertGreater(tips.get_num_connections(), 0, 'the node does not subscribe to /tool_tip/measured')
+        stream = self.of_label('l500_phi60', 14)
+        for i, s in enumerate(stream):
+            now = rospy.Time.now()
+            js.publish(JointState(name=list(self.info.joint_names) + ['head_pan_joint'], position=s[1] + [0.0],
+                                  header=rospy.Header(stamp=now)))
+            rospy.sleep(0.05)
+            tip = PointStamped(header=rospy.Header(stamp=now, frame_id='base_link'))
+            tip.point.x, tip.point.y, tip.point.z = s[2]
+            if i == 5:
+                tip.header.frame_id = 'unknown_frame'  # refused with a warning, not collected
+            tips.publish(tip)
+            rospy.sleep(0.1)
+        st = self.wait_state(lambda s: s.buffered_samples == 13, '13 buffered samples (one tip in an unknown frame)')
+        # 13 > N_thre = 10: updates ran for samples 11..13
+        self.assertTrue(st.updater_active)
+        self.assertEqual(st.update_count - start, 3)
+        self.assertTrue(math.isfinite(st.mean_residual))
+        self.assertGreater(len(estimates), 0, 'no estimated tip published')
+        self.assertEqual(estimates[-1].header.frame_id, 'base_link')
+
+    def test_6_reconfigure(self):
+        client = ReconfigureClient(NS.rstrip('/'), timeout=TIMEOUT)
+        client.update_configuration({'n_max': 7})
+        self.wait_state(lambda s: s.buffer_capacity == 7 and s.buffered_samples <= 7, 'N_max 7')
+        client.update_configuration({'mode': 'W'})
+        self.wait_state(lambda s: s.update_mode == 'W', 'mode W')
+        client.update_configuration({'n_max': 20, 'mode': 'p'})
+        self.wait_state(lambda s: s.buffer_capacity == 20 and s.update_mode == 'p', 'N_max 20, mode p')
+
+    def test_7_save_state(self):
+        r = rospy.ServiceProxy(NS + 'save_state', Trigger)()
+        self.assertTrue(r.success, r.message)
+        with open(os.path.join(self.data, 'learning_node_test.state')) as f:
+            text = f.read()
+        self.assertIn('p: [', text)
+        self.assertIn('small.tbnpb', text)
+
+    def test_8_train_action(self):
+        client = actionlib.SimpleActionClient(NS + 'train', TrainAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(TIMEOUT)))
+        out = os.path.join(self.data, 'retrained.tbnpb')
+        feedback = []
+        goal = TrainGoal(dataset_paths=[os.path.join(self.data, 'kinematic.bag')], output_path=out, epochs=4,
+                         batch_size=100, learning_rate=1e-3, seed=2, fine_tune_from=os.path.join(self.data, 'small.tbnpb'))
+        client.send_goal(goal, feedback_cb=feedback.append)
+        # estimates keep being answered while training runs
+        self.assertTrue(self.estimate(u=self.samples[0][1], p=[]).success)
+        self.assertTrue(client.wait_for_result(rospy.Duration(60.0)), 'training did not finish')
+        res = client.get_result()
+        self.assertEqual(client.get_state(), actionlib.GoalStatus.SUCCEEDED, client.get_goal_status_text())
+        self.assertTrue(res.success, res.message)
+        self.assertTrue(os.path.exists(out))
+        self.assertEqual(len(res.labels), 9)
+        self.assertEqual(len(res.pb_table), 18)
+        self.assertGreater(len(feedback), 0)
+        self.assertEqual(feedback[-1].epochs, 4)
+        # bad goals abort with a reason
+        client.send_goal(TrainGoal(dataset_paths=['/nonexistent.csv'], output_path=out))
+        self.assertTrue(client.wait_for_result(rospy.Duration(TIMEOUT)))
+        self.assertEqual(client.get_state(), actionlib.GoalStatus.ABORTED)
+        self.assertIn('nonexistent', client.get_goal_status_text())
+        client.send_goal(TrainGoal(dataset_paths=[], output_path=out))
+        self.assertTrue(client.wait_for_result(rospy.Duration(TIMEOUT)))
+        self.assertEqual(client.get_state(), actionlib.GoalStatus.ABORTED)
+        # the node is still serving
+        self.assertTrue(self.estimate(u=self.samples[0][1], p=[]).success)
+
+
+if __name__ == '__main__':
+    rospy.init_node('test_learning_node')
+    rostest.rosrun('tbnpb_learning', 'learning_node', LearningNode)
