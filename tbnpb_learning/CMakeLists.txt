@@ -105,6 +105,10 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(tbnpb_core_test PRIVATE ${TBNPB_CORE_FLAGS})
   target_compile_definitions(tbnpb_core_test PRIVATE TBNPB_TEST_DATA="${PROJECT_SOURCE_DIR}/test/data")
 
+  catkin_add_gtest(tbnpb_learning_bag_io_test test/bag_io_test.cpp)
+  target_link_libraries(tbnpb_learning_bag_io_test tbnpb_learning_ros)
+  target_compile_options(tbnpb_learning_bag_io_test PRIVATE ${TBNPB_CORE_FLAGS})
+
   # Test data built with the package's own tools: a kinematic-duster dataset (CSV and bag) and a
   # small model trained on it, for the node's rostest.
   set(TD ${PROJECT_BINARY_DIR}/test_data)
@@ -121,6 +125,8 @@ if(CATKIN_ENABLE_TESTING)
   add_custom_target(tbnpb_learning_test_data DEPENDS ${TD}/kinematic.csv ${TD}/small.tbnpb)
   add_dependencies(tests tbnpb_learning_test_data)
   find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
   add_rostest(test/learning_node.test ARGS test_data:=${TD} DEPENDENCIES tbnpb_learning_test_data)
 
   catkin_add_gtest(tbnpb_core_training_test test/training_test.cpp)

@@ -1,15 +1,18 @@
 // In-process timings of libtbnpb_core for the paper's PR2 configuration: dim(u) 7, dim(p) 2,
 // K 9 grasping states, 9000 samples, batch 300, 9-300x5-3 tanh network. Prints one JSON object.
 //
-//   bench_core [--epochs N] [--updates N] [--estimates N]
+//   bench_core [--epochs N] [--updates N] [--estimates N] [--save MODEL]   (--save: the trained model, for the
+//                                                                          service round-trip measurement)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "tbnpb_learning/kinematic_duster.h"
+#include "tbnpb_learning/model_io.h"
 #include "tbnpb_learning/trainer.h"
 #include "tbnpb_learning/updater.h"
 
@@ -30,10 +33,12 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 int main(int argc, char** argv) {
   int epochs = 5, updates = 300, estimates = 2000;
+  std::string save;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--epochs")) epochs = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--updates")) updates = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--estimates")) estimates = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--save")) save = argv[i + 1];
   }
   const Dataset data = kinematicDusterDataset(Pr2ArmGeometry(), {0.3, 0.5, 0.7}, {0.0, M_PI / 6, M_PI / 3}, 1000, 1);
 
@@ -47,6 +52,8 @@ int main(int argc, char** argv) {
     last = e.seconds;
     return true;
   });
+
+  if (!save.empty()) saveModel(r.model, save);
 
   // Online update: 20 buffered samples, N_epoch 3 steps of momentum SGD on p.
   GraspingStateUpdater upd(r.model, VectorD::Zero(2));

@@ -196,7 +196,8 @@ class LearningNode(unittest.TestCase):
         out = os.path.join(self.data, 'retrained.tbnpb')
         feedback = []
         goal = TrainGoal(dataset_paths=[os.path.join(self.data, 'kinematic.bag')], output_path=out, epochs=4,
-                         batch_size=100, learning_rate=1e-3, seed=2, fine_tune_from=os.path.join(self.data, 'small.tbnpb'))
+                         batch_size=100, learning_rate=1e-3, seed=2,
+                         fine_tune_from=os.path.join(self.data, 'small.tbnpb'))
         client.send_goal(goal, feedback_cb=feedback.append)
         # estimates keep being answered while training runs
         self.assertTrue(self.estimate(u=self.samples[0][1], p=[]).success)

@@ -1,0 +1,25 @@
+<launch>
+  <!-- The learning node: estimates the tool tip with a TBNPB model and updates the grasping
+       state p online from measured tips. Topics under /tbnpb/, services under /tbnpb/learning/. -->
+  <arg name="model_path" default="" doc="model file written by `rosrun tbnpb_learning train` (required)"/>
+  <arg name="state_path" default="" doc="where p is kept across restarts (empty: not kept)"/>
+  <arg name="initial_label" default="" doc="trained state to start from (empty: centre of the PB table)"/>
+  <arg name="command_source" default="joint_states" doc="joint_states or command (trajectory_msgs/JointTrajectory)"/>
+  <arg name="joint_states" default="/joint_states"/>
+  <arg name="command" default="/r_arm_controller/command"/>
+  <arg name="measured_tip" default="/tool_tip/measured"/>
+  <arg name="mode" default="p" doc="p: update the grasping state (the method); W: update the weights (baseline)"/>
+  <arg name="output" default="log"/>
+
+  <node ns="tbnpb" pkg="tbnpb_learning" type="tbnpb_learning_node" name="learning" output="$(arg output)">
+    <param name="model_path" value="$(arg model_path)"/>
+    <param name="state_path" value="$(arg state_path)"/>
+    <param name="initial_label" value="$(arg initial_label)"/>
+    <param name="command_source" value="$(arg command_source)"/>
+    <param name="mode" value="$(arg mode)"/>
+    <rosparam file="$(find tbnpb_learning)/config/updater.yaml" command="load"/>
+    <remap from="joint_states" to="$(arg joint_states)"/>
+    <remap from="command" to="$(arg command)"/>
+    <remap from="tool_tip/measured" to="$(arg measured_tip)"/>
+  </node>
+</launch>
