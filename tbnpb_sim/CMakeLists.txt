@@ -1,7 +1,55 @@
 cmake_minimum_required(VERSION 3.10)
 project(tbnpb_sim)
 
-find_package(catkin REQUIRED COMPONENTS tbnpb_msgs)
-catkin_package(CATKIN_DEPENDS tbnpb_msgs)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-install(DIRECTORY urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+set(ROS_DEPS roscpp rosgraph_msgs sensor_msgs trajectory_msgs geometry_msgs std_msgs std_srvs tbnpb_msgs)
+find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
+find_package(Eigen3 REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED ode)
+pkg_check_modules(URDFDOM REQUIRED urdfdom)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES tbnpb_sim_core
+  CATKIN_DEPENDS ${ROS_DEPS}
+  DEPENDS EIGEN3)
+
+# libtbnpb_sim_core: robot model (urdfdom), ODE duster, ray-cast depth camera, the simulator. No ROS.
+add_library(tbnpb_sim_core src/robot_model.cpp src/duster.cpp src/camera.cpp src/pr2_sim.cpp)
+target_include_directories(tbnpb_sim_core PUBLIC include)
+target_include_directories(tbnpb_sim_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS})
+target_link_libraries(tbnpb_sim_core PUBLIC ${ODE_LIBRARIES} ${URDFDOM_LIBRARIES} OpenMP::OpenMP_CXX)
+target_compile_options(tbnpb_sim_core PRIVATE -Wall -Wextra)
+
+add_executable(pr2_sim src/pr2_sim_node.cpp)
+target_include_directories(pr2_sim SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(pr2_sim tbnpb_sim_core ${catkin_LIBRARIES})
+target_compile_options(pr2_sim PRIVATE -Wall -Wextra)
+add_dependencies(pr2_sim ${catkin_EXPORTED_TARGETS})
+
+add_executable(bench bench/bench_sim.cpp)
+target_link_libraries(bench tbnpb_sim_core)
+target_compile_options(bench PRIVATE -Wall -Wextra)
+target_compile_definitions(bench PRIVATE TBNPB_SIM_URDF="${PROJECT_SOURCE_DIR}/urdf/pr2_arm.urdf")
+
+install(TARGETS tbnpb_sim_core pr2_sim bench
+        ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+        LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+        RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY urdf launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(tbnpb_sim_test test/sim_test.cpp)
+  target_link_libraries(tbnpb_sim_test tbnpb_sim_core)
+  target_compile_options(tbnpb_sim_test PRIVATE -Wall -Wextra)
+  target_compile_definitions(tbnpb_sim_test PRIVATE TBNPB_SIM_URDF="${PROJECT_SOURCE_DIR}/urdf/pr2_arm.urdf")
+  find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch)
+  add_rostest(test/pr2_sim.test)
+endif()

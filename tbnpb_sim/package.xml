@@ -8,5 +8,18 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>tbnpb_msgs</depend>
+  <depend>roscpp</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>trajectory_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>eigen</depend>
+  <depend>libode-dev</depend>
+  <depend>liburdfdom-dev</depend>
   <exec_depend>robot_state_publisher</exec_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>tf2_ros</test_depend>
 </package>

@@ -6,7 +6,7 @@
   <arg name="duration" default="20.0" doc="seconds to record before the demo ends"/>
   <arg name="results_dir" default="$(optenv TBNPB_RESULTS /tmp/tbnpb_results)/demo" doc="where the outputs are written"/>
 
-  <include file="$(find launch_scripts)/launch/robot_model.launch"/>
+  <include file="$(find tbnpb_sim)/launch/robot_model.launch"/>
   <node pkg="launch_scripts" type="joint_sweep" name="joint_sweep"/>
   <node pkg="launch_scripts" type="demo_recorder" name="demo_recorder" required="true" output="screen">
     <param name="duration" value="$(arg duration)"/>

@@ -1,0 +1,92 @@
+// The PR2 + duster simulator without ROS: arm joint control (per-joint PD with the joints'
+// effort and velocity limits, or exact kinematic tracking), the ODE duster in the gripper,
+// the world (floor, wall, a shelf with objects) and the head depth camera.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "tbnpb_sim/camera.h"
+#include "tbnpb_sim/duster.h"
+#include "tbnpb_sim/robot_model.h"
+
+namespace tbnpb_sim {
+
+struct SimParams {
+  double dt = 0.001;                // physics step [s]
+  std::string control_mode = "pd";  // "pd" or "kinematic"
+  double pd_bandwidth = 25.0;       // [rad/s] natural frequency of the joint PD loops (critically damped)
+  std::vector<std::string> arm_joints = {"r_shoulder_pan_joint", "r_shoulder_lift_joint", "r_upper_arm_roll_joint",
+                                         "r_elbow_flex_joint",   "r_forearm_roll_joint",  "r_wrist_flex_joint",
+                                         "r_wrist_roll_joint"};
+  std::map<std::string, double> initial;  // initial joint positions (others 0)
+  std::string tool_frame = "r_gripper_tool_frame";
+  std::string camera_frame = "head_mount_kinect_rgb_optical_frame";
+  std::string model_frame = "base_link";
+  // A "real robot" profile: the arm reaches command + offset, with a dead band of backlash.
+  std::map<std::string, double> joint_offsets;
+  double backlash = 0.0;      // [rad]
+  bool scene_objects = true;  // the shelf with objects in front of the robot
+};
+
+// A joint trajectory in the arm's joints: waypoints at times from its start [s].
+struct Trajectory {
+  std::vector<std::string> joints;
+  std::vector<double> times;
+  std::vector<std::vector<double>> positions;
+};
+
+class Pr2Sim {
+ public:
+  Pr2Sim(const RobotModel& model, const SimParams& params, const DusterParams& duster = {},
+         const GraspState& grasp = {});
+
+  // Commands. Return false and why for unknown joints, NaN, wrong sizes or times that do not
+  // increase; out-of-limit positions are clamped (and *clamped set).
+  bool setTrajectory(const Trajectory& t, std::string& why, bool* clamped = nullptr);
+  bool setTargets(const std::vector<std::string>& joints, const std::vector<double>& positions, std::string& why,
+                  bool* clamped = nullptr);
+  bool setGrasp(const GraspState& g, std::string& why);
+  bool push(const Eigen::Vector3d& force_world, double duration, std::string& why);
+  void reset();
+
+  void step();
+  double time() const { return t_; }
+  bool settled(double tol = 1e-3) const;  // arm at its targets, not moving
+
+  const std::map<std::string, double>& positions() const { return q_; }
+  const std::map<std::string, double>& velocities() const { return qd_; }
+  Eigen::Isometry3d linkPose(const std::string& link) const;  // in the URDF root (base_footprint)
+  Eigen::Isometry3d modelFrame() const { return linkPose(params_.model_frame); }
+  Eigen::Vector3d tipInModelFrame() const;
+  GraspState grasp() const { return duster_.grasp(); }
+  const DusterWorld& duster() const { return duster_; }
+  const RobotModel& model() const { return model_; }
+  const SimParams& params() const { return params_; }
+
+  std::vector<Primitive> scene() const;  // world + robot + tool, in the root frame
+  void render(DepthCamera& camera, DepthImage& out, bool noise = true) const;
+
+ private:
+  void updateFk();
+  double achieved(const std::string& joint, double q_cmd) const;
+
+  RobotModel model_;
+  SimParams params_;
+  DusterWorld duster_;
+  GraspState initial_grasp_;
+  std::vector<Primitive> static_scene_;
+  std::map<std::string, double> q_, qd_, target_;
+  std::map<std::string, double> inertia_;
+  std::map<std::string, Eigen::Isometry3d> fk_;
+  Trajectory traj_;
+  double traj_start_ = 0;
+  std::map<std::string, double> traj_from_;
+  bool has_traj_ = false;
+  double t_ = 0;
+};
+
+}  // namespace tbnpb_sim

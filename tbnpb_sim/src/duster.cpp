@@ -1,0 +1,243 @@
+#include "tbnpb_sim/duster.h"
+
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <stdexcept>
+
+namespace tbnpb_sim {
+namespace {
+
+const Eigen::Vector3f kStickColor(0.55f, 0.35f, 0.18f);
+const Eigen::Vector3f kClothColor(1.0f, 0.08f, 0.35f);  // saturated pink-red: hue ~340 deg
+
+void ensureOde() {
+  static std::once_flag once;
+  std::call_once(once, [] { dInitODE2(0); });
+}
+
+Eigen::Vector3d pos(dBodyID b) {
+  const dReal* p = dBodyGetPosition(b);
+  return {p[0], p[1], p[2]};
+}
+
+Eigen::Quaterniond quat(dBodyID b) {
+  const dReal* q = dBodyGetQuaternion(b);
+  return {q[0], q[1], q[2], q[3]};
+}
+
+// Body-local z is the stick axis.
+Eigen::Vector3d axisZ(dBodyID b) { return quat(b) * Eigen::Vector3d::UnitZ(); }
+
+void setPose(dBodyID b, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+  dBodySetPosition(b, p.x(), p.y(), p.z());
+  const dQuaternion dq = {q.w(), q.x(), q.y(), q.z()};
+  dBodySetQuaternion(b, dq);
+}
+
+}  // namespace
+
+std::string GraspState::label() const {
+  char b[64];
+  std::snprintf(b, sizeof(b), "l%d_phi%d", static_cast<int>(std::lround(l_tool * 1000)),
+                static_cast<int>(std::lround(phi_tool * 180 / M_PI)));
+  return b;
+}
+
+DusterWorld::DusterWorld(const DusterParams& params) : params_(params) {
+  ensureOde();
+  world_ = dWorldCreate();
+  dWorldSetGravity(world_, 0, 0, -9.81);
+  dWorldSetERP(world_, 0.2);
+  dWorldSetCFM(world_, 1e-7);
+  joints_ = dJointGroupCreate(0);
+  hand_ = dBodyCreate(world_);
+  dBodySetKinematic(hand_);
+}
+
+DusterWorld::~DusterWorld() {
+  dJointGroupDestroy(joints_);
+  dWorldDestroy(world_);
+}
+
+void DusterWorld::destroyTool() {
+  dJointGroupEmpty(joints_);
+  for (dBodyID b : cloth_) dBodyDestroy(b);
+  cloth_.clear();
+  if (stick_) dBodyDestroy(stick_);
+  if (stick2_) dBodyDestroy(stick2_);
+  stick_ = stick2_ = nullptr;
+  grasp_joint_ = foam_joint_ = nullptr;
+}
+
+std::string DusterWorld::validate(const GraspState& g) const {
+  if (g.tool_type != "normal" && g.tool_type != "connected") {
+    return "unknown tool type '" + g.tool_type + "' (known: normal, connected)";
+  }
+  if (!std::isfinite(g.l_tool) || !std::isfinite(g.phi_tool) || !std::isfinite(g.psi_tool)) return "NaN in the grasp";
+  if (g.l_tool < params_.l_min || g.l_tool > params_.l_max) {
+    char b[128];
+    std::snprintf(b, sizeof(b), "l_tool %.3f m is outside %.2f .. %.2f m", g.l_tool, params_.l_min, params_.l_max);
+    return b;
+  }
+  if (std::abs(g.phi_tool) > params_.phi_max || std::abs(g.psi_tool) > params_.phi_max) {
+    char b[128];
+    std::snprintf(b, sizeof(b), "phi_tool / psi_tool must be within +-%.2f rad", params_.phi_max);
+    return b;
+  }
+  return "";
+}
+
+dBodyID DusterWorld::makeStick(const Eigen::Vector3d& from, const Eigen::Vector3d& dir, double length) {
+  dBodyID b = dBodyCreate(world_);
+  dMass m;
+  dMassSetCapsuleTotal(&m, params_.stick_mass_per_m * length, 3, params_.stick_radius, length);
+  dBodySetMass(b, &m);
+  setPose(b, from + 0.5 * length * dir, Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), dir));
+  dBodySetAngularDamping(b, 0.01);
+  return b;
+}
+
+void DusterWorld::setGrasp(const GraspState& g, const Eigen::Isometry3d& hand) {
+  const std::string why = validate(g);
+  if (!why.empty()) throw std::invalid_argument(why);
+  destroyTool();
+  grasp_ = g;
+  hand_pose_ = hand;
+  setPose(hand_, hand.translation(), Eigen::Quaterniond(hand.linear()));
+  dBodySetLinearVel(hand_, 0, 0, 0);
+  dBodySetAngularVel(hand_, 0, 0, 0);
+
+  // Stick direction in the gripper frame: R_z(psi) R_y(phi) x.
+  const Eigen::Vector3d d_hand = Eigen::AngleAxisd(g.psi_tool, Eigen::Vector3d::UnitZ()) *
+                                 Eigen::AngleAxisd(g.phi_tool, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d d = hand.linear() * d_hand;
+  const Eigen::Vector3d grasp_point = hand.translation();
+  stick_length_ = g.l_tool + params_.butt;
+  stick_ = makeStick(grasp_point - params_.butt * d, d, stick_length_);
+
+  // The grasp: a PR joint (slide along the stick, turn about the finger axis) held by friction.
+  grasp_joint_ = dJointCreatePR(world_, joints_);
+  dJointAttach(grasp_joint_, hand_, stick_);
+  dJointSetPRAnchor(grasp_joint_, grasp_point.x(), grasp_point.y(), grasp_point.z());
+  dJointSetPRAxis1(grasp_joint_, d.x(), d.y(), d.z());
+  const Eigen::Vector3d finger = hand.linear() * Eigen::Vector3d::UnitY();
+  dJointSetPRAxis2(grasp_joint_, finger.x(), finger.y(), finger.z());
+  dJointSetPRParam(grasp_joint_, dParamVel, 0);
+  dJointSetPRParam(grasp_joint_, dParamFMax, params_.grasp_force);
+  dJointSetPRParam(grasp_joint_, dParamVel2, 0);
+  dJointSetPRParam(grasp_joint_, dParamFMax2, params_.grasp_torque);
+
+  Eigen::Vector3d end = grasp_point + g.l_tool * d;
+  if (g.tool_type == "connected") {
+    stick2_length_ = params_.connected_length;
+    stick2_ = makeStick(end, d, stick2_length_);
+    foam_joint_ = dJointCreateBall(world_, joints_);
+    dJointAttach(foam_joint_, stick_, stick2_);
+    dJointSetBallAnchor(foam_joint_, end.x(), end.y(), end.z());
+    end += stick2_length_ * d;
+  }
+  // Cloth: balls hanging straight down from the end, joined by ball joints.
+  const int n = std::max(1, params_.cloth_segments);
+  const double seg = params_.cloth_length / n;
+  dBodyID prev = stick2_ ? stick2_ : stick_;
+  Eigen::Vector3d joint_at = end;
+  for (int i = 0; i < n; ++i) {
+    dBodyID b = dBodyCreate(world_);
+    dMass m;
+    dMassSetSphereTotal(&m, params_.cloth_mass / n, 0.5 * seg);
+    dBodySetMass(b, &m);
+    setPose(b, end - (i + 0.5) * seg * Eigen::Vector3d::UnitZ(), Eigen::Quaterniond::Identity());
+    dBodySetLinearDamping(b, params_.cloth_linear_damping);
+    dBodySetAngularDamping(b, params_.cloth_angular_damping);
+    dJointID j = dJointCreateBall(world_, joints_);
+    dJointAttach(j, prev, b);
+    dJointSetBallAnchor(j, joint_at.x(), joint_at.y(), joint_at.z());
+    cloth_.push_back(b);
+    prev = b;
+    joint_at -= seg * Eigen::Vector3d::UnitZ();
+  }
+  push_left_ = 0;
+}
+
+void DusterWorld::push(const Eigen::Vector3d& force, double duration) {
+  push_force_ = force;
+  push_left_ = duration;
+}
+
+void DusterWorld::step(const Eigen::Isometry3d& hand, double dt) {
+  // Kinematic hand: velocities that carry it from the last pose to the new one in dt.
+  const Eigen::Vector3d v = (hand.translation() - hand_pose_.translation()) / dt;
+  const Eigen::AngleAxisd dr(hand.linear() * hand_pose_.linear().transpose());
+  const Eigen::Vector3d w = dr.axis() * (dr.angle() / dt);
+  setPose(hand_, hand_pose_.translation(), Eigen::Quaterniond(hand_pose_.linear()));
+  dBodySetLinearVel(hand_, v.x(), v.y(), v.z());
+  dBodySetAngularVel(hand_, w.x(), w.y(), w.z());
+  hand_pose_ = hand;
+
+  if (stick_ && push_left_ > 0) {
+    const Eigen::Vector3d at = stickEnd();
+    dBodyAddForceAtPos(stick2_ ? stick2_ : stick_, push_force_.x(), push_force_.y(), push_force_.z(), at.x(), at.y(),
+                       at.z());
+    push_left_ -= dt;
+  }
+  if (foam_joint_) {
+    // The foam cover: a spring-damper on the relative rotation of the two sticks.
+    const Eigen::AngleAxisd rel(quat(stick2_) * quat(stick_).conjugate());
+    double angle = rel.angle();
+    Eigen::Vector3d axis = rel.axis();
+    if (angle > M_PI) angle -= 2 * M_PI;
+    const dReal* w1 = dBodyGetAngularVel(stick_);
+    const dReal* w2 = dBodyGetAngularVel(stick2_);
+    const Eigen::Vector3d dw(w2[0] - w1[0], w2[1] - w1[1], w2[2] - w1[2]);
+    const Eigen::Vector3d t = -params_.connected_stiffness * angle * axis - params_.connected_damping * dw;
+    dBodyAddTorque(stick2_, t.x(), t.y(), t.z());
+    dBodyAddTorque(stick_, -t.x(), -t.y(), -t.z());
+  }
+  dWorldStep(world_, dt);
+}
+
+GraspState DusterWorld::grasp() const {
+  GraspState g = grasp_;
+  if (!stick_) return g;
+  // The stick's axis and end in the gripper frame.
+  const Eigen::Isometry3d inv = hand_pose_.inverse();
+  const Eigen::Vector3d d = inv.linear() * axisZ(stick_);
+  const Eigen::Vector3d end = inv * (pos(stick_) + 0.5 * stick_length_ * axisZ(stick_));
+  g.l_tool = end.dot(d);
+  // d = R_z(psi) R_y(phi) x = (cos psi cos phi, sin psi cos phi, -sin phi)
+  g.phi_tool = std::asin(std::max(-1.0, std::min(1.0, -d.z())));
+  g.psi_tool = std::atan2(d.y(), d.x());
+  return g;
+}
+
+Eigen::Vector3d DusterWorld::stickEnd() const {
+  if (stick2_) return pos(stick2_) + 0.5 * stick2_length_ * axisZ(stick2_);
+  if (stick_) return pos(stick_) + 0.5 * stick_length_ * axisZ(stick_);
+  return hand_pose_.translation();
+}
+
+Eigen::Vector3d DusterWorld::tip() const {
+  if (cloth_.empty()) return stickEnd();
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (dBodyID b : cloth_) c += pos(b);
+  return c / static_cast<double>(cloth_.size());
+}
+
+double DusterWorld::bendAngle() const {
+  if (!stick2_) return 0.0;
+  return std::acos(std::max(-1.0, std::min(1.0, axisZ(stick_).dot(axisZ(stick2_)))));
+}
+
+std::vector<Capsule> DusterWorld::shapes() const {
+  std::vector<Capsule> out;
+  auto stick = [&](dBodyID b, double len) {
+    out.push_back({pos(b), axisZ(b), params_.stick_radius, len, kStickColor});
+  };
+  if (stick_) stick(stick_, stick_length_);
+  if (stick2_) stick(stick2_, stick2_length_);
+  for (dBodyID b : cloth_) out.push_back({pos(b), Eigen::Vector3d::UnitZ(), params_.cloth_radius, 0.0, kClothColor});
+  return out;
+}
+
+}  // namespace tbnpb_sim

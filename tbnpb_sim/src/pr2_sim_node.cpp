@@ -1,0 +1,366 @@
+// pr2_sim: the PR2 + duster simulator as a ROS node (a thin shell over tbnpb_sim::Pr2Sim).
+//
+// Subscribes  r_arm_controller/command (trajectory_msgs/JointTrajectory), ~joint_command
+//             (sensor_msgs/JointState: direct position targets)
+// Publishes   joint_states, kinect_head/depth_registered/points (organised XYZRGB, lazily),
+//             tbnpb_sim/ground_truth/tool_tip (PointStamped, base_link),
+//             tbnpb_sim/ground_truth/grasp_state (tbnpb_msgs/GraspState), /clock with use_sim_time
+// Services    ~set_grasp_state, ~apply_disturbance, ~reset, ~pause (std_srvs/SetBool), ~step
+#include <geometry_msgs/PointStamped.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
+#include <tbnpb_msgs/ApplyDisturbance.h>
+#include <tbnpb_msgs/GraspState.h>
+#include <tbnpb_msgs/SetGraspState.h>
+#include <trajectory_msgs/JointTrajectory.h>
+
+#include <chrono>
+#include <cstring>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "tbnpb_sim/pr2_sim.h"
+
+namespace tbnpb_sim {
+
+class Pr2SimNode {
+ public:
+  Pr2SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+    std::string urdf;
+    if (!pnh_.getParam("robot_description", urdf) && !nh_.getParam("robot_description", urdf)) {
+      throw std::runtime_error("need the URDF on 'robot_description' (or '~robot_description')");
+    }
+    SimParams sp;
+    pnh_.param("control_mode", sp.control_mode, sp.control_mode);
+    pnh_.param("dt", sp.dt, sp.dt);
+    pnh_.param("scene_objects", sp.scene_objects, true);
+    pnh_.param("backlash", sp.backlash, 0.0);
+    std::map<std::string, double> m;
+    if (pnh_.getParam("initial_positions", m)) sp.initial = m;
+    if (!sp.initial.count("torso_lift_joint")) sp.initial["torso_lift_joint"] = 0.3;
+    if (!sp.initial.count("head_tilt_joint")) sp.initial["head_tilt_joint"] = 0.5;
+    m.clear();
+    if (pnh_.getParam("joint_offsets", m)) sp.joint_offsets = m;
+    DusterParams dp;
+    pnh_.param("cloth_length", dp.cloth_length, dp.cloth_length);
+    pnh_.param("cloth_mass", dp.cloth_mass, dp.cloth_mass);
+    pnh_.param("grasp_torque", dp.grasp_torque, dp.grasp_torque);
+    pnh_.param("grasp_force", dp.grasp_force, dp.grasp_force);
+    GraspState g;
+    pnh_.param<std::string>("tool_type", g.tool_type, "normal");
+    pnh_.param("l_tool", g.l_tool, 0.5);
+    pnh_.param("phi_tool", g.phi_tool, 0.0);
+    pnh_.param("psi_tool", g.psi_tool, 0.0);
+    pnh_.param("real_time_factor", rtf_, 1.0);
+    nh_.param("/use_sim_time", sim_time_, false);
+    if (rtf_ < 0) throw std::runtime_error("'~real_time_factor' must be >= 0 (0 = as fast as possible)");
+    if (rtf_ == 0 && !sim_time_) {
+      ROS_WARN("pr2_sim: ~real_time_factor 0 needs /use_sim_time; running in real time");
+      rtf_ = 1.0;
+    }
+    double js_rate = 100, cam_rate = 15, gt_rate = 50;
+    pnh_.param("joint_state_rate", js_rate, 100.0);
+    pnh_.param("camera_rate", cam_rate, 15.0);
+    pnh_.param("ground_truth_rate", gt_rate, 50.0);
+    if (!(js_rate > 0 && cam_rate > 0 && gt_rate > 0)) throw std::runtime_error("publish rates must be > 0");
+    js_period_ = 1.0 / js_rate;
+    cam_period_ = 1.0 / cam_rate;
+    gt_period_ = 1.0 / gt_rate;
+    CameraParams cp;
+    int w = 640, h = 480, seed = 1;
+    pnh_.param("camera_width", w, 640);
+    pnh_.param("camera_height", h, 480);
+    pnh_.param("camera_noise", camera_noise_, true);
+    pnh_.param("seed", seed, 1);
+    if (!((w == 640 && h == 480) || (w == 320 && h == 240))) throw std::runtime_error("camera: 640x480 or 320x240");
+    cp.seed = static_cast<uint64_t>(seed);
+    camera_ = std::make_unique<DepthCamera>(cp.scaled(w, h));
+    try {
+      model_ = std::make_unique<RobotModel>(urdf);
+      sim_ = std::make_unique<Pr2Sim>(*model_, sp, dp, g);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string("cannot build the simulation: ") + e.what());
+    }
+
+    js_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+    cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("kinect_head/depth_registered/points", 2);
+    tip_pub_ = nh_.advertise<geometry_msgs::PointStamped>("tbnpb_sim/ground_truth/tool_tip", 10);
+    grasp_pub_ = nh_.advertise<tbnpb_msgs::GraspState>("tbnpb_sim/ground_truth/grasp_state", 10, true);
+    if (sim_time_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    traj_sub_ = nh_.subscribe("r_arm_controller/command", 10, &Pr2SimNode::onTrajectory, this);
+    target_sub_ = pnh_.subscribe("joint_command", 10, &Pr2SimNode::onTargets, this);
+    srvs_.push_back(pnh_.advertiseService("set_grasp_state", &Pr2SimNode::setGrasp, this));
+    srvs_.push_back(pnh_.advertiseService("apply_disturbance", &Pr2SimNode::disturb, this));
+    srvs_.push_back(pnh_.advertiseService("reset", &Pr2SimNode::reset, this));
+    srvs_.push_back(pnh_.advertiseService("pause", &Pr2SimNode::pause, this));
+    srvs_.push_back(pnh_.advertiseService("step", &Pr2SimNode::step, this));
+    pnh_.param("step_duration", step_duration_, 0.1);
+    ROS_INFO("pr2_sim: %s control, %s duster (l %.2f m, phi %.0f deg), camera %dx%d at %.0f Hz, %s",
+             sp.control_mode.c_str(), g.tool_type.c_str(), g.l_tool, g.phi_tool * 180 / M_PI, w, h, cam_rate,
+             sim_time_ ? "simulated time" : "wall time");
+  }
+
+  void run() {
+    using Clock = std::chrono::steady_clock;
+    const auto wall0 = Clock::now();
+    double sim0 = 0;
+    publishAll(true);
+    while (ros::ok()) {
+      bool paused;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        paused = paused_ && pending_steps_ == 0;
+        if (!paused) {
+          sim_->step();
+          if (pending_steps_ > 0) --pending_steps_;
+          publishAll(false);
+        }
+      }
+      if (paused) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        continue;
+      }
+      if (rtf_ > 0) {
+        // pace simulated time against the wall clock
+        const double ahead = (sim_->time() - sim0) / rtf_ - std::chrono::duration<double>(Clock::now() - wall0).count();
+        if (ahead > 0.002) std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
+      }
+    }
+  }
+
+ private:
+  ros::Time stamp() const { return sim_time_ ? ros::Time(1.0 + sim_->time()) : ros::Time::now(); }
+
+  void publishAll(bool force) {
+    const double t = sim_->time();
+    const ros::Time now = stamp();
+    if (sim_time_) {
+      rosgraph_msgs::Clock c;
+      c.clock = now;
+      clock_pub_.publish(c);
+    }
+    if (force || t >= next_js_) {
+      next_js_ = t + js_period_;
+      sensor_msgs::JointState js;
+      js.header.stamp = now;
+      for (const auto& kv : sim_->positions()) {
+        js.name.push_back(kv.first);
+        js.position.push_back(kv.second);
+        js.velocity.push_back(sim_->velocities().at(kv.first));
+      }
+      js_pub_.publish(js);
+    }
+    if (force || t >= next_gt_) {
+      next_gt_ = t + gt_period_;
+      geometry_msgs::PointStamped tip;
+      tip.header.stamp = now;
+      tip.header.frame_id = sim_->params().model_frame;
+      const Eigen::Vector3d x = sim_->tipInModelFrame();
+      tip.point.x = x.x();
+      tip.point.y = x.y();
+      tip.point.z = x.z();
+      tip_pub_.publish(tip);
+      const GraspState g = sim_->grasp();
+      tbnpb_msgs::GraspState gs = toMsg(g);
+      gs.header.stamp = now;
+      grasp_pub_.publish(gs);
+    }
+    if ((force || t >= next_cam_) && cloud_pub_.getNumSubscribers() > 0) {
+      next_cam_ = t + cam_period_;
+      publishCloud(now);
+    }
+  }
+
+  static tbnpb_msgs::GraspState toMsg(const GraspState& g) {
+    tbnpb_msgs::GraspState m;
+    m.tool_type = g.tool_type;
+    m.l_tool = g.l_tool;
+    m.phi_tool = g.phi_tool;
+    m.psi_tool = g.psi_tool;
+    m.label = g.label();
+    return m;
+  }
+
+  void publishCloud(const ros::Time& now) {
+    sim_->render(*camera_, image_, camera_noise_);
+    sensor_msgs::PointCloud2 c;
+    c.header.stamp = now;
+    c.header.frame_id = sim_->params().camera_frame;
+    c.height = static_cast<uint32_t>(image_.height);
+    c.width = static_cast<uint32_t>(image_.width);
+    c.is_dense = false;
+    c.is_bigendian = false;
+    const char* names[4] = {"x", "y", "z", "rgb"};
+    for (uint32_t i = 0; i < 4; ++i) {
+      sensor_msgs::PointField f;
+      f.name = names[i];
+      f.offset = 4 * i;
+      f.datatype = sensor_msgs::PointField::FLOAT32;
+      f.count = 1;
+      c.fields.push_back(f);
+    }
+    c.point_step = 16;
+    c.row_step = c.point_step * c.width;
+    c.data.resize(static_cast<size_t>(c.row_step) * c.height);
+    const size_t n = static_cast<size_t>(image_.width) * static_cast<size_t>(image_.height);
+    for (size_t k = 0; k < n; ++k) {
+      uint8_t* p = &c.data[16 * k];
+      std::memcpy(p, &image_.xyz[3 * k], 12);
+      // PCL's packed rgb: 0x00RRGGBB in a float's bytes
+      const uint32_t rgb = (uint32_t(image_.rgb[3 * k]) << 16) | (uint32_t(image_.rgb[3 * k + 1]) << 8) |
+                           uint32_t(image_.rgb[3 * k + 2]);
+      std::memcpy(p + 12, &rgb, 4);
+    }
+    cloud_pub_.publish(c);
+  }
+
+  void onTrajectory(const trajectory_msgs::JointTrajectory::ConstPtr& msg) {
+    Trajectory t;
+    t.joints = msg->joint_names;
+    for (const auto& p : msg->points) {
+      t.times.push_back(p.time_from_start.toSec());
+      t.positions.push_back(p.positions);
+    }
+    apply(t, "trajectory");
+  }
+
+  void onTargets(const sensor_msgs::JointState::ConstPtr& msg) {
+    Trajectory t;
+    t.joints = msg->name;
+    t.times = {0.0};
+    t.positions = {msg->position};
+    apply(t, "joint command");
+  }
+
+  void apply(const Trajectory& t, const char* what) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string why;
+    bool clamped = false;
+    if (!sim_->setTrajectory(t, why, &clamped)) {
+      ROS_WARN_THROTTLE(2.0, "pr2_sim: ignoring a %s: %s", what, why.c_str());
+    } else if (clamped) {
+      ROS_WARN_THROTTLE(2.0, "pr2_sim: a %s beyond the joint limits was clamped to them", what);
+    }
+  }
+
+  bool setGrasp(tbnpb_msgs::SetGraspState::Request& req, tbnpb_msgs::SetGraspState::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    GraspState g = sim_->grasp();
+    if (!req.tool_type.empty()) g.tool_type = req.tool_type;
+    g.l_tool = req.l_tool;
+    g.phi_tool = req.phi_tool;
+    g.psi_tool = req.psi_tool;
+    std::string why;
+    res.success = sim_->setGrasp(g, why);
+    res.message = res.success ? "grasp set to " + g.label() + " (" + g.tool_type + ")" : why;
+    return true;
+  }
+
+  bool disturb(tbnpb_msgs::ApplyDisturbance::Request& req, tbnpb_msgs::ApplyDisturbance::Response& res) {
+    std::string why;
+    const GraspState before = [&] {
+      std::lock_guard<std::mutex> lock(mutex_);
+      return sim_->grasp();
+    }();
+    if (req.slip_to_target) {
+      GraspState g = before;
+      g.l_tool = req.target_l_tool;
+      g.phi_tool = req.target_phi_tool;
+      g.psi_tool = req.target_psi_tool;
+      std::lock_guard<std::mutex> lock(mutex_);
+      res.success = sim_->setGrasp(g, why);
+    } else {
+      if (!req.frame_id.empty() && req.frame_id != sim_->params().model_frame && req.frame_id != "base_footprint") {
+        res.success = false;
+        res.message = "the force must be given in base_link or base_footprint, not '" + req.frame_id + "'";
+        return true;
+      }
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        res.success = sim_->push(Eigen::Vector3d(req.force.x, req.force.y, req.force.z), req.duration, why);
+      }
+      // Answer once the push is over and the tool has come to rest, with the grasp it left.
+      const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(req.duration / std::max(rtf_, 0.1) + 5.0);
+      while (res.success && ros::ok() && ros::WallTime::now() < deadline) {
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (!sim_->duster().pushing() && !paused_) break;
+        }
+        ros::WallDuration(0.01).sleep();
+      }
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    const GraspState after = sim_->grasp();
+    res.slipped = std::abs(after.l_tool - before.l_tool) > 0.005 || std::abs(after.phi_tool - before.phi_tool) > 0.01;
+    res.grasp_after = toMsg(after);
+    res.grasp_after.header.stamp = stamp();
+    res.message = res.success ? (res.slipped ? "the grasp slipped to " + after.label() : "the grasp held") : why;
+    return true;
+  }
+
+  bool reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sim_->reset();
+    next_js_ = next_cam_ = next_gt_ = 0;
+    res.success = true;
+    res.message = "simulation reset";
+    return true;
+  }
+
+  bool pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    paused_ = req.data;
+    res.success = true;
+    res.message = paused_ ? "paused" : "running";
+    return true;
+  }
+
+  bool step(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!paused_) {
+      res.success = false;
+      res.message = "not paused: pause first (~pause true)";
+      return true;
+    }
+    pending_steps_ += static_cast<int>(std::lround(step_duration_ / sim_->params().dt));
+    res.success = true;
+    res.message = "stepping " + std::to_string(step_duration_) + " s";
+    return true;
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  std::unique_ptr<RobotModel> model_;
+  std::unique_ptr<Pr2Sim> sim_;
+  std::unique_ptr<DepthCamera> camera_;
+  DepthImage image_;
+  std::mutex mutex_;
+  bool sim_time_ = false, paused_ = false, camera_noise_ = true;
+  int pending_steps_ = 0;
+  double rtf_ = 1.0, js_period_ = 0.01, cam_period_ = 1.0 / 15, gt_period_ = 0.02, step_duration_ = 0.1;
+  double next_js_ = 0, next_cam_ = 0, next_gt_ = 0;
+  ros::Publisher js_pub_, cloud_pub_, tip_pub_, grasp_pub_, clock_pub_;
+  ros::Subscriber traj_sub_, target_sub_;
+  std::vector<ros::ServiceServer> srvs_;
+};
+
+}  // namespace tbnpb_sim
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "pr2_sim");
+  try {
+    tbnpb_sim::Pr2SimNode node(ros::NodeHandle(), ros::NodeHandle("~"));
+    ros::AsyncSpinner spinner(2);
+    spinner.start();
+    node.run();
+  } catch (const std::exception& e) {
+    ROS_FATAL("pr2_sim: %s", e.what());
+    std::fprintf(stderr, "pr2_sim: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,243 @@
+// The simulator's core: URDF and forward kinematics, the duster's physics, the camera, and
+// the arm following commands.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tbnpb_sim/pr2_sim.h"
+
+using namespace tbnpb_sim;
+
+namespace {
+
+const RobotModel& pr2() {
+  static const RobotModel m = RobotModel::fromFile(TBNPB_SIM_URDF);
+  return m;
+}
+
+SimParams params(double lift = 0.0) {
+  SimParams p;
+  p.initial["torso_lift_joint"] = 0.0;
+  p.initial["r_shoulder_lift_joint"] = lift;
+  return p;
+}
+
+void run(Pr2Sim& sim, double seconds) {
+  const int n = static_cast<int>(seconds / sim.params().dt);
+  for (int i = 0; i < n; ++i) sim.step();
+}
+
+constexpr double kReach = 0.1 + 0.4 + 0.321 + 0.18;
+
+}  // namespace
+
+TEST(RobotModel, LoadsThePr2Arm) {
+  const JointInfo* pan = pr2().joint("r_shoulder_pan_joint");
+  ASSERT_NE(pan, nullptr);
+  EXPECT_DOUBLE_EQ(pan->lower, -2.2854);
+  EXPECT_DOUBLE_EQ(pan->upper, 0.7146);
+  EXPECT_EQ(pr2().joint("r_forearm_roll_joint")->type, JointInfo::kContinuous);
+  EXPECT_EQ(pr2().rootLink(), "base_footprint");
+  EXPECT_GT(pr2().mass("r_upper_arm_link"), 1.0);
+  EXPECT_THROW(RobotModel("<robot"), std::runtime_error);
+}
+
+TEST(RobotModel, ForwardKinematicsByHand) {
+  // tool frame in base_link: torso joint (-0.05, 0, 0.739675), shoulder y -0.188, reach 1.001 m
+  auto tool = [](const std::map<std::string, double>& q) -> Eigen::Vector3d {
+    return (pr2().linkPose("base_link", q).inverse() * pr2().linkPose("r_gripper_tool_frame", q)).translation();
+  };
+  Eigen::Vector3d t = tool({});
+  EXPECT_NEAR(t.x(), -0.05 + kReach, 1e-9);
+  EXPECT_NEAR(t.y(), -0.188, 1e-9);
+  EXPECT_NEAR(t.z(), 0.739675, 1e-9);
+  t = tool({{"torso_lift_joint", 0.2}, {"r_shoulder_pan_joint", -M_PI / 2}});
+  EXPECT_NEAR(t.x(), -0.05, 1e-9);
+  EXPECT_NEAR(t.y(), -0.188 - kReach, 1e-9);
+  EXPECT_NEAR(t.z(), 0.939675, 1e-9);
+  t = tool({{"r_elbow_flex_joint", -M_PI / 2}});
+  EXPECT_NEAR(t.x(), 0.45, 1e-9);
+  EXPECT_NEAR(t.z(), 0.739675 + 0.501, 1e-9);
+  // base_link is 0.051 above base_footprint
+  EXPECT_NEAR(pr2().linkPose("base_link", {}).translation().z(), 0.051, 1e-12);
+}
+
+TEST(Duster, ClothHangsATenthOfAMetreBelowTheStickEnd) {
+  for (const char* tool : {"normal", "connected"}) {
+    GraspState g;
+    g.tool_type = tool;
+    g.l_tool = 0.5;
+    Pr2Sim sim(pr2(), params(), {}, g);
+    run(sim, 3.0);
+    const Eigen::Vector3d below = sim.duster().stickEnd() - sim.duster().tip();
+    // the method's rule: the tip hangs 0.1 m below the stick end; +-0.02 m
+    EXPECT_NEAR(below.z(), 0.1, 0.02) << tool;
+    EXPECT_LT(std::hypot(below.x(), below.y()), 0.01) << tool << ": the cloth does not hang straight down";
+    // a level stick of 0.5 m: the end is 0.5 m ahead of the hand (the normal tool does not sag)
+    if (std::string(tool) == "normal") {
+      EXPECT_NEAR(sim.duster().stickEnd().x() - sim.linkPose("r_gripper_tool_frame").translation().x(), 0.5, 0.005);
+    }
+  }
+}
+
+TEST(Duster, ClothSwingsWhenTheArmMoves) {
+  Pr2Sim sim(pr2(), params(), {}, GraspState());
+  run(sim, 1.0);
+  std::string why;
+  ASSERT_TRUE(sim.setTargets({"r_shoulder_pan_joint"}, {-0.6}, why)) << why;
+  double max_dev = 0;
+  for (int i = 0; i < 1500; ++i) {
+    sim.step();
+    const Eigen::Vector3d d = sim.duster().stickEnd() - sim.duster().tip();
+    max_dev = std::max(max_dev, std::hypot(d.x(), d.y()));
+  }
+  EXPECT_GT(max_dev, 0.01) << "the cloth stayed rigidly under the stick end";
+}
+
+TEST(Duster, ConnectedToolBendsMoreAtPhi60) {
+  // Gripper pointing 75 deg down (shoulder lift 1.3 rad): at phi 0 the stick is 15 deg from
+  // vertical, at phi 60 it is 45 deg past vertical, so gravity bends the foam joint more.
+  double bend[2];
+  for (int i = 0; i < 2; ++i) {
+    GraspState g;
+    g.tool_type = "connected";
+    g.phi_tool = i == 0 ? 0.0 : M_PI / 3;
+    Pr2Sim sim(pr2(), params(1.3), {}, g);
+    run(sim, 3.0);
+    bend[i] = sim.duster().bendAngle();
+  }
+  EXPECT_GT(bend[1], bend[0] + 0.05) << "bend at phi 0: " << bend[0] << " rad, at phi 60: " << bend[1] << " rad";
+}
+
+TEST(Duster, LargePushSlipsSmallPushDoesNot) {
+  for (double force : {1.0, 20.0}) {
+    Pr2Sim sim(pr2(), params(), {}, GraspState());
+    run(sim, 1.0);
+    const GraspState before = sim.grasp();
+    EXPECT_NEAR(before.phi_tool, 0.0, 0.01);
+    EXPECT_NEAR(before.l_tool, 0.5, 0.005);
+    std::string why;
+    ASSERT_TRUE(sim.push({0, 0, -force}, 0.3, why)) << why;  // down at the stick end
+    run(sim, 2.0);
+    const double dphi = sim.grasp().phi_tool - before.phi_tool;
+    if (force < 5) {
+      EXPECT_LT(std::abs(dphi), 0.01) << force << " N slipped the grasp by " << dphi << " rad";
+    } else {
+      EXPECT_GT(dphi, 0.1) << force << " N did not slip the grasp";
+    }
+  }
+}
+
+TEST(Duster, BadGraspsAreRefused) {
+  Pr2Sim sim(pr2(), params(), {}, GraspState());
+  std::string why;
+  GraspState g;
+  g.tool_type = "hose";
+  EXPECT_FALSE(sim.setGrasp(g, why));
+  EXPECT_NE(why.find("hose"), std::string::npos);
+  g = GraspState();
+  g.l_tool = 2.0;
+  EXPECT_FALSE(sim.setGrasp(g, why));
+  g.l_tool = NAN;
+  EXPECT_FALSE(sim.setGrasp(g, why));
+  EXPECT_FALSE(sim.push({0, 0, NAN}, 1.0, why));
+  EXPECT_FALSE(sim.push({0, 0, 1}, -1.0, why));
+  EXPECT_NEAR(sim.grasp().l_tool, 0.5, 1e-6);
+  g = GraspState();
+  g.l_tool = 0.7;
+  g.phi_tool = M_PI / 6;
+  EXPECT_TRUE(sim.setGrasp(g, why)) << why;
+  EXPECT_NEAR(sim.grasp().l_tool, 0.7, 1e-6);
+  EXPECT_NEAR(sim.grasp().phi_tool, M_PI / 6, 1e-6);
+  EXPECT_EQ(sim.grasp().label(), "l700_phi30");
+}
+
+TEST(Camera, KnownSceneRendersWhereGeometrySays) {
+  // Camera at the origin looking along +x (optical z = world x, optical x = -world y).
+  Eigen::Isometry3d cam = Eigen::Isometry3d::Identity();
+  cam.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  CameraParams p = CameraParams().scaled(160, 120);
+  DepthCamera camera(p);
+  const std::vector<Primitive> scene = {Primitive::sphere({2.0, 0, 0}, 0.5, {1, 0, 0}),
+                                        Primitive::plane({0, 0, -1.0}, {0, 0, 1}, {0, 1, 0})};
+  DepthImage img;
+  camera.render(scene, cam, img, false);
+  auto at = [&](int u, int v) { return Eigen::Vector3f(&img.xyz[3 * static_cast<size_t>(v * img.width + u)]); };
+  auto color = [&](int u, int v) { return img.rgb[3 * static_cast<size_t>(v * img.width + u)]; };
+  // the centre ray (u = cx, v = cy) meets the sphere's front at depth 1.5
+  const int cu = static_cast<int>(p.cx + 0.5), cv = static_cast<int>(p.cy + 0.5);
+  EXPECT_NEAR(at(cu, cv).z(), 2.0 - 0.5, 0.01);
+  EXPECT_EQ(color(cu, cv), 255);
+  // the bottom row sees the floor 1 m below: depth = 1 / slope of the ray
+  const int vb = img.height - 1;
+  const double slope = (vb - p.cy) / p.fy;
+  EXPECT_NEAR(at(0, vb).z(), 1.0 / slope, 1e-3);
+  EXPECT_NEAR(at(0, vb).y(), 1.0, 1e-3);  // optical y is down
+  // the top row sees nothing: NaN
+  EXPECT_TRUE(std::isnan(at(0, 0).z()));
+  EXPECT_TRUE(std::isnan(at(img.width - 1, 0).x()));
+  // with noise: still close, some pixels invalid at the sphere's rim
+  DepthImage noisy;
+  camera.render(scene, cam, noisy, true);
+  EXPECT_LT(noisy.valid, img.valid);
+  EXPECT_GT(noisy.valid, img.valid / 2);
+}
+
+TEST(Camera, TheDusterIsInViewOfTheHead) {
+  SimParams sp = params();
+  sp.initial["head_tilt_joint"] = 0.5;
+  sp.initial["torso_lift_joint"] = 0.3;
+  Pr2Sim sim(pr2(), sp, {}, GraspState());
+  run(sim, 0.5);
+  DepthCamera camera(CameraParams().scaled(320, 240));
+  DepthImage img;
+  sim.render(camera, img);
+  int cloth = 0;
+  for (size_t k = 0; k < img.rgb.size() / 3; ++k) {
+    if (img.rgb[3 * k] == 255 && img.rgb[3 * k + 1] < 40 && std::isfinite(img.xyz[3 * k])) ++cloth;
+  }
+  EXPECT_GT(cloth, 20) << "the cloth is not in the camera's view";
+}
+
+TEST(Arm, FollowsTrajectoriesWithinLimits) {
+  for (const char* mode : {"pd", "kinematic"}) {
+    SimParams sp = params();
+    sp.control_mode = mode;
+    Pr2Sim sim(pr2(), sp, {}, GraspState());
+    Trajectory t;
+    t.joints = {"r_shoulder_pan_joint", "r_elbow_flex_joint"};
+    t.times = {0.5, 1.0};
+    t.positions = {{-0.3, -0.5}, {-0.5, -1.0}};
+    std::string why;
+    ASSERT_TRUE(sim.setTrajectory(t, why)) << why;
+    run(sim, 3.0);
+    EXPECT_NEAR(sim.positions().at("r_shoulder_pan_joint"), -0.5, 2e-3) << mode;
+    EXPECT_NEAR(sim.positions().at("r_elbow_flex_joint"), -1.0, 2e-3) << mode;
+    EXPECT_TRUE(sim.settled(2e-3)) << mode;
+    bool clamped = false;
+    ASSERT_TRUE(sim.setTargets({"r_elbow_flex_joint"}, {1.0}, why, &clamped));
+    EXPECT_TRUE(clamped);
+    run(sim, 3.0);
+    EXPECT_NEAR(sim.positions().at("r_elbow_flex_joint"), 0.0, 1e-9) << "beyond the upper limit 0";
+    EXPECT_FALSE(sim.setTargets({"r_elbow_joint"}, {0.0}, why));
+    EXPECT_NE(why.find("r_elbow_joint"), std::string::npos);
+    EXPECT_FALSE(sim.setTargets({"r_elbow_flex_joint"}, {NAN}, why));
+    t.times = {1.0, 0.5};
+    EXPECT_FALSE(sim.setTrajectory(t, why));
+  }
+}
+
+TEST(Arm, RealProfileOffsetsTheJoints) {
+  SimParams sp = params();
+  sp.joint_offsets["r_shoulder_pan_joint"] = 0.02;
+  Pr2Sim real(pr2(), sp, {}, GraspState());
+  Pr2Sim ideal(pr2(), params(), {}, GraspState());
+  const double dy = real.linkPose("r_gripper_tool_frame").translation().y() -
+                    ideal.linkPose("r_gripper_tool_frame").translation().y();
+  EXPECT_NEAR(dy, kReach * std::sin(0.02), 1e-6);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
