@@ -2,10 +2,34 @@
 <package format="3">
   <name>tbnpb_perception</name>
   <version>0.1.0</version>
-  <description>Tool-tip perception: colour filter, Euclidean clustering and the centre of the largest cluster on the head depth camera's point cloud (PCL library and nodelets).</description>
+  <description>Tool-tip perception: colour filter, Euclidean clustering and the centre of the largest cluster on the head depth camera's point cloud (a PCL core library without ROS, and nodelets: ColorFilter, EuclideanClustering, ToolTipCentroid and the fused ToolTipDetector).</description>
   <maintainer email="maintainers@users.noreply.tbnpb.example">tbnpb maintainers</maintainer>
   <license>BSD</license>
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>tbnpb_msgs</depend>
+  <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>nodelet_topic_tools</depend>
+  <depend>pluginlib</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <depend>pcl_conversions</depend>
+  <depend>libpcl-all-dev</depend>
+  <depend>eigen</depend>
+  <exec_depend>rviz</exec_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>roslaunch</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>rosgraph</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

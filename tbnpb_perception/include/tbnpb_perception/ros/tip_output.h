@@ -1,0 +1,41 @@
+// The tip's way out: into the target frame through tf2 at the cloud's stamp, as a PointStamped and a marker.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <geometry_msgs/PointStamped.h>
+#include <ros/ros.h>
+#include <std_msgs/Header.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/Marker.h>
+
+#include "tbnpb_perception/tool_tip.h"
+
+namespace tbnpb_perception {
+
+class TipOutput {
+ public:
+  /// target_frame empty: publish in the cloud's frame. tf_timeout: longest wait for the transform [s].
+  TipOutput(const std::string& target_frame, double tf_timeout);
+
+  /// The tip of result (in cloud_header's frame, at its stamp) in the target frame. False, with why, when the cloud
+  /// has no frame or tf cannot transform (unknown frame, extrapolation, timeout).
+  bool toTarget(const std_msgs::Header& cloud_header, const TipResult& result, geometry_msgs::PointStamped* out,
+                std::string* why);
+
+  const std::string& targetFrame() const { return target_frame_; }
+
+ private:
+  std::string target_frame_;
+  ros::Duration timeout_;
+  std::unique_ptr<tf2_ros::Buffer> buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> listener_;
+};
+
+/// A sphere at the tip, as wide as the cluster's largest extent (at least 1 cm), shown for one second.
+visualization_msgs::Marker tipMarker(const geometry_msgs::PointStamped& tip, const TipResult& result,
+                                     const std::string& ns);
+
+}  // namespace tbnpb_perception

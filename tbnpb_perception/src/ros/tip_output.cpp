@@ -1,0 +1,67 @@
+#include "tbnpb_perception/ros/tip_output.h"
+
+#include <algorithm>
+
+#include <tf2/exceptions.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+
+namespace tbnpb_perception {
+
+TipOutput::TipOutput(const std::string& target_frame, double tf_timeout)
+    : target_frame_(target_frame), timeout_(std::max(tf_timeout, 0.0)) {
+  if (!target_frame_.empty()) {
+    buffer_ = std::make_unique<tf2_ros::Buffer>();
+    listener_ = std::make_unique<tf2_ros::TransformListener>(*buffer_);
+  }
+}
+
+bool TipOutput::toTarget(const std_msgs::Header& cloud_header, const TipResult& result,
+                         geometry_msgs::PointStamped* out, std::string* why) {
+  if (!result.found()) {
+    *why = toString(result.status);
+    return false;
+  }
+  geometry_msgs::PointStamped in;
+  in.header = cloud_header;
+  in.point.x = result.centroid.x();
+  in.point.y = result.centroid.y();
+  in.point.z = result.centroid.z();
+  if (target_frame_.empty() || target_frame_ == cloud_header.frame_id) {
+    *out = in;
+    return true;
+  }
+  if (cloud_header.frame_id.empty()) {
+    *why = "the cloud has no frame_id";
+    return false;
+  }
+  try {
+    *out = buffer_->transform(in, target_frame_, timeout_);
+  } catch (const tf2::TransformException& e) {
+    *why = std::string("no transform from '") + cloud_header.frame_id + "' to '" + target_frame_ +
+           "' at the cloud's stamp: " + e.what();
+    return false;
+  }
+  return true;
+}
+
+visualization_msgs::Marker tipMarker(const geometry_msgs::PointStamped& tip, const TipResult& result,
+                                     const std::string& ns) {
+  visualization_msgs::Marker m;
+  m.header = tip.header;
+  m.ns = ns;
+  m.id = 0;
+  m.type = visualization_msgs::Marker::SPHERE;
+  m.action = visualization_msgs::Marker::ADD;
+  m.pose.position = tip.point;
+  m.pose.orientation.w = 1.0;
+  const double d = std::max(result.extent.maxCoeff(), 0.01);
+  m.scale.x = m.scale.y = m.scale.z = d;
+  m.color.r = 0.1f;
+  m.color.g = 0.9f;
+  m.color.b = 0.2f;
+  m.color.a = 0.7f;
+  m.lifetime = ros::Duration(1.0);
+  return m;
+}
+
+}  // namespace tbnpb_perception

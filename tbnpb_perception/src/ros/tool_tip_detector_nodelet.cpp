@@ -1,0 +1,121 @@
+// tbnpb_perception/ToolTipDetector: the whole chain (colour + region filter, voxel grid, Euclidean clustering,
+// centroid of the largest cluster) in one callback, reading the PointCloud2 in place. ~input PointCloud2 (XYZRGB)
+// -> ~output geometry_msgs/PointStamped in ~target_frame (default base_link, tf2 at the cloud's stamp, waiting at
+// most ~tf_timeout seconds), ~marker (visualization_msgs/Marker) and ~cluster_num (std_msgs/Int32). The
+// parameters are those of ColorFilter and EuclideanClustering together.
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/PointStamped.h>
+#include <nodelet_topic_tools/nodelet_lazy.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/Int32.h>
+#include <visualization_msgs/Marker.h>
+#include <pluginlib/class_list_macros.hpp>
+
+#include "tbnpb_perception/ToolTipDetectorConfig.h"
+#include "tbnpb_perception/ros/cloud_bridge.h"
+#include "tbnpb_perception/ros/config_params.h"
+#include "tbnpb_perception/ros/tip_output.h"
+
+namespace tbnpb_perception {
+
+class ToolTipDetectorNodelet : public nodelet_topic_tools::NodeletLazy {
+ protected:
+  void onInit() override {
+    NodeletLazy::onInit();
+    std::string target_frame;
+    double tf_timeout;
+    pnh_->param<std::string>("target_frame", target_frame, "base_link");
+    pnh_->param("tf_timeout", tf_timeout, 0.1);
+    output_ = std::make_unique<TipOutput>(target_frame, tf_timeout);
+    pub_ = advertise<geometry_msgs::PointStamped>(*pnh_, "output", 1);
+    marker_pub_ = advertise<visualization_msgs::Marker>(*pnh_, "marker", 1);
+    num_pub_ = advertise<std_msgs::Int32>(*pnh_, "cluster_num", 1);
+    server_ = std::make_shared<dynamic_reconfigure::Server<ToolTipDetectorConfig>>(*pnh_);
+    server_->setCallback([this](ToolTipDetectorConfig& c, std::uint32_t) { configure(c); });
+    onInitPostProcess();
+  }
+
+  void subscribe() override { sub_ = pnh_->subscribe("input", 1, &ToolTipDetectorNodelet::callback, this); }
+  void unsubscribe() override { sub_.shutdown(); }
+
+  void configure(const ToolTipDetectorConfig& config) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    DetectorParams p;
+    p.filter = filterParamsFrom(config);
+    p.cluster = clusterParamsFrom(config);
+    try {
+      detector_.setParams(p);
+      invalid_.clear();
+    } catch (const std::invalid_argument& e) {
+      invalid_ = e.what();
+      NODELET_ERROR("rejected parameters: %s; nothing is published until they are fixed", e.what());
+    }
+  }
+
+  void callback(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+    TipResult result;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!invalid_.empty()) {
+        NODELET_WARN_THROTTLE(5.0, "invalid parameters (%s): nothing published", invalid_.c_str());
+        return;
+      }
+      CloudView view;
+      std::string why;
+      if (!makeView(*msg, &view, &why)) {
+        NODELET_WARN_THROTTLE(5.0, "ignoring the cloud in frame '%s': %s", msg->header.frame_id.c_str(), why.c_str());
+        return;
+      }
+      try {
+        result = detector_.detect(view);
+      } catch (const std::invalid_argument& e) {
+        NODELET_WARN_THROTTLE(5.0, "detection failed: %s", e.what());
+        return;
+      }
+    }
+    switch (result.status) {
+      case TipStatus::kFound:
+        break;
+      case TipStatus::kEmptyCloud:
+      case TipStatus::kNoFinitePoint:
+        NODELET_WARN_THROTTLE(5.0, "ignoring the cloud: %s", toString(result.status));
+        return;
+      default:
+        NODELET_INFO_THROTTLE(10.0, "no tool tip: %s (%zu points passed the filter)", toString(result.status),
+                              result.num_filtered);
+        if (num_pub_.getNumSubscribers() > 0) publishNum(result);
+        return;
+    }
+    geometry_msgs::PointStamped tip;
+    std::string why;
+    if (!output_->toTarget(msg->header, result, &tip, &why)) {
+      NODELET_WARN_THROTTLE(5.0, "tip not published: %s", why.c_str());
+      return;
+    }
+    pub_.publish(tip);
+    if (marker_pub_.getNumSubscribers() > 0) marker_pub_.publish(tipMarker(tip, result, getName()));
+    if (num_pub_.getNumSubscribers() > 0) publishNum(result);
+  }
+
+  void publishNum(const TipResult& result) {
+    std_msgs::Int32 num;
+    num.data = static_cast<int>(result.num_clusters);
+    num_pub_.publish(num);
+  }
+
+  std::mutex mutex_;  // the detector's parameters and buffers, shared by the config and cloud callbacks
+  ToolTipDetector detector_;
+  std::string invalid_;
+  std::unique_ptr<TipOutput> output_;
+  ros::Publisher pub_, marker_pub_, num_pub_;
+  ros::Subscriber sub_;
+  std::shared_ptr<dynamic_reconfigure::Server<ToolTipDetectorConfig>> server_;
+};
+
+}  // namespace tbnpb_perception
+
+PLUGINLIB_EXPORT_CLASS(tbnpb_perception::ToolTipDetectorNodelet, nodelet::Nodelet)

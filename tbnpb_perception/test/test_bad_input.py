@@ -1,0 +1,134 @@
+#!/usr/bin/python3
+"""Bad input to the fused detector (/bad/points -> /tool_tip/measured): nothing is published for empty,
+colourless and all-NaN clouds, an unknown frame, a stamp tf cannot reach, or absurd parameters, and the detector
+keeps working (a good cloud before and after gives a tip)."""
+import math
+import random
+import struct
+import threading
+import time
+import unittest
+
+import dynamic_reconfigure.client
+import rospy
+import rostest
+import tf2_ros
+from geometry_msgs.msg import PointStamped, TransformStamped
+from sensor_msgs import point_cloud2
+from sensor_msgs.msg import PointCloud2, PointField
+from std_msgs.msg import Header
+
+PKG = 'tbnpb_perception'
+CAMERA = 'head_mount_kinect_rgb_optical_frame'
+XYZ = [PointField('x', 0, PointField.FLOAT32, 1), PointField('y', 4, PointField.FLOAT32, 1),
+       PointField('z', 8, PointField.FLOAT32, 1)]
+XYZRGB = XYZ + [PointField('rgb', 12, PointField.FLOAT32, 1)]
+RED = struct.unpack('f', struct.pack('I', 0xff000000 | 230 << 16 | 30 << 8 | 40))[0]
+
+
+def blob(n=300, centre=(0.0, 0.0, 1.0), radius=0.02, seed=1):
+    rnd = random.Random(seed)
+    pts = []
+    while len(pts) < n:
+        d = [rnd.uniform(-1, 1) for _ in range(3)]
+        if sum(v * v for v in d) <= 1.0:
+            pts.append(tuple(c + radius * v for c, v in zip(centre, d)) + (RED,))
+    return pts
+
+
+class TestBadInput(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('test_bad_input')
+        cls.timeout = rospy.get_param('~timeout', 15.0)
+        cls.lock = threading.Lock()
+        cls.received = []
+        cls.pub = rospy.Publisher('/bad/points', PointCloud2, queue_size=1)
+        cls.sub = rospy.Subscriber('/tool_tip/measured', PointStamped, cls.on_tip, queue_size=10)
+        # A moving frame with a live transform, for the extrapolation case.
+        cls.broadcaster = tf2_ros.TransformBroadcaster()
+        cls.tf_timer = rospy.Timer(rospy.Duration(0.05), cls.send_moving_frame)
+        deadline = time.time() + cls.timeout
+        while cls.pub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.1)
+
+    @classmethod
+    def on_tip(cls, msg):
+        with cls.lock:
+            cls.received.append(msg)
+
+    @classmethod
+    def send_moving_frame(cls, _event):
+        t = TransformStamped()
+        t.header.stamp = rospy.Time.now()
+        t.header.frame_id = 'base_link'
+        t.child_frame_id = 'moving_frame'
+        t.transform.translation.x = 0.1 * math.sin(t.header.stamp.to_sec())
+        t.transform.rotation.w = 1.0
+        cls.broadcaster.sendTransform(t)
+
+    def send(self, points, fields=XYZRGB, frame=CAMERA, stamp=None, width=None, height=1):
+        header = Header(frame_id=frame, stamp=stamp or rospy.Time.now())
+        msg = point_cloud2.create_cloud(header, fields, points)
+        if width is not None:
+            msg.width, msg.height = width, height
+            msg.row_step = msg.point_step * width
+        with self.lock:
+            del self.received[:]
+        self.pub.publish(msg)
+
+    def tips_within(self, seconds):
+        deadline = time.time() + seconds
+        while time.time() < deadline:
+            with self.lock:
+                if self.received:
+                    return list(self.received)
+            time.sleep(0.05)
+        with self.lock:
+            return list(self.received)
+
+    def expect_tip(self, what):
+        tips = self.tips_within(self.timeout)
+        self.assertTrue(tips, 'no tip for %s within %.0f s' % (what, self.timeout))
+        self.assertEqual(tips[0].header.frame_id, 'base_link')
+        return tips[0]
+
+    def expect_nothing(self, what):
+        self.assertEqual(self.tips_within(1.5), [], 'a tip was published for %s' % what)
+
+    def test_bad_inputs(self):
+        self.assertGreater(self.pub.get_num_connections(), 0, 'the detector never subscribed to /bad/points')
+        self.send(blob())
+        tip = self.expect_tip('a good red blob')
+        self.assertAlmostEqual(tip.point.z, 1.3 + 1.0, delta=0.01)  # camera 1.3 m above base_link, blob 1 m out
+
+        self.send([], width=0, height=0)
+        self.expect_nothing('an empty cloud')
+        self.send([p[:3] for p in blob()], fields=XYZ)
+        self.expect_nothing('a cloud without rgb')
+        nan = float('nan')
+        self.send([(nan, nan, nan, RED)] * 640, width=32, height=20)
+        self.expect_nothing('an all-NaN cloud')
+        self.send([(0.0, 0.0, 1.0, struct.unpack('f', struct.pack('I', 0xff808080))[0])] * 200)
+        self.expect_nothing('a grey cloud (no colour match)')
+        self.send(blob(), frame='no_such_frame')
+        self.expect_nothing('an unknown frame')
+        self.send(blob(), frame='moving_frame', stamp=rospy.Time.now() + rospy.Duration(30.0))
+        self.expect_nothing('a stamp 30 s after the last transform (extrapolation)')
+        self.send(blob(), frame='moving_frame')
+        self.expect_tip('a good cloud in the moving frame')
+
+        client = dynamic_reconfigure.client.Client('/tool_tip/detector', timeout=self.timeout)
+        client.update_configuration({'s_min': 0.9, 's_max': 0.1})
+        self.send(blob())
+        self.expect_nothing('saturation bounds min 0.9 > max 0.1')
+        client.update_configuration({'min_cluster_size': 500, 'max_cluster_size': 100, 's_min': 0.5, 's_max': 1.0})
+        self.send(blob())
+        self.expect_nothing('cluster sizes min 500 > max 100')
+        client.update_configuration({'min_cluster_size': 30, 'max_cluster_size': 100000})
+        self.send(blob(seed=2))
+        self.expect_tip('a good cloud after the parameters were fixed')
+
+
+if __name__ == '__main__':
+    rostest.rosrun(PKG, 'bad_input', TestBadInput)
