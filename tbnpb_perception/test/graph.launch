@@ -3,6 +3,7 @@
        tool_tip_perception.launch on them (fused detector and, with inspect, the three-nodelet chain). -->
   <arg name="rate" default="10.0"/>
   <arg name="inspect" default="true"/>
+  <arg name="lazy" default="true"/>
   <node pkg="tbnpb_perception" type="static_transform.py" name="head_camera_tf">
     <param name="parent" value="base_link"/>
     <param name="child" value="head_mount_kinect_rgb_optical_frame"/>
@@ -21,5 +22,6 @@
   <include file="$(find tbnpb_perception)/launch/tool_tip_perception.launch">
     <arg name="input" value="/camera/points"/>
     <arg name="inspect" value="$(arg inspect)"/>
+    <arg name="lazy" value="$(arg lazy)"/>
   </include>
 </launch>
