@@ -18,5 +18,5 @@ initial_positions:        # torso up, the head on the workspace; the arm holds a
   r_wrist_roll_joint: 0.041
 cloth_length: 0.2         # [m]
 cloth_mass: 0.03          # [kg]
-grasp_torque: 2.0         # [N m] friction of the grasp about the finger axis
-grasp_force: 12.0         # [N] friction along the stick
+grasp_torque: 3.0         # [N m] friction of the grasp about the finger axis
+grasp_force: 30.0         # [N] friction along the stick

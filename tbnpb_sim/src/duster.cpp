@@ -127,6 +127,12 @@ void DusterWorld::setGrasp(const GraspState& g, const Eigen::Isometry3d& hand) {
   dJointSetPRParam(grasp_joint_, dParamFMax, params_.grasp_force);
   dJointSetPRParam(grasp_joint_, dParamVel2, 0);
   dJointSetPRParam(grasp_joint_, dParamFMax2, params_.grasp_torque);
+  // Stops: the stick cannot slide out past its butt or in past l_min, nor turn beyond phi_max.
+  // (The PR position is the slide of the stick along d: l = l0 + position; its angle is phi - phi0.)
+  dJointSetPRParam(grasp_joint_, dParamLoStop, params_.l_min - g.l_tool);
+  dJointSetPRParam(grasp_joint_, dParamHiStop, std::min(params_.l_max - g.l_tool, params_.butt - 0.01));
+  dJointSetPRParam(grasp_joint_, dParamLoStop2, -params_.phi_max - g.phi_tool);
+  dJointSetPRParam(grasp_joint_, dParamHiStop2, params_.phi_max - g.phi_tool);
 
   Eigen::Vector3d end = grasp_point + g.l_tool * d;
   if (g.tool_type == "connected") {

@@ -275,14 +275,19 @@ class Pr2SimNode {
       std::lock_guard<std::mutex> lock(mutex_);
       res.success = sim_->setGrasp(g, why);
     } else {
-      if (!req.frame_id.empty() && req.frame_id != sim_->params().model_frame && req.frame_id != "base_footprint") {
-        res.success = false;
-        res.message = "the force must be given in base_link or base_footprint, not '" + req.frame_id + "'";
-        return true;
-      }
+      // The force may be given in any link of the robot (e.g. r_gripper_tool_frame: -z pushes
+      // the stick down in the hand, turning phi_tool); empty = base_link.
+      const std::string frame = req.frame_id.empty() ? sim_->params().model_frame : req.frame_id;
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        res.success = sim_->push(Eigen::Vector3d(req.force.x, req.force.y, req.force.z), req.duration, why);
+        if (!sim_->model().hasLink(frame)) {
+          res.success = false;
+          res.message = "unknown frame '" + frame + "' (give the force in a link of the robot, e.g. base_link)";
+          return true;
+        }
+        const Eigen::Vector3d f =
+            sim_->linkPose(frame).linear() * Eigen::Vector3d(req.force.x, req.force.y, req.force.z);
+        res.success = sim_->push(f, req.duration, why);
       }
       // Answer once the push is over and the tool has come to rest, with the grasp it left.
       const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(req.duration / std::max(rtf_, 0.1) + 5.0);

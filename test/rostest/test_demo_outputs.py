@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The demo graph writes its trajectory CSV, plot and summary, and the tool frame moved."""
+"""The demo graph writes its tip CSV, plot and summary; the arm moved the tip; the push slipped the grasp."""
 import csv
 import os
 import time
@@ -8,7 +8,7 @@ import unittest
 import rospy
 import rostest
 
-TIMEOUT = 40.0  # [s]: the graph records for 6 s; start-up under load takes a few more
+TIMEOUT = 50.0  # [s]: the graph records for 8 s; start-up under load takes a few more
 
 
 class DemoOutputs(unittest.TestCase):
@@ -21,18 +21,22 @@ class DemoOutputs(unittest.TestCase):
         while not (os.path.exists(summary) and os.path.getmtime(summary) >= started):
             self.assertLess(time.time() - started, TIMEOUT, 'no new %s within %.0f s' % (summary, TIMEOUT))
             time.sleep(0.2)
-        with open(os.path.join(out, 'trajectory.csv')) as f:
+        with open(os.path.join(out, 'tip.csv')) as f:
             rows = list(csv.DictReader(f))
-        # 10 Hz for 6 s, minus start-up while tf fills
-        self.assertGreater(len(rows), 30, 'only %d samples recorded' % len(rows))
+        # ground truth at 50 Hz for 8 s, minus start-up
+        self.assertGreater(len(rows), 200, 'only %d samples recorded' % len(rows))
         xs = [float(r['x']) for r in rows]
         zs = [float(r['z']) for r in rows]
-        # the sweep moves every arm joint; the tool frame travels more than 5 cm
-        self.assertGreater(max(xs) - min(xs) + max(zs) - min(zs), 0.05, 'tool frame did not move')
-        # it stays within the arm's reach from the shoulder (1.001 m + torso)
-        for r in rows:
-            self.assertLess(abs(float(r['y']) + 0.188), 1.1, r)
-        self.assertGreater(os.path.getsize(os.path.join(out, 'trajectory.png')), 1000)
+        self.assertGreater(max(xs) - min(xs) + max(zs) - min(zs), 0.05, 'the arm did not move the tip')
+        phi = [float(r['phi_tool']) for r in rows]
+        early = [p for r, p in zip(rows, phi) if float(r['t']) < 3.0]
+        late = [p for r, p in zip(rows, phi) if float(r['t']) > 6.0]
+        self.assertTrue(early and late, 'the recording does not span the push')
+        # the 8 N push at 4 s turns the stick in the gripper by more than 0.05 rad
+        self.assertGreater(abs(late[-1] - early[0]), 0.05, 'the push did not slip the grasp')
+        with open(summary) as f:
+            self.assertIn('slipped', f.read())
+        self.assertGreater(os.path.getsize(os.path.join(out, 'tip.png')), 1000)
 
 
 if __name__ == '__main__':

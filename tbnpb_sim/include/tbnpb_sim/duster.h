@@ -31,7 +31,7 @@ struct DusterParams {
   int cloth_segments = 8;
   double cloth_linear_damping = 0.02;
   double cloth_angular_damping = 0.1;
-  double grasp_torque = 2.0;         // [N m] static friction of the grasp about the finger axis
+  double grasp_torque = 3.0;         // [N m] static friction of the grasp about the finger axis
   double grasp_force = 12.0;         // [N] static friction along the stick
   double connected_length = 0.25;    // [m] second stick of the connected tool
   double connected_stiffness = 0.6;  // [N m / rad] of the foam joint: ~15 deg of sag held level

@@ -36,7 +36,7 @@ class RobotModel {
   const std::string& rootLink() const { return root_; }
   const std::vector<JointInfo>& joints() const { return joints_; }  // parents before children
   const JointInfo* joint(const std::string& name) const;
-  bool hasLink(const std::string& name) const { return visuals_.count(name) > 0 || name == root_; }
+  bool hasLink(const std::string& name) const { return masses_.count(name) > 0; }
   const std::map<std::string, std::vector<Shape>>& visuals() const { return visuals_; }
   double mass(const std::string& link) const;
 
