@@ -49,12 +49,14 @@ add_executable(synthetic_cloud_publisher src/ros/synthetic_cloud_publisher.cpp)
 target_link_libraries(synthetic_cloud_publisher tbnpb_perception_nodelets)
 target_compile_options(synthetic_cloud_publisher PRIVATE ${PERCEPTION_FLAGS})
 
-# Benchmark: rosrun tbnpb_perception bench (one JSON line).
-add_executable(bench bench/bench.cpp)
-target_link_libraries(bench tbnpb_perception_core)
-target_compile_options(bench PRIVATE ${PERCEPTION_FLAGS})
+# Benchmark: rosrun tbnpb_perception bench (one JSON line). The target is named for the package (CMake target
+# names are global to the workspace); the executable is plain `bench`.
+add_executable(tbnpb_perception_bench bench/bench.cpp)
+set_target_properties(tbnpb_perception_bench PROPERTIES OUTPUT_NAME bench)
+target_link_libraries(tbnpb_perception_bench tbnpb_perception_core)
+target_compile_options(tbnpb_perception_bench PRIVATE ${PERCEPTION_FLAGS})
 
-install(TARGETS tbnpb_perception_core tbnpb_perception_nodelets synthetic_cloud_publisher bench
+install(TARGETS tbnpb_perception_core tbnpb_perception_nodelets synthetic_cloud_publisher tbnpb_perception_bench
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
