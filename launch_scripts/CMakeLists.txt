@@ -8,7 +8,7 @@ catkin_package()
 catkin_install_python(PROGRAMS scripts/arm_motion scripts/demo_recorder
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch rviz config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(PROGRAMS setup demo test lint env.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(PROGRAMS setup demo test lint bench env.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES debian-packages.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

@@ -15,6 +15,7 @@
   <depend>geometry_msgs</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
+  <depend>visualization_msgs</depend>
   <depend>eigen</depend>
   <depend>libode-dev</depend>
   <depend>liburdfdom-dev</depend>

@@ -4,7 +4,8 @@
 //             (sensor_msgs/JointState: direct position targets)
 // Publishes   joint_states, kinect_head/depth_registered/points (organised XYZRGB, lazily),
 //             tbnpb_sim/ground_truth/tool_tip (PointStamped, base_link),
-//             tbnpb_sim/ground_truth/grasp_state (tbnpb_msgs/GraspState), /clock with use_sim_time
+//             tbnpb_sim/ground_truth/grasp_state (tbnpb_msgs/GraspState), tbnpb_sim/tool_markers
+//             (the duster for rviz), /clock with use_sim_time
 // Services    ~set_grasp_state, ~apply_disturbance, ~reset, ~pause (std_srvs/SetBool), ~step
 #include <geometry_msgs/PointStamped.h>
 #include <ros/ros.h>
@@ -17,6 +18,7 @@
 #include <tbnpb_msgs/GraspState.h>
 #include <tbnpb_msgs/SetGraspState.h>
 #include <trajectory_msgs/JointTrajectory.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <chrono>
 #include <cstring>
@@ -91,6 +93,7 @@ class Pr2SimNode {
     cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("kinect_head/depth_registered/points", 2);
     tip_pub_ = nh_.advertise<geometry_msgs::PointStamped>("tbnpb_sim/ground_truth/tool_tip", 10);
     grasp_pub_ = nh_.advertise<tbnpb_msgs::GraspState>("tbnpb_sim/ground_truth/grasp_state", 10, true);
+    marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("tbnpb_sim/tool_markers", 2);
     if (sim_time_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     traj_sub_ = nh_.subscribe("r_arm_controller/command", 10, &Pr2SimNode::onTrajectory, this);
     target_sub_ = pnh_.subscribe("joint_command", 10, &Pr2SimNode::onTargets, this);
@@ -170,6 +173,10 @@ class Pr2SimNode {
       gs.header.stamp = now;
       grasp_pub_.publish(gs);
     }
+    if ((force || t >= next_marker_) && marker_pub_.getNumSubscribers() > 0) {
+      next_marker_ = t + 1.0 / 30;
+      publishToolMarkers(now);
+    }
     if ((force || t >= next_cam_) && cloud_pub_.getNumSubscribers() > 0) {
       next_cam_ = t + cam_period_;
       publishCloud(now);
@@ -184,6 +191,37 @@ class Pr2SimNode {
     m.psi_tool = g.psi_tool;
     m.label = g.label();
     return m;
+  }
+
+  // The tool for rviz (it is not part of the URDF): sticks as cylinders, the cloth as spheres.
+  void publishToolMarkers(const ros::Time& now) {
+    visualization_msgs::MarkerArray arr;
+    int id = 0;
+    for (const Capsule& c : sim_->duster().shapes()) {
+      visualization_msgs::Marker m;
+      m.header.stamp = now;
+      m.header.frame_id = sim_->model().rootLink();
+      m.ns = "tbnpb_sim_tool";
+      m.id = id++;
+      m.type = c.length > 0 ? visualization_msgs::Marker::CYLINDER : visualization_msgs::Marker::SPHERE;
+      m.pose.position.x = c.center.x();
+      m.pose.position.y = c.center.y();
+      m.pose.position.z = c.center.z();
+      const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), c.axis);
+      m.pose.orientation.w = q.w();
+      m.pose.orientation.x = q.x();
+      m.pose.orientation.y = q.y();
+      m.pose.orientation.z = q.z();
+      m.scale.x = m.scale.y = 2 * c.radius;
+      m.scale.z = c.length > 0 ? c.length : 2 * c.radius;
+      m.color.r = c.color.x();
+      m.color.g = c.color.y();
+      m.color.b = c.color.z();
+      m.color.a = 1.0f;
+      m.lifetime = ros::Duration(0.5);
+      arr.markers.push_back(m);
+    }
+    marker_pub_.publish(arr);
   }
 
   void publishCloud(const ros::Time& now) {
@@ -347,8 +385,8 @@ class Pr2SimNode {
   bool sim_time_ = false, paused_ = false, camera_noise_ = true;
   int pending_steps_ = 0;
   double rtf_ = 1.0, js_period_ = 0.01, cam_period_ = 1.0 / 15, gt_period_ = 0.02, step_duration_ = 0.1;
-  double next_js_ = 0, next_cam_ = 0, next_gt_ = 0;
-  ros::Publisher js_pub_, cloud_pub_, tip_pub_, grasp_pub_, clock_pub_;
+  double next_js_ = 0, next_cam_ = 0, next_gt_ = 0, next_marker_ = 0;
+  ros::Publisher js_pub_, cloud_pub_, tip_pub_, grasp_pub_, clock_pub_, marker_pub_;
   ros::Subscriber traj_sub_, target_sub_;
   std::vector<ros::ServiceServer> srvs_;
 };
