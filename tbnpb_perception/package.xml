@@ -24,9 +24,10 @@
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
   <exec_depend>rviz</exec_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>trajectory_msgs</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
-  <test_depend>rospy</test_depend>
   <test_depend>rosgraph</test_depend>
 
   <export>

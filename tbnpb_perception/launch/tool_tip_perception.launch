@@ -6,6 +6,8 @@
   <arg name="input" default="/kinect_head/depth_registered/points" doc="PointCloud2 with x, y, z and rgb"/>
   <arg name="output" default="/tool_tip/measured" doc="geometry_msgs/PointStamped of the tip"/>
   <arg name="target_frame" default="base_link"/>
+  <arg name="surface_offset" default="0.0"
+       doc="[m] publish the tip this far behind the visible surface along the viewing ray (0: the centroid itself)"/>
   <arg name="lazy" default="true" doc="subscribe to the input only while someone listens to an output"/>
   <arg name="manager" default="tool_tip_perception_manager"/>
   <arg name="launch_manager" default="true" doc="false: load into an existing manager named by the manager arg"/>
@@ -25,6 +27,7 @@
       <remap from="~marker" to="/tool_tip/marker"/>
       <rosparam command="load" file="$(arg params)"/>
       <param name="target_frame" value="$(arg target_frame)"/>
+      <param name="surface_offset" value="$(arg surface_offset)"/>
       <param name="lazy" value="$(arg lazy)"/>
     </node>
 
@@ -52,6 +55,7 @@
       <remap from="~marker" to="/tool_tip/chain/marker"/>
       <rosparam command="load" file="$(arg params)"/>
       <param name="target_frame" value="$(arg target_frame)"/>
+      <param name="surface_offset" value="$(arg surface_offset)"/>
       <param name="lazy" value="$(arg lazy)"/>
     </node>
   </group>

@@ -8,6 +8,7 @@
 #include <sensor_msgs/point_cloud2_iterator.h>
 
 #include "tbnpb_perception/ros/cloud_bridge.h"
+#include "tbnpb_perception/ros/tip_output.h"
 #include "tbnpb_perception/synthetic_scene.h"
 #include "tbnpb_perception/tool_tip.h"
 
@@ -108,6 +109,29 @@ TEST(Bridge, SelectAndMaskKeepTheLayout) {
   EXPECT_TRUE(std::isnan(back[4].x));
   EXPECT_EQ(back[4].r, 40);  // colour kept, depth removed
   EXPECT_FALSE(out.is_dense);
+}
+
+TEST(TipOutput, SurfaceOffsetMovesAlongTheViewingRay) {
+  TipResult r;
+  r.status = TipStatus::kFound;
+  r.centroid = Eigen::Vector3d(0.3, 0.0, 0.4);  // 0.5 m from the camera
+  std_msgs::Header h;
+  h.frame_id = "head_mount_kinect_rgb_optical_frame";
+  geometry_msgs::PointStamped out;
+  std::string why;
+  TipOutput plain("", 0.0);  // no target frame: the cloud's frame, no tf needed
+  ASSERT_TRUE(plain.toTarget(h, r, &out, &why)) << why;
+  EXPECT_EQ(out.header.frame_id, h.frame_id);
+  EXPECT_DOUBLE_EQ(out.point.x, 0.3);
+  EXPECT_DOUBLE_EQ(out.point.z, 0.4);
+  TipOutput behind("", 0.0, 0.05);
+  ASSERT_TRUE(behind.toTarget(h, r, &out, &why)) << why;
+  EXPECT_NEAR(out.point.x, 0.33, 1e-12);  // 0.55 m along the same ray
+  EXPECT_NEAR(out.point.y, 0.0, 1e-12);
+  EXPECT_NEAR(out.point.z, 0.44, 1e-12);
+  r.status = TipStatus::kNoCluster;
+  EXPECT_FALSE(plain.toTarget(h, r, &out, &why));
+  EXPECT_EQ(why, toString(TipStatus::kNoCluster));
 }
 
 int main(int argc, char** argv) {

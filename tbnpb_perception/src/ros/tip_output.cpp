@@ -7,8 +7,8 @@
 
 namespace tbnpb_perception {
 
-TipOutput::TipOutput(const std::string& target_frame, double tf_timeout)
-    : target_frame_(target_frame), timeout_(std::max(tf_timeout, 0.0)) {
+TipOutput::TipOutput(const std::string& target_frame, double tf_timeout, double surface_offset)
+    : target_frame_(target_frame), timeout_(std::max(tf_timeout, 0.0)), surface_offset_(surface_offset) {
   if (!target_frame_.empty()) {
     buffer_ = std::make_unique<tf2_ros::Buffer>();
     listener_ = std::make_unique<tf2_ros::TransformListener>(*buffer_);
@@ -21,11 +21,13 @@ bool TipOutput::toTarget(const std_msgs::Header& cloud_header, const TipResult& 
     *why = toString(result.status);
     return false;
   }
+  Eigen::Vector3d c = result.centroid;
+  if (surface_offset_ != 0.0 && c.norm() > 1e-9) c += surface_offset_ * c.normalized();
   geometry_msgs::PointStamped in;
   in.header = cloud_header;
-  in.point.x = result.centroid.x();
-  in.point.y = result.centroid.y();
-  in.point.z = result.centroid.z();
+  in.point.x = c.x();
+  in.point.y = c.y();
+  in.point.z = c.z();
   if (target_frame_.empty() || target_frame_ == cloud_header.frame_id) {
     *out = in;
     return true;

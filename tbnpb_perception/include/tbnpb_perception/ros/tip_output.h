@@ -18,7 +18,10 @@ namespace tbnpb_perception {
 class TipOutput {
  public:
   /// target_frame empty: publish in the cloud's frame. tf_timeout: longest wait for the transform [s].
-  TipOutput(const std::string& target_frame, double tf_timeout);
+  /// surface_offset [m]: move the centroid this far away from the cloud frame's origin (the camera) along its
+  /// viewing ray, from the centre of the visible surface towards the centre of the object (about 2/3 of the
+  /// radius for a ball); 0 publishes the centroid itself.
+  TipOutput(const std::string& target_frame, double tf_timeout, double surface_offset = 0.0);
 
   /// The tip of result (in cloud_header's frame, at its stamp) in the target frame. False, with why, when the cloud
   /// has no frame or tf cannot transform (unknown frame, extrapolation, timeout).
@@ -30,6 +33,7 @@ class TipOutput {
  private:
   std::string target_frame_;
   ros::Duration timeout_;
+  double surface_offset_;
   std::unique_ptr<tf2_ros::Buffer> buffer_;
   std::unique_ptr<tf2_ros::TransformListener> listener_;
 };
