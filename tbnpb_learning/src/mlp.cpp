@@ -5,6 +5,15 @@
 #include <stdexcept>
 
 namespace tbnpb {
+namespace {
+// The core chooses its own threads (the trainer and the updater split batches over two); Eigen's
+// own parallel products would fork and join for every matrix product, which costs more than it
+// gains at these sizes and stalls badly when other processes share the cores.
+const bool kEigenSingleThreaded = [] {
+  Eigen::setNbThreads(1);
+  return true;
+}();
+}  // namespace
 
 std::string activationName(Activation a) {
   switch (a) {

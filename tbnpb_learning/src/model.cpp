@@ -105,6 +105,22 @@ VectorD TbnpbModel::estimate(const Eigen::Ref<const VectorD>& u, const Eigen::Re
   return denormalizeOutput(net_.forward(in));
 }
 
+VectorD TbnpbModel::gradientU(const Eigen::Ref<const VectorD>& u, const Eigen::Ref<const VectorD>& p,
+                              const std::function<VectorD(const VectorD&)>& dloss, VectorD* tip) const {
+  checkInputs(u, p);
+  MlpWorkspace ws;
+  net_.forward(networkInput(u, p), ws);
+  const VectorD x = denormalizeOutput(ws.activations.back());
+  if (tip) *tip = x;
+  const VectorD g = dloss(x);
+  if (g.size() != 3 || !g.allFinite()) throw std::invalid_argument("dL/dtip needs 3 finite values");
+  // x = y * out_std + out_mean  ->  dL/dy = dL/dx * out_std;  input = (u - mean) / in_std
+  const Vector dy = (g.array() * norm_.output_std.array()).matrix().cast<Scalar>();
+  Matrix dx;
+  net_.backward(ws, dy, nullptr, &dx);
+  return (dx.col(0).head(dim_u_).cast<double>().array() / norm_.input_std.head(dim_u_).array()).matrix();
+}
+
 MatrixD TbnpbModel::estimateBatch(const Eigen::Ref<const MatrixD>& U, const Eigen::Ref<const MatrixD>& P) const {
   if (U.rows() != dim_u_ || P.rows() != dim_p_ || U.cols() != P.cols()) {
     throw std::invalid_argument("batch sizes do not match the model");

@@ -8,6 +8,8 @@
 #include <random>
 #include <stdexcept>
 
+#include <omp.h>
+
 namespace tbnpb {
 
 std::string scheduleName(LrSchedule s) { return s == LrSchedule::kCosine ? "cosine" : "constant"; }
@@ -103,8 +105,14 @@ TrainResult run(TbnpbModel model, const Dataset& data, const TrainerConfig& cfg,
   }
   if (pb.size() > 0) adam.add(pb.data(), pb_grad.data(), pb.size());
 
-  MlpWorkspace ws;
-  Matrix x_batch, y_batch, dy, dx;
+  struct Chunk {
+    MlpWorkspace ws;
+    MlpGradients grads;
+    Matrix dy, dx;
+  };
+  std::vector<Chunk> chunk(2);
+  for (auto& ch : chunk) ch.grads = net.zeroGradients();
+  Matrix x_batch, y_batch;
   TrainResult result;
   const auto t0 = std::chrono::steady_clock::now();
   const int batch = std::min<int>(cfg.batch_size, static_cast<int>(tr.size()));
@@ -122,17 +130,38 @@ TrainResult run(TbnpbModel model, const Dataset& data, const TrainerConfig& cfg,
         if (dim_p > 0) x_batch.col(j).tail(dim_p) = pb.col(data.state[static_cast<size_t>(i)]);
         y_batch.col(j) = y_norm.col(i);
       }
-      net.forward(x_batch, ws);
-      const Matrix& out = ws.activations.back();
-      dy = out - y_batch;
-      err_sum += (dy.array().colwise() * out_std).matrix().colwise().norm().sum();
-      // MSE over every element of the batch, in normalised units
-      dy *= Scalar(2) / static_cast<Scalar>(3 * b);
-      net.backward(ws, dy, &grads, dim_p > 0 ? &dx : nullptr);
+      // Data-parallel over two threads when the batch is large enough: each half runs forward
+      // and backward single-threaded, the halves' gradients are summed (one fork per batch).
+      const int chunks = (b >= 64 && omp_get_max_threads() >= 2) ? 2 : 1;
+      double err[2] = {0, 0};
+#pragma omp parallel for num_threads(chunks) schedule(static, 1)
+      for (int c = 0; c < chunks; ++c) {
+        const int begin = b * c / chunks, end = b * (c + 1) / chunks;
+        Chunk& ch = chunk[static_cast<size_t>(c)];
+        net.forward(x_batch.middleCols(begin, end - begin), ch.ws);
+        ch.dy = ch.ws.activations.back() - y_batch.middleCols(begin, end - begin);
+        err[c] = (ch.dy.array().colwise() * out_std).matrix().colwise().norm().sum();
+        // MSE over every element of the batch, in normalised units
+        ch.dy *= Scalar(2) / static_cast<Scalar>(3 * b);
+        net.backward(ch.ws, ch.dy, &ch.grads, dim_p > 0 ? &ch.dx : nullptr);
+      }
+      err_sum += err[0] + err[1];
+      for (int l = 0; l < net.numLayers(); ++l) {
+        grads.weights[l] = chunk[0].grads.weights[l];
+        grads.biases[l] = chunk[0].grads.biases[l];
+        if (chunks > 1) {
+          grads.weights[l] += chunk[1].grads.weights[l];
+          grads.biases[l] += chunk[1].grads.biases[l];
+        }
+      }
       if (dim_p > 0) {
         pb_grad.setZero();
-        for (int j = 0; j < b; ++j) {
-          pb_grad.col(data.state[tr[start + static_cast<size_t>(j)]]) += dx.col(j).tail(dim_p);
+        for (int c = 0; c < chunks; ++c) {
+          const int begin = b * c / chunks, end = b * (c + 1) / chunks;
+          for (int j = begin; j < end; ++j) {
+            pb_grad.col(data.state[tr[start + static_cast<size_t>(j)]]) +=
+                chunk[static_cast<size_t>(c)].dx.col(j - begin).tail(dim_p);
+          }
         }
       }
       adam.step(lr);

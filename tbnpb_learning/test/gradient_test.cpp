@@ -110,6 +110,29 @@ TEST(Gradients, ModelJacobianInU) {
   }
 }
 
+TEST(Gradients, GradientInUOfATipLoss) {
+  TbnpbModel model(4, 2, {6, 10, 10, 3});
+  model.network().initialize(6);
+  model.normalization().input_std << 0.5, 2.0, 1.5, 0.7, 1.0, 1.0;
+  model.normalization().output_std << 0.3, 0.2, 0.4;
+  VectorD u(4), p(2), target(3);
+  u << 0.3, -0.7, 1.1, 0.2;
+  p << 0.5, -0.25;
+  target << 0.2, -0.1, 0.3;
+  // L = ||h(u, p) - target||
+  auto loss = [&](const VectorD& uu) { return (model.estimate(uu, p) - target).norm(); };
+  VectorD tip;
+  const VectorD g = model.gradientU(
+      u, p, [&](const VectorD& x) { return VectorD((x - target) / (x - target).norm()); }, &tip);
+  EXPECT_NEAR((tip - model.estimate(u, p)).norm(), 0.0, 1e-12);
+  for (int c = 0; c < 4; ++c) {
+    VectorD up = u, um = u;
+    up[c] += kStep;
+    um[c] -= kStep;
+    expectClose(g[c], (loss(up) - loss(um)) / (2 * kStep), "dL/du");
+  }
+}
+
 TEST(Gradients, UpdaterStepOnPFollowsTheLossGradient) {
   // One update with momentum 0 moves p by exactly -lr * dMSE/dp (MSE in normalised output).
   TbnpbModel model(3, 2, {5, 12, 12, 3});

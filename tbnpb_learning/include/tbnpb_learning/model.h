@@ -2,6 +2,7 @@
 // output, the PB table of the trained grasping states, and what describes them.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -48,6 +49,10 @@ class TbnpbModel {
   VectorD estimate(const Eigen::Ref<const VectorD>& u, const Eigen::Ref<const VectorD>& p) const;
   // Tip and dx/du (3 x dim_u) [m/rad].
   VectorD estimate(const Eigen::Ref<const VectorD>& u, const Eigen::Ref<const VectorD>& p, MatrixD* jacobian_u) const;
+  // Tip at (u, p) and the gradient dL/du of a loss of the tip, by one backward pass: `dloss`
+  // maps the tip [m] to dL/dtip. Cheaper than the Jacobian when only dL/du is needed.
+  VectorD gradientU(const Eigen::Ref<const VectorD>& u, const Eigen::Ref<const VectorD>& p,
+                    const std::function<VectorD(const VectorD&)>& dloss, VectorD* tip) const;
   // Tips of a batch: U (dim_u x N), P (dim_p x N) -> 3 x N [m].
   MatrixD estimateBatch(const Eigen::Ref<const MatrixD>& U, const Eigen::Ref<const MatrixD>& P) const;
 
