@@ -8,4 +8,7 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>tbnpb_msgs</depend>
+  <depend>tbnpb_learning</depend>
+  <depend>eigen</depend>
+  <exec_depend>rospy</exec_depend>
 </package>

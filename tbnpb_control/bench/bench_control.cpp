@@ -1,0 +1,47 @@
+// One control solve with the paper's settings (u 7-D, p 2-D, a 9-300x5-3 network, 10
+// iterations x 30 line-search candidates), in process: p50 / p99 over many solves.
+// Prints one JSON object.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+#include "tbnpb_control/optimizer.h"
+#include "tbnpb_learning/kinematic_duster.h"
+#include "tbnpb_learning/trainer.h"
+
+using namespace tbnpb_control;
+using Clock = std::chrono::steady_clock;
+
+int main(int argc, char** argv) {
+  int solves = 300;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--solves")) solves = std::atoi(argv[i + 1]);
+  }
+  const tbnpb::Dataset data =
+      tbnpb::kinematicDusterDataset(tbnpb::Pr2ArmGeometry(), {0.3, 0.5, 0.7}, {0.0, M_PI / 6, M_PI / 3}, 100, 1);
+  tbnpb::TrainerConfig cfg;
+  cfg.epochs = 5;  // the timing does not depend on how well it is trained
+  const tbnpb::TbnpbModel model = tbnpb::train(data, cfg).model;
+  ToolTipOptimizer opt(model);
+  OptimizerConfig oc;  // the paper's: 10 x 30, gamma_max 0.5
+  oc.constraint = Constraint::kNearReference;
+  oc.alpha = 0.3;
+  oc.reference = data.U.col(0);
+  std::vector<double> ms;
+  double sink = 0;
+  for (int i = 0; i < solves; ++i) {
+    const tbnpb::VectorD u = data.U.col(i % data.size());
+    const Eigen::Vector3d target = data.X.col((i * 7 + 3) % data.size());
+    const auto t = Clock::now();
+    const OptimizerResult r = opt.solve(u, model.pbTable().values.col(4), target, oc);
+    ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - t).count());
+    sink += r.loss;
+  }
+  std::sort(ms.begin(), ms.end());
+  std::printf("{\"solve_p50_ms\": %.3f, \"solve_p99_ms\": %.3f, \"solves\": %d, \"check\": %.3g}\n", ms[ms.size() / 2],
+              ms[std::min(ms.size() - 1, static_cast<size_t>(0.99 * (ms.size() - 1) + 0.5))], solves, sink * 0);
+  return 0;
+}
