@@ -9,6 +9,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>tbnpb_msgs</exec_depend>
   <exec_depend>tbnpb_sim</exec_depend>
+  <exec_depend>tbnpb_perception</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>

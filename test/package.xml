@@ -10,6 +10,7 @@
   <test_depend>rostest</test_depend>
   <test_depend>launch_scripts</test_depend>
   <test_depend>tbnpb_sim</test_depend>
+  <test_depend>tbnpb_perception</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>sensor_msgs</test_depend>
   <test_depend>tf2_ros</test_depend>

@@ -35,7 +35,14 @@ class DemoOutputs(unittest.TestCase):
         # the 8 N push at 4 s turns the stick in the gripper by more than 0.05 rad
         self.assertGreater(abs(late[-1] - early[0]), 0.05, 'the push did not slip the grasp')
         with open(summary) as f:
-            self.assertIn('slipped', f.read())
+            text = f.read()
+        self.assertIn('slipped', text)
+        # perception ran on the camera and tracked the tip: the mean error is stated in mm;
+        # bound 40 mm (measured about 10-13 mm with the arm moving, tbnpb_perception/README.md)
+        self.assertIn('perception: ', text)
+        self.assertNotIn('no tips', text)
+        mean = float(text.split('mean ')[1].split(' mm')[0])
+        self.assertLess(mean, 40.0, text)
         self.assertGreater(os.path.getsize(os.path.join(out, 'tip.png')), 1000)
 
 
