@@ -5,6 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS tbnpb_learning tbnpb_msgs)
+find_package(OpenMP REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -15,7 +16,7 @@ catkin_package(
 add_library(tbnpb_control_core src/optimizer.cpp)
 target_include_directories(tbnpb_control_core PUBLIC include)
 target_include_directories(tbnpb_control_core SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
-target_link_libraries(tbnpb_control_core ${catkin_LIBRARIES})
+target_link_libraries(tbnpb_control_core ${catkin_LIBRARIES} OpenMP::OpenMP_CXX)
 target_compile_options(tbnpb_control_core PRIVATE -Wall -Wextra)
 add_dependencies(tbnpb_control_core ${catkin_EXPORTED_TARGETS})
 

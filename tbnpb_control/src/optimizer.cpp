@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include <omp.h>
+
 namespace tbnpb_control {
 namespace {
 
@@ -83,7 +85,16 @@ std::string OptimizerConfig::validate(int dim_u) const {
 
 VectorD ToolTipOptimizer::losses(const MatrixD& U, const VectorD& p, const Eigen::Vector3d& x_ref, const VectorD& u_cur,
                                  const OptimizerConfig& c) const {
-  const MatrixD X = model_.estimateBatch(U, p.replicate(1, U.cols()));
+  // The candidates are independent: two threads take half the columns each.
+  const Eigen::Index n = U.cols();
+  const int chunks = (n >= 8 && omp_get_max_threads() >= 2) ? 2 : 1;
+  MatrixD X(3, n);
+#pragma omp parallel for num_threads(chunks) schedule(static, 1)
+  for (int c = 0; c < chunks; ++c) {
+    const Eigen::Index begin = n * c / chunks, end = n * (c + 1) / chunks;
+    X.middleCols(begin, end - begin) =
+        model_.estimateBatch(U.middleCols(begin, end - begin), p.replicate(1, end - begin));
+  }
   VectorD L = (X.colwise() - x_ref).colwise().norm().transpose();
   if (c.constraint != Constraint::kNone && c.alpha > 0) {
     for (Eigen::Index k = 0; k < U.cols(); ++k) L[k] += c.alpha * constraintTerm(U.col(k), u_cur, c, nullptr);
