@@ -4,13 +4,17 @@ project(tbnpb_control)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS tbnpb_learning tbnpb_msgs)
+set(ROS_DEPS roscpp actionlib tf2_ros tf2_geometry_msgs geometry_msgs sensor_msgs trajectory_msgs tbnpb_learning
+             tbnpb_msgs)
+find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(URDFDOM REQUIRED urdfdom)
 find_package(OpenMP REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES tbnpb_control_core
-  CATKIN_DEPENDS tbnpb_learning tbnpb_msgs)
+  CATKIN_DEPENDS ${ROS_DEPS})
 
 # libtbnpb_control_core: the tool-tip optimiser over a TBNPB model (libtbnpb_core), no ROS.
 add_library(tbnpb_control_core src/optimizer.cpp)
@@ -20,15 +24,23 @@ target_link_libraries(tbnpb_control_core ${catkin_LIBRARIES} OpenMP::OpenMP_CXX)
 target_compile_options(tbnpb_control_core PRIVATE -Wall -Wextra)
 add_dependencies(tbnpb_control_core ${catkin_EXPORTED_TARGETS})
 
+# The ReachToolTip action server.
+add_executable(tool_tip_controller src/tool_tip_controller_node.cpp)
+target_include_directories(tool_tip_controller SYSTEM PRIVATE ${URDFDOM_INCLUDE_DIRS})
+target_link_libraries(tool_tip_controller tbnpb_control_core ${catkin_LIBRARIES} ${URDFDOM_LIBRARIES})
+target_compile_options(tool_tip_controller PRIVATE -Wall -Wextra)
+add_dependencies(tool_tip_controller ${catkin_EXPORTED_TARGETS})
+
 add_executable(bench_control bench/bench_control.cpp)
 target_link_libraries(bench_control tbnpb_control_core)
 target_compile_options(bench_control PRIVATE -Wall -Wextra)
 
-install(TARGETS tbnpb_control_core bench_control
+install(TARGETS tbnpb_control_core tool_tip_controller bench_control
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES bench/torch_reference.py DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/bench)
 catkin_install_python(PROGRAMS scripts/bench DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -36,4 +48,23 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(tbnpb_control_optimizer_test test/optimizer_test.cpp)
   target_link_libraries(tbnpb_control_optimizer_test tbnpb_control_core)
   target_compile_options(tbnpb_control_optimizer_test PRIVATE -Wall -Wextra)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch)
+
+  # A model of the simulator's duster (l 0.5 m, phi 30 deg) around its initial posture, made
+  # with tbnpb_learning's tools, for the rostest on the simulator.
+  set(TD ${PROJECT_BINARY_DIR}/test_data)
+  set(LEARN ${CATKIN_DEVEL_PREFIX}/lib/tbnpb_learning)
+  add_custom_command(
+    OUTPUT ${TD}/controller_test.tbnpb
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${TD}
+    COMMAND ${LEARN}/make_kinematic_dataset --out ${TD}/controller_test.bag --l 0.5 --phi 30 --per-state 3000
+            --centre 0.08,0.114,0.629,-0.341,-0.757,-1.755,0.041 --spread 0.35 --seed 4
+    COMMAND ${LEARN}/train --data ${TD}/controller_test.bag --out ${TD}/controller_test.tbnpb --epochs 300
+            --hidden-units 64 --hidden-layers 3 --lr 3e-3 --batch 100 --quiet
+    DEPENDS make_kinematic_dataset train)
+  add_custom_target(tbnpb_control_test_data DEPENDS ${TD}/controller_test.tbnpb)
+  add_dependencies(tests tbnpb_control_test_data)
+  find_package(rostest REQUIRED)
+  add_rostest(test/controller.test ARGS test_data:=${TD} DEPENDENCIES tbnpb_control_test_data)
 endif()

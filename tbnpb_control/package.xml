@@ -9,6 +9,17 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>tbnpb_msgs</depend>
   <depend>tbnpb_learning</depend>
+  <depend>roscpp</depend>
+  <depend>actionlib</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>trajectory_msgs</depend>
+  <depend>liburdfdom-dev</depend>
   <depend>eigen</depend>
   <exec_depend>rospy</exec_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>tbnpb_sim</test_depend>
+  <test_depend>actionlib</test_depend>
 </package>

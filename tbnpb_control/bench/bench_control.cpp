@@ -1,15 +1,18 @@
 // One control solve with the paper's settings (u 7-D, p 2-D, a 9-300x5-3 network, 10
 // iterations x 30 line-search candidates), in process: p50 / p99 over many solves.
+//   bench_control [--solves N] [--save MODEL]
 // Prints one JSON object.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "tbnpb_control/optimizer.h"
 #include "tbnpb_learning/kinematic_duster.h"
+#include "tbnpb_learning/model_io.h"
 #include "tbnpb_learning/trainer.h"
 
 using namespace tbnpb_control;
@@ -17,14 +20,17 @@ using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {
   int solves = 300;
+  std::string save;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--solves")) solves = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--save")) save = argv[i + 1];  // the model, for the action round trip
   }
   const tbnpb::Dataset data =
       tbnpb::kinematicDusterDataset(tbnpb::Pr2ArmGeometry(), {0.3, 0.5, 0.7}, {0.0, M_PI / 6, M_PI / 3}, 100, 1);
   tbnpb::TrainerConfig cfg;
   cfg.epochs = 5;  // the timing does not depend on how well it is trained
   const tbnpb::TbnpbModel model = tbnpb::train(data, cfg).model;
+  if (!save.empty()) tbnpb::saveModel(model, save);
   ToolTipOptimizer opt(model);
   OptimizerConfig oc;  // the paper's: 10 x 30, gamma_max 0.5
   oc.constraint = Constraint::kNearReference;

@@ -1,7 +1,9 @@
 #include "tbnpb_learning/kinematic_duster.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 namespace tbnpb {
 
@@ -45,7 +47,9 @@ std::string graspLabel(double l_tool, double phi_tool) {
 }
 
 Dataset kinematicDusterDataset(const Pr2ArmGeometry& arm, const std::vector<double>& l_tools,
-                               const std::vector<double>& phi_tools, int n_per_state, uint64_t seed, double fraction) {
+                               const std::vector<double>& phi_tools, int n_per_state, uint64_t seed, double fraction,
+                               const std::vector<double>& centre, double spread) {
+  if (!centre.empty() && centre.size() != 7) throw std::invalid_argument("a centre posture needs 7 values");
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(-0.5, 0.5);
   Dataset d;
@@ -59,7 +63,9 @@ Dataset kinematicDusterDataset(const Pr2ArmGeometry& arm, const std::vector<doub
         for (int i = 0; i < 7; ++i) {
           const double mid = 0.5 * (Pr2ArmGeometry::kLower[i] + Pr2ArmGeometry::kUpper[i]);
           const double range = Pr2ArmGeometry::kUpper[i] - Pr2ArmGeometry::kLower[i];
-          q[i] = mid + fraction * range * unit(rng);
+          q[i] = centre.empty() ? mid + fraction * range * unit(rng)
+                                : std::min(Pr2ArmGeometry::kUpper[i],
+                                           std::max(Pr2ArmGeometry::kLower[i], centre[i] + 2 * spread * unit(rng)));
         }
         d.add(label, q, arm.dusterTip(q, l, phi));
       }

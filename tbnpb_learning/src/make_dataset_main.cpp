@@ -26,6 +26,8 @@ of the grid. Labels are l<mm>_phi<deg>.
   --phi LIST          holding angles [deg] (default 0,30,60)
   --torso X           torso_lift_joint [m] (default 0.3)
   --fraction F        fraction of each joint range to sample around its centre (default 1)
+  --centre LIST       sample within +-spread of this posture (7 joint angles [rad]) instead
+  --spread X          [rad] (default 0.3)
   --seed N            (default 1)
 )";
 
@@ -52,7 +54,8 @@ int main(int argc, char** argv) {
   std::vector<double> ls{0.3, 0.5, 0.7}, phis{0.0, M_PI / 6, M_PI / 3};
   int per_state = 1000;
   uint64_t seed = 1;
-  double fraction = 1.0;
+  double fraction = 1.0, spread = 0.3;
+  std::vector<double> centre;
   Pr2ArmGeometry arm;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -77,6 +80,10 @@ int main(int argc, char** argv) {
       arm.torso_lift = std::atof(v.c_str());
     else if (a == "--fraction")
       fraction = std::atof(v.c_str());
+    else if (a == "--centre")
+      centre = list(v, 1.0);
+    else if (a == "--spread")
+      spread = std::atof(v.c_str());
     else if (a == "--seed")
       seed = std::strtoull(v.c_str(), nullptr, 10);
     else {
@@ -89,7 +96,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const Dataset d = kinematicDusterDataset(arm, ls, phis, per_state, seed, fraction);
+    const Dataset d = kinematicDusterDataset(arm, ls, phis, per_state, seed, fraction, centre, spread);
     for (const auto& o : outs) {
       if (o.size() > 4 && o.compare(o.size() - 4, 4, ".bag") == 0)
         writeBag(d, o);

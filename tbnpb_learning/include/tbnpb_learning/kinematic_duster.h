@@ -38,8 +38,10 @@ std::string graspLabel(double l_tool, double phi_tool);
 
 // Samples joint angles uniformly within `fraction` of each joint's range around its centre
 // and records the duster tip for each grasp of the grid, n_per_state samples each.
+// With a `centre` posture (7 values), the joints are sampled within +-spread [rad] of it instead
+// (clamped to the limits).
 Dataset kinematicDusterDataset(const Pr2ArmGeometry& arm, const std::vector<double>& l_tools,
                                const std::vector<double>& phi_tools, int n_per_state, uint64_t seed,
-                               double fraction = 1.0);
+                               double fraction = 1.0, const std::vector<double>& centre = {}, double spread = 0.3);
 
 }  // namespace tbnpb

@@ -1,0 +1,11 @@
+# The tool-tip controller: the method's optimiser values, and how commands are executed.
+iterations: 10            # N_control_epoch
+line_search_size: 30      # N_control_batch
+gamma_max: 0.5
+alpha: 0.0                # constraint weight when a goal gives none (goal alpha < 0)
+refine: false             # beyond the paper: adapt the step range near the target
+goal_tolerance: 0.03      # [m] estimated tip error counted as reached
+trajectory_duration: 2.0  # [s] at least; longer for moves over 1 rad/s
+arrival_tolerance: 0.01   # [rad] the arm has arrived when every joint is this close
+arrival_timeout: 5.0      # [s] beyond the trajectory's duration
+stream_rate: 5.0          # [Hz] of the streaming mode (~target)

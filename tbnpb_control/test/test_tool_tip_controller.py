@@ -1,0 +1,121 @@
+#!/usr/bin/python3
+"""The ReachToolTip action server against the simulated PR2 holding the duster the model knows."""
+import math
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from geometry_msgs.msg import Point, PointStamped
+from sensor_msgs.msg import JointState
+
+from tbnpb_msgs.msg import ReachToolTipAction, ReachToolTipGoal, ReachToolTipResult
+from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo
+
+TIMEOUT = 20.0  # [s]
+# The model's own error near the posture is ~2 mm (build-time training), the optimiser with
+# refine stops within the server's 3 cm goal tolerance; the cloth swings a little after the
+# move: 4 cm on the ground-truth tip.
+TRUTH_TOLERANCE = 0.04
+
+
+class Controller(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        cls.client = actionlib.SimpleActionClient('/tbnpb/controller/reach', ReachToolTipAction)
+        assert cls.client.wait_for_server(rospy.Duration(TIMEOUT)), 'no /tbnpb/controller/reach'
+        rospy.wait_for_service('/tbnpb/learning/estimate', timeout=TIMEOUT)
+        cls.estimate = rospy.ServiceProxy('/tbnpb/learning/estimate', EstimateToolTip)
+        cls.info = rospy.ServiceProxy('/tbnpb/learning/get_model_info', GetModelInfo)()
+        cls.truth = None
+        rospy.Subscriber('/tbnpb_sim/ground_truth/tool_tip', PointStamped, lambda m: setattr(cls, 'truth', m))
+
+    def current_u(self):
+        js = rospy.wait_for_message('/joint_states', JointState, timeout=TIMEOUT)
+        return [js.position[js.name.index(n)] for n in self.info.joint_names]
+
+    def goal(self, point, frame='base_link', **kw):
+        g = ReachToolTipGoal(target=PointStamped(point=point), **kw)
+        g.target.header.frame_id = frame
+        return g
+
+    def run_goal(self, g, timeout=60.0):
+        self.client.send_goal(g)
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(timeout)), 'no result')
+        return self.client.get_state(), self.client.get_result()
+
+    def reachable_target(self, offsets):
+        u = [a + b for a, b in zip(self.current_u(), offsets)]
+        r = self.estimate(u=u, p=[])
+        self.assertTrue(r.success, r.message)
+        return r.tip
+
+    def test_1_reaches_and_executes(self):
+        target = self.reachable_target([0.15, -0.1, 0.1, 0.15, 0.0, 0.1, 0.0])
+        state, res = self.run_goal(self.goal(target, execute=True, iterations=30))
+        self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message if res else '')
+        self.assertEqual(res.error_code, ReachToolTipResult.SUCCESS)
+        self.assertLess(res.tip_error, 0.03)
+        rospy.sleep(1.5)  # the cloth settles
+        t = self.truth.point
+        err = math.dist((t.x, t.y, t.z), (target.x, target.y, target.z))
+        self.assertLess(err, TRUTH_TOLERANCE, 'the simulated tip ended %.1f mm from the target' % (1e3 * err))
+
+    def test_2_target_in_another_frame(self):
+        target = self.reachable_target([-0.1, 0.05, -0.1, -0.1, 0.0, 0.0, 0.0])
+        # the same point in base_footprint (base_link is 0.051 m above it)
+        g = self.goal(Point(target.x, target.y, target.z + 0.051), frame='base_footprint', iterations=30)
+        state, res = self.run_goal(g)
+        self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message)
+        self.assertEqual(res.estimated_tip.header.frame_id, 'base_link')
+        self.assertLess(math.dist((res.estimated_tip.point.x, res.estimated_tip.point.y, res.estimated_tip.point.z),
+                                  (target.x, target.y, target.z)), 0.03)
+
+    def test_3_preemption(self):
+        # cancelled while the arm moves (the trajectory takes at least 1 s here)
+        target = self.reachable_target([0.3, 0.2, 0.2, 0.2, 0.0, 0.2, 0.0])
+        self.client.send_goal(self.goal(target, execute=True, iterations=30))
+        rospy.sleep(0.5)
+        self.client.cancel_goal()
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(TIMEOUT)))
+        self.assertEqual(self.client.get_state(), actionlib.GoalStatus.PREEMPTED)
+        self.assertEqual(self.client.get_result().error_code, ReachToolTipResult.PREEMPTED)
+        self.assertIn('preempted', self.client.get_goal_status_text())
+
+    def test_4_bad_goals(self):
+        p = Point(0.8, -0.1, 1.6)
+        cases = [
+            (self.goal(Point(float('nan'), 0, 0)), ReachToolTipResult.INVALID_GOAL, 'NaN'),
+            (self.goal(p, frame='no_such_frame'), ReachToolTipResult.TF_ERROR, 'no_such_frame'),
+            (self.goal(p, constraint='sideways'), ReachToolTipResult.INVALID_GOAL, 'sideways'),
+            (self.goal(p, constraint='near_reference'), ReachToolTipResult.INVALID_GOAL, 'reference'),
+            (self.goal(p, constraint='fixed_joints', joint_weights=[1.0]), ReachToolTipResult.INVALID_GOAL,
+             'joint_weights'),
+        ]
+        for g, code, text in cases:
+            state, res = self.run_goal(g)
+            self.assertEqual(state, actionlib.GoalStatus.ABORTED, text)
+            self.assertEqual(res.error_code, code, res.message)
+            self.assertIn(text, self.client.get_goal_status_text())
+        # far outside the workspace: best effort, never a command outside the joint limits
+        state, res = self.run_goal(self.goal(Point(5.0, 5.0, 5.0)))
+        self.assertEqual(state, actionlib.GoalStatus.ABORTED)
+        self.assertEqual(res.error_code, ReachToolTipResult.UNREACHABLE)
+        self.assertGreater(res.tip_error, 1.0)
+        limits = {'r_shoulder_pan_joint': (-2.2854, 0.7146), 'r_shoulder_lift_joint': (-0.5236, 1.3963),
+                  'r_upper_arm_roll_joint': (-3.9, 0.8), 'r_elbow_flex_joint': (-2.3213, 0.0),
+                  'r_wrist_flex_joint': (-2.18, 0.0)}
+        for name, q in zip(res.joint_names, res.command):
+            if name in limits:
+                self.assertGreaterEqual(q, limits[name][0] - 1e-9, name)
+                self.assertLessEqual(q, limits[name][1] + 1e-9, name)
+        # and the server still serves
+        target = self.reachable_target([0.05, 0.0, 0.0, 0.05, 0.0, 0.0, 0.0])
+        state, res = self.run_goal(self.goal(target, iterations=30))
+        self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message)
+
+
+if __name__ == '__main__':
+    rospy.init_node('test_tool_tip_controller')
+    rostest.rosrun('tbnpb_control', 'tool_tip_controller', Controller)
