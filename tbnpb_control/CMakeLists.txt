@@ -17,10 +17,11 @@ catkin_package(
   CATKIN_DEPENDS ${ROS_DEPS})
 
 # libtbnpb_control_core: the tool-tip optimiser over a TBNPB model (libtbnpb_core), no ROS.
-add_library(tbnpb_control_core src/optimizer.cpp)
+# and the geometric baseline (urdfdom).
+add_library(tbnpb_control_core src/optimizer.cpp src/geometric_model.cpp)
 target_include_directories(tbnpb_control_core PUBLIC include)
-target_include_directories(tbnpb_control_core SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
-target_link_libraries(tbnpb_control_core ${catkin_LIBRARIES} OpenMP::OpenMP_CXX)
+target_include_directories(tbnpb_control_core SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS})
+target_link_libraries(tbnpb_control_core ${catkin_LIBRARIES} ${URDFDOM_LIBRARIES} OpenMP::OpenMP_CXX)
 target_compile_options(tbnpb_control_core PRIVATE -Wall -Wextra)
 add_dependencies(tbnpb_control_core ${catkin_EXPORTED_TARGETS})
 
@@ -48,6 +49,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(tbnpb_control_optimizer_test test/optimizer_test.cpp)
   target_link_libraries(tbnpb_control_optimizer_test tbnpb_control_core)
   target_compile_options(tbnpb_control_optimizer_test PRIVATE -Wall -Wextra)
+  catkin_add_gtest(tbnpb_control_geometric_test test/geometric_model_test.cpp)
+  target_link_libraries(tbnpb_control_geometric_test tbnpb_control_core)
+  target_compile_options(tbnpb_control_geometric_test PRIVATE -Wall -Wextra)
+  target_compile_definitions(tbnpb_control_geometric_test PRIVATE
+                             TBNPB_TEST_URDF="${PROJECT_SOURCE_DIR}/../tbnpb_sim/urdf/pr2_arm.urdf")
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch)
 

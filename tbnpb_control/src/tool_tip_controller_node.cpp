@@ -5,7 +5,8 @@
 // Publishes   command (trajectory_msgs/JointTrajectory; remap to /r_arm_controller/command)
 // Action      ~reach (tbnpb_msgs/ReachToolTip)
 // The model comes from ~model_path (the file the learning node uses) and is reloaded when the
-// file changes.
+// file changes. ~mode geometric solves with the geometric baseline instead (a rigid tool of
+// ~geometric_l_tool / ~geometric_phi_tool on the URDF's kinematics).
 #include <actionlib/server/simple_action_server.h>
 #include <geometry_msgs/PointStamped.h>
 #include <ros/ros.h>
@@ -25,6 +26,7 @@
 #include <memory>
 #include <mutex>
 
+#include "tbnpb_control/geometric_model.h"
 #include "tbnpb_control/optimizer.h"
 #include "tbnpb_learning/model_io.h"
 
@@ -47,6 +49,11 @@ class ToolTipController {
     pnh_.param("gamma_max", defaults_.gamma_max, defaults_.gamma_max);
     pnh_.param("alpha", defaults_.alpha, 0.0);
     pnh_.param("refine", defaults_.refine, false);
+    pnh_.param<std::string>("mode", mode_, "tbnpb");
+    pnh_.param("geometric_l_tool", tool_.l_tool, 0.5);
+    pnh_.param("geometric_phi_tool", tool_.phi_tool, 0.0);
+    pnh_.param("geometric_psi_tool", tool_.psi_tool, 0.0);
+    if (mode_ != "tbnpb" && mode_ != "geometric") throw std::runtime_error("'~mode' must be tbnpb or geometric");
     double stream_rate = 5.0;
     pnh_.param("stream_rate", stream_rate, 5.0);
     if (!(trajectory_duration_ > 0 && goal_tolerance_ > 0 && arrival_tolerance_ > 0 && arrival_timeout_ > 0 &&
@@ -81,8 +88,12 @@ class ToolTipController {
   void readLimits() {
     std::string xml;
     if (!nh_.getParam("robot_description", xml)) {
+      if (mode_ == "geometric") throw std::runtime_error("the geometric mode needs robot_description");
       ROS_WARN("tool_tip_controller: no robot_description: commands are not bounded by joint limits");
       return;
+    }
+    if (mode_ == "geometric") {
+      geometric_ = std::make_unique<GeometricModel>(xml, model_->frame_id, tool_frame_, model_->joint_names);
     }
     const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
     if (!urdf) throw std::runtime_error("robot_description is not a valid URDF");
@@ -137,6 +148,13 @@ class ToolTipController {
     }
     u_cur_ = u;
     have_u_ = true;
+    if (geometric_) {
+      for (const auto& held : geometric_->heldJoints()) {
+        const auto it = std::find(msg->name.begin(), msg->name.end(), held);
+        if (it != msg->name.end())
+          geometric_->setHeldJoint(held, msg->position[static_cast<size_t>(it - msg->name.begin())]);
+      }
+    }
   }
 
   void onGraspingState(const tbnpb_msgs::GraspingState::ConstPtr& msg) {
@@ -195,14 +213,18 @@ class ToolTipController {
       return fail(Result::INVALID_GOAL, "the target contains NaN or Inf");
     }
     std::shared_ptr<const tbnpb::TbnpbModel> model;
+    std::unique_ptr<GeometricModel> geometric;  // a copy: joint states update the held joints
     VectorD u_cur, p;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       model = model_;
+      if (geometric_) geometric = std::make_unique<GeometricModel>(*geometric_);
       if (!have_u_) return fail(Result::INVALID_GOAL, "no joint states of the model's joints yet");
-      if (!have_p_) return fail(Result::NO_GRASPING_STATE, "no grasping state yet (is the learning node running?)");
+      if (!have_p_ && !geometric_) {
+        return fail(Result::NO_GRASPING_STATE, "no grasping state yet (is the learning node running?)");
+      }
       u_cur = u_cur_;
-      p = p_;
+      p = have_p_ ? p_ : VectorD::Zero(model->dimP());
     }
     if (!model) return fail(Result::NO_MODEL, "no model");
     OptimizerConfig cfg;
@@ -221,18 +243,29 @@ class ToolTipController {
     ToolTipOptimizer opt(*model);
     OptimizerResult r;
     try {
-      r = opt.solve(u_cur, p, x_ref, cfg, [&](const IterationReport& it) {
-        tbnpb_msgs::ReachToolTipFeedback fb;
-        fb.iteration = static_cast<uint32_t>(it.iteration);
-        fb.loss = it.loss;
-        fb.estimated_tip.header.frame_id = model->frame_id;
-        fb.estimated_tip.header.stamp = ros::Time::now();
-        fb.estimated_tip.point.x = it.tip[0];
-        fb.estimated_tip.point.y = it.tip[1];
-        fb.estimated_tip.point.z = it.tip[2];
-        server_->publishFeedback(fb);
-        return !server_->isPreemptRequested() && ros::ok();
-      });
+      if (geometric) {
+        // The baseline: a rigid tool on the URDF's kinematics, numerical IK.
+        const IkResult ik = geometric->solve(u_cur, x_ref, tool_);
+        r.u = ik.u;
+        r.tip = ik.tip;
+        r.tip_error = ik.tip_error;
+        r.loss = ik.tip_error;
+        r.iterations = ik.iterations;
+        r.stop_reason = "geometric IK";
+      } else {
+        r = opt.solve(u_cur, p, x_ref, cfg, [&](const IterationReport& it) {
+          tbnpb_msgs::ReachToolTipFeedback fb;
+          fb.iteration = static_cast<uint32_t>(it.iteration);
+          fb.loss = it.loss;
+          fb.estimated_tip.header.frame_id = model->frame_id;
+          fb.estimated_tip.header.stamp = ros::Time::now();
+          fb.estimated_tip.point.x = it.tip[0];
+          fb.estimated_tip.point.y = it.tip[1];
+          fb.estimated_tip.point.z = it.tip[2];
+          server_->publishFeedback(fb);
+          return !server_->isPreemptRequested() && ros::ok();
+        });
+      }
     } catch (const std::invalid_argument& e) {
       return fail(Result::INVALID_GOAL, e.what());
     }
@@ -351,6 +384,9 @@ class ToolTipController {
   VectorD u_cur_, p_;
   bool have_u_ = false, have_p_ = false, have_stream_target_ = false;
   geometry_msgs::PointStamped stream_target_;
+  std::string mode_ = "tbnpb", tool_frame_ = "r_gripper_tool_frame";
+  RigidTool tool_;
+  std::unique_ptr<GeometricModel> geometric_;
   ros::Publisher command_pub_;
   ros::Subscriber js_sub_, state_sub_, target_sub_;
   ros::WallTimer reload_timer_;

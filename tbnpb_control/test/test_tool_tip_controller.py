@@ -115,6 +115,21 @@ class Controller(unittest.TestCase):
         state, res = self.run_goal(self.goal(target, iterations=30))
         self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message)
 
+    def test_5_geometric_baseline(self):
+        client = actionlib.SimpleActionClient('/tbnpb/controller_geometric/reach', ReachToolTipAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(TIMEOUT)))
+        target = self.reachable_target([-0.1, 0.1, 0.1, -0.1, 0.0, 0.1, 0.0])
+        client.send_goal(self.goal(target, execute=True))
+        self.assertTrue(client.wait_for_result(rospy.Duration(60.0)))
+        res = client.get_result()
+        self.assertEqual(client.get_state(), actionlib.GoalStatus.SUCCEEDED, res.message)
+        self.assertIn('geometric', res.message)
+        rospy.sleep(1.5)
+        t = self.truth.point
+        # the rigid tool is the simulator's duster at rest: the cloth's swing and the learned
+        # model's ~2 mm (the target came from it) remain
+        self.assertLess(math.dist((t.x, t.y, t.z), (target.x, target.y, target.z)), TRUTH_TOLERANCE)
+
 
 if __name__ == '__main__':
     rospy.init_node('test_tool_tip_controller')
