@@ -130,6 +130,28 @@ class Controller(unittest.TestCase):
         # model's ~2 mm (the target came from it) remain
         self.assertLess(math.dist((t.x, t.y, t.z), (target.x, target.y, target.z)), TRUTH_TOLERANCE)
 
+    def test_6_streaming_target(self):
+        # targets on ~target are tracked at ~stream_rate while no goal is active
+        pub = rospy.Publisher('/tbnpb/controller/target', PointStamped, queue_size=1)
+        deadline = rospy.Time.now() + rospy.Duration(TIMEOUT)
+        while pub.get_num_connections() == 0 and rospy.Time.now() < deadline:
+            rospy.sleep(0.05)
+        target = self.reachable_target([0.1, 0.1, -0.1, 0.1, 0.0, -0.1, 0.0])
+        msg = PointStamped(point=target)
+        msg.header.frame_id = 'base_link'
+        start = self.truth.point
+        d0 = math.dist((start.x, start.y, start.z), (target.x, target.y, target.z))
+        end = rospy.Time.now() + rospy.Duration(10.0)
+        while rospy.Time.now() < end:
+            msg.header.stamp = rospy.Time.now()
+            pub.publish(msg)
+            rospy.sleep(0.2)
+        t = self.truth.point
+        d = math.dist((t.x, t.y, t.z), (target.x, target.y, target.z))
+        # the paper's 10 x 30 per cycle, re-solved from wherever the arm is: it closes in
+        self.assertLess(d, min(0.5 * d0, TRUTH_TOLERANCE + 0.02),
+                        'streaming: %.1f mm from the target after 10 s (started %.1f mm)' % (1e3 * d, 1e3 * d0))
+
 
 if __name__ == '__main__':
     rospy.init_node('test_tool_tip_controller')
