@@ -1,6 +1,7 @@
 #include "tbnpb_perception/ros/tip_output.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <tf2/exceptions.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
@@ -13,6 +14,24 @@ TipOutput::TipOutput(const std::string& target_frame, double tf_timeout, double 
     buffer_ = std::make_unique<tf2_ros::Buffer>();
     listener_ = std::make_unique<tf2_ros::TransformListener>(*buffer_);
   }
+}
+
+std::unique_ptr<TipOutput> TipOutput::fromParams(const ros::NodeHandle& pnh, const std::string& name) {
+  std::string target_frame;
+  double tf_timeout, surface_offset;
+  pnh.param<std::string>("target_frame", target_frame, "base_link");
+  pnh.param("tf_timeout", tf_timeout, 0.1);
+  pnh.param("surface_offset", surface_offset, 0.0);
+  if (!std::isfinite(tf_timeout) || tf_timeout < 0.0 || tf_timeout > 10.0 || !std::isfinite(surface_offset) ||
+      std::abs(surface_offset) > 1.0) {
+    ROS_ERROR_NAMED(name,
+                    "%s: ~tf_timeout must lie in [0, 10] s and ~surface_offset in [-1, 1] m (got %g, %g); "
+                    "using 0.1 and 0",
+                    name.c_str(), tf_timeout, surface_offset);
+    tf_timeout = 0.1;
+    surface_offset = 0.0;
+  }
+  return std::make_unique<TipOutput>(target_frame, tf_timeout, surface_offset);
 }
 
 bool TipOutput::toTarget(const std_msgs::Header& cloud_header, const TipResult& result,

@@ -23,19 +23,7 @@ class ToolTipCentroidNodelet : public nodelet_topic_tools::NodeletLazy {
  protected:
   void onInit() override {
     NodeletLazy::onInit();
-    std::string target_frame;
-    double tf_timeout, surface_offset;
-    pnh_->param<std::string>("target_frame", target_frame, "base_link");
-    pnh_->param("tf_timeout", tf_timeout, 0.1);
-    pnh_->param("surface_offset", surface_offset, 0.0);
-    if (!std::isfinite(tf_timeout) || tf_timeout < 0.0 || tf_timeout > 10.0 || !std::isfinite(surface_offset) ||
-        std::abs(surface_offset) > 1.0) {
-      NODELET_ERROR("~tf_timeout must lie in [0, 10] s and ~surface_offset in [-1, 1] m (got %g, %g); using 0.1 and 0",
-                    tf_timeout, surface_offset);
-      tf_timeout = 0.1;
-      surface_offset = 0.0;
-    }
-    output_ = std::make_unique<TipOutput>(target_frame, tf_timeout, surface_offset);
+    output_ = TipOutput::fromParams(*pnh_, getName());
     pub_ = advertise<geometry_msgs::PointStamped>(*pnh_, "output", 1);
     marker_pub_ = advertise<visualization_msgs::Marker>(*pnh_, "marker", 1);
     onInitPostProcess();

@@ -23,6 +23,11 @@ class TipOutput {
   /// radius for a ball); 0 publishes the centroid itself.
   TipOutput(const std::string& target_frame, double tf_timeout, double surface_offset = 0.0);
 
+  /// From the private parameters ~target_frame (base_link), ~tf_timeout (0.1 s, within [0, 10]) and
+  /// ~surface_offset (0 m, within [-1, 1]); out-of-range values are reported (logged as `name`) and replaced by
+  /// the defaults.
+  static std::unique_ptr<TipOutput> fromParams(const ros::NodeHandle& pnh, const std::string& name);
+
   /// The tip of result (in cloud_header's frame, at its stamp) in the target frame. False, with why, when the cloud
   /// has no frame or tf cannot transform (unknown frame, extrapolation, timeout).
   bool toTarget(const std_msgs::Header& cloud_header, const TipResult& result, geometry_msgs::PointStamped* out,
