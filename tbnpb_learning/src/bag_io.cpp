@@ -19,8 +19,8 @@ Dataset readBag(const std::string& path, const std::string& topic) {
     throw DatasetError("cannot read bag " + path + ": " + e.what());
   }
   Dataset data;
-  std::ostringstream errors;
-  int n_errors = 0, index = 0;
+  BadEntries bad("message");
+  int index = 0;
   try {
     rosbag::View view = topic.empty() ? rosbag::View(bag, rosbag::TypeQuery("tbnpb_msgs/ToolTipSample"))
                                       : rosbag::View(bag, rosbag::TopicQuery(topic));
@@ -56,20 +56,13 @@ Dataset readBag(const std::string& path, const std::string& topic) {
       if (!why.empty()) {
         char stamp[64];
         std::snprintf(stamp, sizeof(stamp), "%.3f", m.getTime().toSec());
-        if (n_errors < 20)
-          errors << "\n  message " << index << " on " << m.getTopic() << " at " << stamp << ": " << why;
-        ++n_errors;
+        bad.add("message " + std::to_string(index) + " on " + m.getTopic() + " at " + stamp, why);
       }
     }
   } catch (const rosbag::BagException& e) {
     throw DatasetError("cannot read bag " + path + ": " + e.what());
   }
-  if (n_errors > 0) {
-    std::ostringstream msg;
-    msg << path << ": " << n_errors << " bad message" << (n_errors > 1 ? "s" : "") << errors.str();
-    if (n_errors > 20) msg << "\n  ... and " << n_errors - 20 << " more";
-    throw DatasetError(msg.str());
-  }
+  bad.raiseIfAny(path);
   if (data.size() == 0) throw DatasetError(path + " holds no tbnpb_msgs/ToolTipSample messages");
   return data;
 }

@@ -79,6 +79,18 @@ bool parseDouble(const std::string& s, double& v) {
 
 }  // namespace
 
+void BadEntries::add(const std::string& where, const std::string& why) {
+  if (count_ < 20) listed_ += "\n  " + where + ": " + why;
+  ++count_;
+}
+
+void BadEntries::raiseIfAny(const std::string& path) const {
+  if (count_ == 0) return;
+  std::string msg = path + ": " + std::to_string(count_) + " bad " + noun_ + (count_ > 1 ? "s" : "") + listed_;
+  if (count_ > 20) msg += "\n  ... and " + std::to_string(count_ - 20) + " more";
+  throw DatasetError(msg);
+}
+
 Dataset readCsv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw DatasetError("cannot open dataset " + path + ": " + std::strerror(errno));
@@ -98,8 +110,7 @@ Dataset readCsv(const std::string& path) {
   }
 
   Dataset data;
-  std::ostringstream errors;
-  int n_errors = 0;
+  BadEntries bad("row");
   int line_no = 1;
   VectorD u(dim_u), x(3);
   while (std::getline(in, line)) {
@@ -127,18 +138,12 @@ Dataset readCsv(const std::string& path) {
       }
     }
     if (!why.empty()) {
-      if (n_errors < 20) errors << "\n  line " << line_no << ": " << why;
-      ++n_errors;
+      bad.add("line " + std::to_string(line_no), why);
       continue;
     }
     data.add(trim(f[0]), u, x);
   }
-  if (n_errors > 0) {
-    std::ostringstream msg;
-    msg << path << ": " << n_errors << " bad row" << (n_errors > 1 ? "s" : "") << errors.str();
-    if (n_errors > 20) msg << "\n  ... and " << n_errors - 20 << " more";
-    throw DatasetError(msg.str());
-  }
+  bad.raiseIfAny(path);
   if (data.size() == 0) throw DatasetError(path + " has a header but no samples");
   return data;
 }

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tbnpb_learning/types.h"
@@ -32,6 +33,21 @@ struct Dataset {
 class DatasetError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// Collects what is wrong with the entries of a file (rows, messages) and raises one
+// DatasetError listing the first 20 with where they are, and how many more there were.
+class BadEntries {
+ public:
+  explicit BadEntries(std::string noun) : noun_(std::move(noun)) {}
+  void add(const std::string& where, const std::string& why);
+  // Throws DatasetError("<path>: N bad <noun>s\n  <where>: <why>...") if anything was added.
+  void raiseIfAny(const std::string& path) const;
+
+ private:
+  std::string noun_;
+  std::string listed_;
+  int count_ = 0;
 };
 
 // Reads a CSV dataset. Every bad row (wrong field count, not a number, NaN/Inf, empty label)
