@@ -70,26 +70,15 @@ LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   }
   estimate_period_ = 1.0 / estimate_rate;
 
-  // The updater's values: parameters first (dynamic_reconfigure then starts from them).
-  double c_deg = 10.0;
-  pnh_.param("c_collect_deg", c_deg, 10.0);
-  updater_config_.c_collect = c_deg * kDeg;
-  pnh_.param("n_thre", updater_config_.n_thre, updater_config_.n_thre);
-  pnh_.param("n_max", updater_config_.n_max, updater_config_.n_max);
-  pnh_.param("n_epoch", updater_config_.n_epoch, updater_config_.n_epoch);
-  pnh_.param("lr_p", updater_config_.lr_p, updater_config_.lr_p);
-  pnh_.param("lr_w", updater_config_.lr_w, updater_config_.lr_w);
-  pnh_.param("momentum", updater_config_.momentum, updater_config_.momentum);
-  pnh_.param("enabled", updater_config_.enabled, true);
-  std::string mode = "p";
-  pnh_.param<std::string>("mode", mode, "p");
+  // The updater's values: the ~parameters of the dynamic_reconfigure config (cfg/Updater.cfg
+  // names and defaults); the server then starts from them.
+  tbnpb_learning::UpdaterConfig rc = tbnpb_learning::UpdaterConfig::__getDefault__();
+  rc.__fromServer__(pnh_);
   try {
-    updater_config_.mode = updateModeFromName(mode);
+    updater_config_ = fromReconfigure(rc);
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(std::string("'~mode': ") + e.what());
+    throw std::runtime_error(std::string("updater parameters: ") + e.what());
   }
-  const std::string why = updater_config_.validate();
-  if (!why.empty()) throw std::runtime_error("updater parameters: " + why);
 
   std::shared_ptr<const TbnpbModel> model;
   try {
@@ -135,16 +124,6 @@ LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
 
   reconfigure_server_ =
       std::make_unique<dynamic_reconfigure::Server<tbnpb_learning::UpdaterConfig>>(reconfigure_mutex_, pnh_);
-  tbnpb_learning::UpdaterConfig rc;
-  rc.enabled = updater_config_.enabled;
-  rc.c_collect_deg = c_deg;
-  rc.n_thre = updater_config_.n_thre;
-  rc.n_max = updater_config_.n_max;
-  rc.n_epoch = updater_config_.n_epoch;
-  rc.lr_p = updater_config_.lr_p;
-  rc.lr_w = updater_config_.lr_w;
-  rc.momentum = updater_config_.momentum;
-  rc.mode = updateModeName(updater_config_.mode);
   {
     boost::recursive_mutex::scoped_lock lock(reconfigure_mutex_);
     reconfigure_server_->updateConfig(rc);
@@ -651,18 +630,25 @@ void LearningNode::train(const tbnpb_msgs::TrainGoalConstPtr& goal) {
   }
 }
 
+UpdaterConfig LearningNode::fromReconfigure(const tbnpb_learning::UpdaterConfig& c) {
+  UpdaterConfig u;
+  u.enabled = c.enabled;
+  u.c_collect = c.c_collect_deg * kDeg;
+  u.n_thre = c.n_thre;
+  u.n_max = c.n_max;
+  u.n_epoch = c.n_epoch;
+  u.lr_p = c.lr_p;
+  u.lr_w = c.lr_w;
+  u.momentum = c.momentum;
+  u.mode = updateModeFromName(c.mode);
+  const std::string why = u.validate();
+  if (!why.empty()) throw std::invalid_argument(why);
+  return u;
+}
+
 void LearningNode::reconfigure(tbnpb_learning::UpdaterConfig& c, uint32_t) {
-  UpdaterConfig next;
-  next.enabled = c.enabled;
-  next.c_collect = c.c_collect_deg * kDeg;
-  next.n_thre = c.n_thre;
-  next.n_max = c.n_max;
-  next.n_epoch = c.n_epoch;
-  next.lr_p = c.lr_p;
-  next.lr_w = c.lr_w;
-  next.momentum = c.momentum;
   try {
-    next.mode = updateModeFromName(c.mode);
+    const UpdaterConfig next = fromReconfigure(c);
     std::lock_guard<std::mutex> lock(mutex_);
     updater_->setConfig(next);
     updater_config_ = next;

@@ -54,6 +54,8 @@ class LearningNode {
   bool saveState(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   void train(const tbnpb_msgs::TrainGoalConstPtr& goal);
   void reconfigure(tbnpb_learning::UpdaterConfig& config, uint32_t level);
+  // The updater's values from their dynamic_reconfigure form; throws std::invalid_argument.
+  static UpdaterConfig fromReconfigure(const tbnpb_learning::UpdaterConfig& c);
 
   // Maps named joint positions onto the model's u; false (and why) when a joint is missing.
   bool commandFromNames(const std::vector<std::string>& names, const std::vector<double>& positions, VectorD& u,
