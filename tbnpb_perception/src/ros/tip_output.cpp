@@ -34,6 +34,15 @@ std::unique_ptr<TipOutput> TipOutput::fromParams(const ros::NodeHandle& pnh, con
   return std::make_unique<TipOutput>(target_frame, tf_timeout, surface_offset);
 }
 
+bool TipOutput::publish(const std_msgs::Header& cloud_header, const TipResult& result, const ros::Publisher& tip_pub,
+                        const ros::Publisher& marker_pub, const std::string& ns, std::string* why) {
+  geometry_msgs::PointStamped tip;
+  if (!toTarget(cloud_header, result, &tip, why)) return false;
+  tip_pub.publish(tip);
+  if (marker_pub.getNumSubscribers() > 0) marker_pub.publish(tipMarker(tip, result, ns));
+  return true;
+}
+
 bool TipOutput::toTarget(const std_msgs::Header& cloud_header, const TipResult& result,
                          geometry_msgs::PointStamped* out, std::string* why) {
   if (!result.found()) {

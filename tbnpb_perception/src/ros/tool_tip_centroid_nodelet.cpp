@@ -53,14 +53,11 @@ class ToolTipCentroidNodelet : public nodelet_topic_tools::NodeletLazy {
       }
       clusterStats(points_, nullptr, &result);
     }
-    geometry_msgs::PointStamped tip;
     std::string why;
-    if (!output_->toTarget(msg->header, result, &tip, &why)) {
+    if (!output_->publish(msg->header, result, pub_, marker_pub_, getName(), &why)) {
       NODELET_WARN_THROTTLE(5.0, "tip not published: %s", why.c_str());
       return;
     }
-    pub_.publish(tip);
-    if (marker_pub_.getNumSubscribers() > 0) marker_pub_.publish(tipMarker(tip, result, getName()));
   }
 
   std::mutex mutex_;  // the point buffer (callbacks may run on several threads)

@@ -88,14 +88,11 @@ class ToolTipDetectorNodelet : public nodelet_topic_tools::NodeletLazy {
         if (num_pub_.getNumSubscribers() > 0) publishNum(result);
         return;
     }
-    geometry_msgs::PointStamped tip;
     std::string why;
-    if (!output_->toTarget(msg->header, result, &tip, &why)) {
+    if (!output_->publish(msg->header, result, pub_, marker_pub_, getName(), &why)) {
       NODELET_WARN_THROTTLE(5.0, "tip not published: %s", why.c_str());
       return;
     }
-    pub_.publish(tip);
-    if (marker_pub_.getNumSubscribers() > 0) marker_pub_.publish(tipMarker(tip, result, getName()));
     if (num_pub_.getNumSubscribers() > 0) publishNum(result);
   }
 

@@ -33,6 +33,11 @@ class TipOutput {
   bool toTarget(const std_msgs::Header& cloud_header, const TipResult& result, geometry_msgs::PointStamped* out,
                 std::string* why);
 
+  /// toTarget, then publish the tip on tip_pub and, when someone listens, its marker (namespace ns) on marker_pub.
+  /// False, with why, when nothing was published.
+  bool publish(const std_msgs::Header& cloud_header, const TipResult& result, const ros::Publisher& tip_pub,
+               const ros::Publisher& marker_pub, const std::string& ns, std::string* why);
+
   const std::string& targetFrame() const { return target_frame_; }
 
  private:
