@@ -31,6 +31,7 @@ if(TBNPB_SIMD AND EXISTS /proc/cpuinfo)
 endif()
 set(TBNPB_EIGEN_DEFS EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=0)
 
+catkin_python_setup()
 generate_dynamic_reconfigure_options(cfg/Updater.cfg)
 
 catkin_package(

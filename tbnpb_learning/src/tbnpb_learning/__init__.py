@@ -1,0 +1,1 @@
+"""Python helpers of tbnpb_learning."""
