@@ -6,6 +6,10 @@ catkin_package()
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  add_rostest(rostest/robot_model.test)
-  add_rostest(rostest/demo_graph.test)
+  # Every whole-graph test in rostest/; CONFIGURE_DEPENDS makes the build notice a new file.
+  file(GLOB tbnpb_graph_tests RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS rostest/*.test)
+  list(SORT tbnpb_graph_tests)
+  foreach(t ${tbnpb_graph_tests})
+    add_rostest(${t})
+  endforeach()
 endif()
