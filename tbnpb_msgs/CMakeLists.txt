@@ -9,7 +9,7 @@ find_program(LCM_GEN lcm-gen REQUIRED)
 add_message_files(FILES GraspingState.msg GraspState.msg ToolTipSample.msg)
 add_service_files(FILES
   ApplyDisturbance.srv EstimateToolTip.srv GetModelInfo.srv JointToMuscle.srv
-  SetGraspState.srv SetParametricBias.srv UpdateGraspingState.srv)
+  MoveAndSettle.srv SetGraspState.srv SetParametricBias.srv UpdateGraspingState.srv)
 add_action_files(FILES ReachToolTip.action Train.action)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
 

@@ -3,6 +3,8 @@ dt: 0.001                 # physics step [s]
 joint_state_rate: 100.0   # [Hz]
 camera_rate: 15.0         # [Hz]
 ground_truth_rate: 50.0   # [Hz]
+clock_rate: 1000.0        # [Hz] of /clock with use_sim_time (simulated time); fast runs lower it
+                          # so that Python nodes keep up with the clock
 camera_noise: true
 scene_objects: true
 initial_positions:        # torso up, the head on the workspace; the arm holds a (0.5 m, 30 deg) duster's

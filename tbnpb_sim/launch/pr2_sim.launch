@@ -3,6 +3,8 @@
        simulator node. (launch_scripts/launch/sim.launch adds rviz.) -->
   <arg name="use_sim_time" default="false" doc="publish /clock and run on simulated time"/>
   <arg name="real_time_factor" default="1.0" doc="0 = as fast as possible (needs use_sim_time)"/>
+  <arg name="clock_rate" default="1000.0" doc="[Hz] of /clock with use_sim_time (lower for fast runs)"/>
+  <arg name="camera_rate" default="15.0" doc="[Hz] of the head camera's cloud"/>
   <arg name="tool_type" default="normal"/>
   <arg name="l_tool" default="0.5"/>
   <arg name="phi_tool" default="0.5236" doc="[rad]"/>
@@ -19,6 +21,8 @@
     <rosparam file="$(find tbnpb_sim)/config/pr2_sim.yaml" command="load"/>
     <rosparam if="$(eval profile == 'real')" file="$(find tbnpb_sim)/config/real_profile.yaml" command="load"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="clock_rate" value="$(arg clock_rate)"/>
+    <param name="camera_rate" value="$(arg camera_rate)"/>
     <param name="tool_type" value="$(arg tool_type)"/>
     <param name="l_tool" value="$(arg l_tool)"/>
     <param name="phi_tool" value="$(arg phi_tool)"/>

@@ -16,6 +16,7 @@
 #include <std_srvs/Trigger.h>
 #include <tbnpb_msgs/ApplyDisturbance.h>
 #include <tbnpb_msgs/GraspState.h>
+#include <tbnpb_msgs/MoveAndSettle.h>
 #include <tbnpb_msgs/SetGraspState.h>
 #include <trajectory_msgs/JointTrajectory.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -65,11 +66,14 @@ class Pr2SimNode {
       ROS_WARN("pr2_sim: ~real_time_factor 0 needs /use_sim_time; running in real time");
       rtf_ = 1.0;
     }
-    double js_rate = 100, cam_rate = 15, gt_rate = 50;
+    double js_rate = 100, cam_rate = 15, gt_rate = 50, clock_rate = 1000;
+    pnh_.param("clock_rate", clock_rate, 1000.0);
     pnh_.param("joint_state_rate", js_rate, 100.0);
     pnh_.param("camera_rate", cam_rate, 15.0);
     pnh_.param("ground_truth_rate", gt_rate, 50.0);
-    if (!(js_rate > 0 && cam_rate > 0 && gt_rate > 0)) throw std::runtime_error("publish rates must be > 0");
+    if (!(js_rate > 0 && cam_rate > 0 && gt_rate > 0 && clock_rate > 0))
+      throw std::runtime_error("publish rates must be > 0");
+    clock_period_ = 1.0 / clock_rate;
     js_period_ = 1.0 / js_rate;
     cam_period_ = 1.0 / cam_rate;
     gt_period_ = 1.0 / gt_rate;
@@ -102,6 +106,7 @@ class Pr2SimNode {
     srvs_.push_back(pnh_.advertiseService("reset", &Pr2SimNode::reset, this));
     srvs_.push_back(pnh_.advertiseService("pause", &Pr2SimNode::pause, this));
     srvs_.push_back(pnh_.advertiseService("step", &Pr2SimNode::step, this));
+    srvs_.push_back(pnh_.advertiseService("move_and_settle", &Pr2SimNode::moveAndSettle, this));
     pnh_.param("step_duration", step_duration_, 0.1);
     ROS_INFO("pr2_sim: %s control, %s duster (l %.2f m, phi %.0f deg), camera %dx%d at %.0f Hz, %s",
              sp.control_mode.c_str(), g.tool_type.c_str(), g.l_tool, g.phi_tool * 180 / M_PI, w, h, cam_rate,
@@ -142,7 +147,8 @@ class Pr2SimNode {
   void publishAll(bool force) {
     const double t = sim_->time();
     const ros::Time now = stamp();
-    if (sim_time_) {
+    if (sim_time_ && (force || t >= next_clock_ - 1e-9)) {
+      next_clock_ = t + clock_period_;
       rosgraph_msgs::Clock c;
       c.clock = now;
       clock_pub_.publish(c);
@@ -349,7 +355,7 @@ class Pr2SimNode {
   bool reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     sim_->reset();
-    next_js_ = next_cam_ = next_gt_ = 0;
+    next_js_ = next_cam_ = next_gt_ = next_clock_ = 0;
     res.success = true;
     res.message = "simulation reset";
     return true;
@@ -376,6 +382,50 @@ class Pr2SimNode {
     return true;
   }
 
+  // Moves the arm and steps the simulation synchronously (holding the lock, so the run loop
+  // waits) until the tool has settled; every topic keeps being published on the way.
+  bool moveAndSettle(tbnpb_msgs::MoveAndSettle::Request& req, tbnpb_msgs::MoveAndSettle::Response& res) {
+    if (!(req.move_time > 0 && req.settle_time >= 0 && req.move_time + req.settle_time <= 30.0)) {
+      res.success = false;
+      res.message = "need move_time > 0, settle_time >= 0 and move_time + settle_time <= 30 s";
+      return true;
+    }
+    Trajectory t;
+    t.joints = req.joint_names;
+    t.times = {req.move_time};
+    t.positions = {req.positions};
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string why;
+    bool clamped = false;
+    if (!sim_->setTrajectory(t, why, &clamped)) {
+      res.success = false;
+      res.message = "cannot move: " + why;
+      return true;
+    }
+    const double dt = sim_->params().dt;
+    const long steps = std::lround((req.move_time + req.settle_time) / dt);
+    const long last = std::max(0L, steps - std::lround(0.1 / dt));
+    Eigen::Vector3d before = sim_->tipInModelFrame();
+    for (long k = 0; k < steps && ros::ok(); ++k) {
+      if (k == last) before = sim_->tipInModelFrame();
+      sim_->step();
+      publishAll(false);
+    }
+    const Eigen::Vector3d x = sim_->tipInModelFrame();
+    res.tip.header.stamp = stamp();
+    res.tip.header.frame_id = sim_->params().model_frame;
+    res.tip.point.x = x.x();
+    res.tip.point.y = x.y();
+    res.tip.point.z = x.z();
+    res.residual_motion = (x - before).norm();
+    res.grasp = toMsg(sim_->grasp());
+    res.grasp.header.stamp = res.tip.header.stamp;
+    res.clamped = clamped;
+    res.success = true;
+    res.message = "settled after " + std::to_string(req.move_time + req.settle_time) + " s";
+    return true;
+  }
+
   ros::NodeHandle nh_, pnh_;
   std::unique_ptr<RobotModel> model_;
   std::unique_ptr<Pr2Sim> sim_;
@@ -385,6 +435,7 @@ class Pr2SimNode {
   bool sim_time_ = false, paused_ = false, camera_noise_ = true;
   int pending_steps_ = 0;
   double rtf_ = 1.0, js_period_ = 0.01, cam_period_ = 1.0 / 15, gt_period_ = 0.02, step_duration_ = 0.1;
+  double clock_period_ = 0.001, next_clock_ = 0;
   double next_js_ = 0, next_cam_ = 0, next_gt_ = 0, next_marker_ = 0;
   ros::Publisher js_pub_, cloud_pub_, tip_pub_, grasp_pub_, clock_pub_, marker_pub_;
   ros::Subscriber traj_sub_, target_sub_;
