@@ -1,0 +1,115 @@
+"""Data collection for TBNPB training, without ROS: postures to visit and the resumable CSV.
+
+The postures of one grasping state are a seeded random walk inside a box around a working
+posture, intersected with the joint limits. A walk (rather than independent draws) keeps each
+move short, so the duster settles quickly, while a few hundred steps still cover the box. The
+sequence depends only on (seed, state index), so a resumed collection visits exactly the
+postures an uninterrupted one would have.
+
+The CSV is the learning tools' format (header grasp,u0..u{n-1},x,y,z; SI units). It is written
+one complete line at a time and flushed; a collection killed mid-line leaves a partial last
+line, which `read_rows` drops (and `CsvLog` truncates) on resume.
+"""
+import csv
+import math
+import os
+
+import numpy as np
+
+
+def posture_walk(centre, spread, limits, n, seed, state_index, step=0.12):
+    """n postures (n x dim array): a random walk of N(0, step) moves in centre +- spread, inside limits.
+
+    The walk reflects at the box's faces. The first posture is the centre (clipped to the box).
+    """
+    centre = np.asarray(centre, dtype=float)
+    spread = np.broadcast_to(np.asarray(spread, dtype=float), centre.shape)
+    lo = np.maximum(centre - spread, [lim[0] for lim in limits])
+    hi = np.minimum(centre + spread, [lim[1] for lim in limits])
+    if np.any(hi <= lo):
+        raise ValueError('the sampling box around the centre posture lies outside the joint limits')
+    rng = np.random.default_rng([int(seed), int(state_index)])
+    out = np.empty((n, centre.size))
+    q = np.clip(centre, lo, hi)
+    for i in range(n):
+        if i > 0:
+            q = q + rng.normal(0.0, step, centre.size)
+            # reflect into [lo, hi] (a move can cross at most a few widths; loop until inside)
+            while np.any(q < lo) or np.any(q > hi):
+                q = np.where(q < lo, 2 * lo - q, q)
+                q = np.where(q > hi, 2 * hi - q, q)
+        out[i] = q
+    return out
+
+
+def header(dim_u):
+    return ['grasp'] + ['u%d' % i for i in range(dim_u)] + ['x', 'y', 'z']
+
+
+def read_rows(path, dim_u):
+    """The complete rows of a collection CSV: a list of (label, u list, (x, y, z)).
+
+    A missing file is an empty collection. A wrong header, or a bad line other than a partial
+    last line, raises ValueError naming the line (never guessed).
+    """
+    if not os.path.exists(path):
+        return []
+    with open(path, newline='') as f:
+        text = f.read()
+    lines = text.split('\n')
+    if not text.endswith('\n'):
+        lines = lines[:-1]  # a partial last line of an interrupted run
+    lines = [ln for ln in lines if ln]
+    if not lines:
+        return []
+    if next(csv.reader([lines[0]])) != header(dim_u):
+        raise ValueError('%s line 1: header is not %s' % (path, ','.join(header(dim_u))))
+    rows = []
+    for no, fields in enumerate(csv.reader(lines[1:]), start=2):
+        if len(fields) != dim_u + 4:
+            raise ValueError('%s line %d: %d fields, expected %d' % (path, no, len(fields), dim_u + 4))
+        try:
+            vals = [float(v) for v in fields[1:]]
+        except ValueError:
+            raise ValueError('%s line %d: a field is not a number' % (path, no))
+        if not all(math.isfinite(v) for v in vals):
+            raise ValueError('%s line %d: a field is NaN or infinite' % (path, no))
+        rows.append((fields[0], vals[:dim_u], tuple(vals[dim_u:])))
+    return rows
+
+
+class CsvLog:
+    """Appends samples to a collection CSV, one flushed line each; resumes an existing file."""
+
+    def __init__(self, path, dim_u):
+        self.path, self.dim_u = path, dim_u
+        self.rows = read_rows(path, dim_u)
+        os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+        if os.path.exists(path):
+            self._truncate_partial_line()
+        fresh = not self.rows
+        self.f = open(path, 'w' if fresh else 'a', newline='')
+        self.w = csv.writer(self.f, lineterminator='\n')
+        if fresh:
+            self.w.writerow(header(dim_u))
+            self.f.flush()
+
+    def _truncate_partial_line(self):
+        with open(self.path, 'rb+') as f:
+            data = f.read()
+            end = data.rfind(b'\n') + 1
+            if end != len(data):
+                f.truncate(end)
+
+    def count(self, label):
+        return sum(1 for r in self.rows if r[0] == label)
+
+    def append(self, label, u, tip):
+        if len(u) != self.dim_u:
+            raise ValueError('a sample has %d joint values, the file has %d' % (len(u), self.dim_u))
+        self.w.writerow([label] + ['%.9g' % v for v in list(u) + list(tip)])
+        self.f.flush()
+        self.rows.append((label, list(u), tuple(tip)))
+
+    def close(self):
+        self.f.close()
