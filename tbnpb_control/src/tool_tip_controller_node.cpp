@@ -5,8 +5,9 @@
 // Publishes   command (trajectory_msgs/JointTrajectory; remap to /r_arm_controller/command)
 // Action      ~reach (tbnpb_msgs/ReachToolTip)
 // The model comes from ~model_path (the file the learning node uses) and is reloaded when the
-// file changes. ~mode geometric solves with the geometric baseline instead (a rigid tool of
-// ~geometric_l_tool / ~geometric_phi_tool on the URDF's kinematics).
+// file changes (checked every ~model_check_period s; point it at the learning node's
+// ~adapted_model_path to follow the weight updater). ~mode geometric solves with the geometric baseline instead (a
+// rigid tool of ~geometric_l_tool / ~geometric_phi_tool on the URDF's kinematics).
 #include <actionlib/server/simple_action_server.h>
 #include <geometry_msgs/PointStamped.h>
 #include <ros/ros.h>
@@ -70,7 +71,10 @@ class ToolTipController {
     js_sub_ = nh_.subscribe("joint_states", 10, &ToolTipController::onJointState, this);
     state_sub_ = nh_.subscribe("grasping_state", 1, &ToolTipController::onGraspingState, this);
     target_sub_ = pnh_.subscribe("target", 1, &ToolTipController::onTarget, this);
-    reload_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+    double check_period = 1.0;
+    pnh_.param("model_check_period", check_period, 1.0);
+    if (!(check_period > 0)) throw std::runtime_error("'~model_check_period' must be > 0 [s]");
+    reload_timer_ = nh_.createWallTimer(ros::WallDuration(check_period), [this](const ros::WallTimerEvent&) {
       std::string e;
       if (!reloadModel(e)) ROS_WARN_THROTTLE(10.0, "tool_tip_controller: keeping the current model: %s", e.c_str());
     });
@@ -115,7 +119,8 @@ class ToolTipController {
       error = "cannot read " + model_path_;
       return false;
     }
-    if (model_ && st.st_mtime == model_mtime_) return true;
+    const int64_t mtime = int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
+    if (model_ && mtime == model_mtime_ns_) return true;
     try {
       auto m = std::make_shared<const tbnpb::TbnpbModel>(tbnpb::loadModel(model_path_));
       if (m->joint_names.empty()) {
@@ -123,9 +128,9 @@ class ToolTipController {
         return false;
       }
       std::lock_guard<std::mutex> lock(mutex_);
-      if (model_) ROS_INFO("tool_tip_controller: reloaded %s", model_path_.c_str());
+      if (model_) ROS_INFO_THROTTLE(10.0, "tool_tip_controller: reloaded %s", model_path_.c_str());
       model_ = m;
-      model_mtime_ = st.st_mtime;
+      model_mtime_ns_ = mtime;
       return true;
     } catch (const std::exception& e) {
       error = e.what();
@@ -374,7 +379,7 @@ class ToolTipController {
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;
   std::string model_path_;
-  time_t model_mtime_ = 0;
+  int64_t model_mtime_ns_ = 0;  // of the loaded file [ns]
   std::shared_ptr<const tbnpb::TbnpbModel> model_;
   OptimizerConfig defaults_;
   VectorD lower_, upper_;

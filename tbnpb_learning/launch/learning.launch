@@ -3,6 +3,7 @@
        state p online from measured tips. Topics under /tbnpb/, services under /tbnpb/learning/. -->
   <arg name="model_path" default="" doc="model file written by `rosrun tbnpb_learning train` (required)"/>
   <arg name="state_path" default="" doc="where p is kept across restarts (empty: not kept)"/>
+  <arg name="adapted_model_path" default="" doc="mode W: the model with the adapted weights is written here after each update"/>
   <arg name="initial_label" default="" doc="trained state to start from (empty: centre of the PB table)"/>
   <arg name="command_source" default="joint_states" doc="joint_states or command (trajectory_msgs/JointTrajectory)"/>
   <arg name="joint_states" default="/joint_states"/>
@@ -14,6 +15,7 @@
   <node ns="tbnpb" pkg="tbnpb_learning" type="tbnpb_learning_node" name="learning" output="$(arg output)">
     <param name="model_path" value="$(arg model_path)"/>
     <param name="state_path" value="$(arg state_path)"/>
+    <param name="adapted_model_path" value="$(arg adapted_model_path)"/>
     <param name="initial_label" value="$(arg initial_label)"/>
     <param name="command_source" value="$(arg command_source)"/>
     <param name="mode" value="$(arg mode)"/>

@@ -57,6 +57,7 @@ LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
     throw std::runtime_error("need a '~model_path' parameter (a model file written by `rosrun tbnpb_learning train`)");
   }
   pnh_.param<std::string>("state_path", state_path_, "");
+  pnh_.param<std::string>("adapted_model_path", adapted_model_path_, "");
   pnh_.param<std::string>("command_source", command_source_, "joint_states");
   pnh_.param("pairing_tolerance", pairing_tolerance_, 0.1);
   pnh_.param("max_tip_age", max_tip_age_, 1.0);
@@ -324,7 +325,10 @@ void LearningNode::onTip(const geometry_msgs::PointStamped::ConstPtr& msg) {
       ROS_DEBUG_NAMED("tbnpb_learning", "sample %d collected%s: residual %.1f -> %.1f mm", updater_->buffered(),
                       out.updated ? ", p updated" : "", 1e3 * out.loss_before, 1e3 * out.loss_after);
       publishState();
-      if (out.updated) persistState();
+      if (out.updated) {
+        persistState();
+        saveAdaptedModel();
+      }
     }
   }
 }
@@ -357,6 +361,17 @@ void LearningNode::persistState() {
     writeFileAtomically(state_path_, out.str());
   } catch (const std::exception& e) {
     ROS_WARN_THROTTLE_NAMED(10.0, "tbnpb_learning", "cannot save the state: %s", e.what());
+  }
+}
+
+// In mode W the updater changes the weights: the model with them goes to ~adapted_model_path
+// (atomically), so a controller reading that file follows the adapted network.
+void LearningNode::saveAdaptedModel() {
+  if (adapted_model_path_.empty() || !updater_ || updater_->config().mode != UpdateMode::kW) return;
+  try {
+    saveModel(updater_->model(), adapted_model_path_);
+  } catch (const std::exception& e) {
+    ROS_WARN_THROTTLE_NAMED(10.0, "tbnpb_learning", "cannot save the adapted model: %s", e.what());
   }
 }
 
@@ -473,6 +488,7 @@ bool LearningNode::update(tbnpb_msgs::UpdateGraspingState::Request& req,
       res.loss_after = out.loss_after;
       res.success = true;
       persistState();
+      saveAdaptedModel();
     }
   } else {
     res.success = true;

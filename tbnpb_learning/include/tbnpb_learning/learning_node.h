@@ -66,10 +66,11 @@ class LearningNode {
   VectorD initialP(const TbnpbModel& model) const;
   void publishState();                                                     // caller holds mutex_
   void persistState();                                                     // caller holds mutex_
+  void saveAdaptedModel();                                                 // caller holds mutex_
   void publishMarkers(const VectorD& estimated, const VectorD* measured);  // caller holds mutex_
 
   ros::NodeHandle nh_, pnh_;
-  std::string model_path_, state_path_, command_source_;
+  std::string model_path_, state_path_, adapted_model_path_, command_source_;
   double pairing_tolerance_ = 0.1, max_tip_age_ = 1.0;
 
   mutable std::mutex mutex_;  // guards everything below, and the model swap
