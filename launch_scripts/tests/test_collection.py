@@ -1,0 +1,123 @@
+"""launch_scripts.collection and .grasps: the posture walk, the resumable CSV, grasp labels."""
+import math
+import os
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, '..', 'src'))
+
+from launch_scripts import collection, grasps  # noqa: E402
+
+LIMITS = [(-2.2854, 0.7146), (-0.5236, 1.3963), (-3.9, 0.8), (-2.3213, 0.0), (-math.pi, math.pi),
+          (-2.094, 0.0), (-math.pi, math.pi)]
+CENTRE = [0.08, 0.114, 0.629, -0.341, -0.757, -1.755, 0.041]
+
+
+class PostureWalk(unittest.TestCase):
+
+    def test_inside_box_and_limits(self):
+        w = collection.posture_walk(CENTRE, 0.6, LIMITS, 3000, seed=1, state_index=0)
+        lo = np.maximum(np.array(CENTRE) - 0.6, [a for a, _ in LIMITS])
+        hi = np.minimum(np.array(CENTRE) + 0.6, [b for _, b in LIMITS])
+        self.assertTrue(np.all(w >= lo - 1e-12) and np.all(w <= hi + 1e-12))
+        # the elbow's upper limit (0) cuts the box: the walk must respect it
+        self.assertLessEqual(w[:, 3].max(), 0.0)
+
+    def test_covers_the_box(self):
+        # 1000 steps of 0.12 rad cover each joint's range: every fifth of the box is visited
+        # at least 5 % of the time (a uniform spread gives 20 %; a stuck walk fails this)
+        w = collection.posture_walk(CENTRE, 0.6, LIMITS, 1000, seed=1, state_index=0)
+        lo = np.maximum(np.array(CENTRE) - 0.6, [a for a, _ in LIMITS])
+        hi = np.minimum(np.array(CENTRE) + 0.6, [b for _, b in LIMITS])
+        for j in range(7):
+            hist, _ = np.histogram(w[:, j], bins=5, range=(lo[j], hi[j]))
+            self.assertGreater(hist.min() / len(w), 0.05, 'joint %d: %s' % (j, hist))
+
+    def test_deterministic_per_seed_and_state(self):
+        a = collection.posture_walk(CENTRE, 0.5, LIMITS, 50, seed=3, state_index=2)
+        b = collection.posture_walk(CENTRE, 0.5, LIMITS, 50, seed=3, state_index=2)
+        c = collection.posture_walk(CENTRE, 0.5, LIMITS, 50, seed=3, state_index=1)
+        np.testing.assert_array_equal(a, b)
+        self.assertGreater(np.abs(a[1:] - c[1:]).max(), 0.01)
+        np.testing.assert_allclose(a[0], CENTRE)  # the walk starts at the centre
+
+    def test_box_outside_limits_is_refused(self):
+        with self.assertRaises(ValueError):
+            collection.posture_walk([5.0] * 7, 0.1, LIMITS, 10, 1, 0)
+
+
+class CsvLog(unittest.TestCase):
+
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+        self.path = os.path.join(self.dir.name, 'sub', 'd.csv')
+
+    def tearDown(self):
+        self.dir.cleanup()
+
+    def test_round_trip_and_resume(self):
+        log = collection.CsvLog(self.path, 7)
+        log.append('l500_phi30', [0.1] * 7, (0.8, -0.1, 1.6))
+        log.append('l500_phi30', [0.2] * 7, (0.81, -0.1, 1.6))
+        log.close()
+        log = collection.CsvLog(self.path, 7)
+        self.assertEqual(log.count('l500_phi30'), 2)
+        log.append('l300_phi0', [0.3] * 7, (0.7, 0.0, 1.5))
+        log.close()
+        rows = collection.read_rows(self.path, 7)
+        self.assertEqual([r[0] for r in rows], ['l500_phi30', 'l500_phi30', 'l300_phi0'])
+        self.assertEqual(rows[1][2], (0.81, -0.1, 1.6))
+        with open(self.path) as f:
+            self.assertEqual(f.readline().strip(), 'grasp,u0,u1,u2,u3,u4,u5,u6,x,y,z')
+
+    def test_partial_last_line_is_dropped_and_truncated(self):
+        log = collection.CsvLog(self.path, 7)
+        log.append('l500_phi30', [0.1] * 7, (0.8, -0.1, 1.6))
+        log.close()
+        with open(self.path, 'a') as f:
+            f.write('l500_phi30,0.1,0.1')  # a run killed mid-line
+        self.assertEqual(len(collection.read_rows(self.path, 7)), 1)
+        log = collection.CsvLog(self.path, 7)
+        log.append('l500_phi30', [0.2] * 7, (0.8, -0.1, 1.6))
+        log.close()
+        self.assertEqual(len(collection.read_rows(self.path, 7)), 2)
+
+    def test_bad_lines_are_refused_with_their_number(self):
+        os.makedirs(os.path.dirname(self.path))
+        with open(self.path, 'w') as f:
+            f.write('grasp,u0,u1,u2,u3,u4,u5,u6,x,y,z\nl500_phi30,1,2,3,4,5,6,7,8,9,nan\n')
+        with self.assertRaisesRegex(ValueError, 'line 2: a field is NaN'):
+            collection.read_rows(self.path, 7)
+        with open(self.path, 'w') as f:
+            f.write('grasp,u0,x,y,z\n')
+        with self.assertRaisesRegex(ValueError, 'line 1: header'):
+            collection.CsvLog(self.path, 7)
+
+    def test_wrong_sample_size_is_refused(self):
+        log = collection.CsvLog(self.path, 7)
+        with self.assertRaises(ValueError):
+            log.append('l500_phi30', [0.1] * 6, (0, 0, 0))
+        log.close()
+
+
+class Grasps(unittest.TestCase):
+
+    def test_labels(self):
+        self.assertEqual(grasps.label(0.5, math.radians(30)), 'l500_phi30')
+        l_tool, phi = grasps.parse_label('l700_phi-30')
+        self.assertAlmostEqual(l_tool, 0.7)
+        self.assertAlmostEqual(phi, math.radians(-30))
+        self.assertEqual(len(grasps.PAPER_STATES), 9)
+        self.assertEqual(grasps.parse_states('paper'), list(grasps.PAPER_STATES))
+        self.assertEqual(grasps.parse_states('l300_phi0, l700_phi60'), ['l300_phi0', 'l700_phi60'])
+        for bad in ('l500', 'x', 'l300_phi0,l300_phi0', ''):
+            with self.assertRaises(ValueError):
+                grasps.parse_states(bad)
+
+
+if __name__ == '__main__':
+    unittest.main()
