@@ -1,0 +1,223 @@
+#!/usr/bin/python3
+"""state_display's markers follow the learning node's p; rviz_screenshot renders demo.rviz under Xvfb.
+
+The graph (rviz_config.test): the simulator, the real learning node with tbnpb_learning's
+small test model (9 trained states l300..l700 x phi0..phi60, dim(p) 2), state_display. The
+test moves p through the learning node's own set_parametric_bias service, checks the
+MarkerArray on /tbnpb/state_markers, feeds state_display bad grasping states, then runs
+rviz_screenshot and checks the PNG.
+"""
+import math
+import os
+import re
+import subprocess
+import tempfile
+import threading
+import time
+import unittest
+
+import matplotlib
+import numpy as np
+import rospkg
+import rospy
+import rostest
+from tbnpb_msgs.msg import GraspingState
+from tbnpb_msgs.srv import GetModelInfo, SetParametricBias
+from visualization_msgs.msg import Marker, MarkerArray
+
+matplotlib.use('Agg')
+import matplotlib.image  # noqa: E402 (after the backend)
+
+WAIT = 20.0  # [s] for the graph's start-up and for each marker update (published at 5 Hz)
+SCREENSHOT_TIMEOUT = 60.0  # [s] Xvfb + rviz start-up under load, and the settle time
+SETTLE = 3.0  # [s] rviz_screenshot waits this long after the displays came up
+BACKGROUND = np.array([48, 48, 48]) / 255.0  # demo.rviz's Background Color
+ANSI = re.compile(r'\x1b\[[0-9;]*[A-Za-z]')
+
+
+def find(arr, ns, mid):
+    for m in arr.markers:
+        if m.ns == ns and m.id == mid:
+            return m
+    return None
+
+
+def colour_mask(img, lo, hi):
+    """Pixels with every channel within [lo, hi] (rgb, 0..1)."""
+    return np.all((img >= np.array(lo)) & (img <= np.array(hi)), axis=-1)
+
+
+class RvizConfig(unittest.TestCase):
+    markers = None
+    count = 0
+    lock = threading.Lock()
+
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('test_rviz_config')
+        rospy.Subscriber('/tbnpb/state_markers', MarkerArray, cls.on_markers, queue_size=5)
+
+    @classmethod
+    def on_markers(cls, msg):
+        with cls.lock:
+            cls.markers = msg
+            cls.count += 1
+
+    def wait_markers(self, what, cond):
+        """The first MarkerArray after now that satisfies cond; fails after WAIT."""
+        with self.lock:
+            start = self.count
+        deadline = time.time() + WAIT
+        last = None
+        while time.time() < deadline:
+            with self.lock:
+                arr, n = self.markers, self.count
+            if arr is not None and n > start:
+                last = arr
+                if cond(arr):
+                    return arr
+            time.sleep(0.05)
+        self.fail('no /tbnpb/state_markers with %s within %.0f s (last text: %r)' % (
+            what, WAIT, find(last, 'pb_status', 0).text if last and find(last, 'pb_status', 0) else None))
+
+    def model_info(self):
+        path = rospy.get_param('~model_path')
+        self.assertTrue(os.path.isfile(path), 'no test model %s: build it with `make -C build tests`' % path)
+        rospy.wait_for_service('/tbnpb/learning/get_model_info', WAIT)
+        info = rospy.ServiceProxy('/tbnpb/learning/get_model_info', GetModelInfo)()
+        self.assertTrue(info.success, info.message)
+        self.assertEqual(info.dim_p, 2, 'the PR2 test model has a 2-D PB')
+        self.assertEqual(len(info.labels), 9, info.labels)
+        return info
+
+    def set_p(self, p=None, label=''):
+        srv = rospy.ServiceProxy('/tbnpb/learning/set_parametric_bias', SetParametricBias)
+        res = srv(p=p or [], label=label, clear_buffer=True)
+        self.assertTrue(res.success, res.message)
+        return tuple(res.p)
+
+    def test_1_markers_follow_p(self):
+        info = self.model_info()
+        table = {lab: tuple(info.pb_table[2 * k:2 * k + 2]) for k, lab in enumerate(info.labels)}
+        # the table arrives once state_display has called get_model_info: 9 points, 9 labels
+        self.wait_markers('the 9 trained states', lambda a: find(a, 'pb_panel', 4) is not None and len(
+            find(a, 'pb_panel', 4).points) == 9 and find(a, 'pb_labels', 8) is not None)
+        # move p: two trained states, a point between them, then back to the initial state
+        a, b = table['l300_phi0'], table['l700_phi60']
+        path = [self.set_p(label='l300_phi0'), self.set_p(p=[0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]),
+                self.set_p(label='l700_phi60'), self.set_p(label='l500_phi30')]
+        self.assertEqual(path[-1], table['l500_phi30'])
+        # the learning node started at l500_phi30, so the trajectory holds 1 + 4 points
+        arr = self.wait_markers('a 5-point trajectory', lambda a: find(a, 'pb_panel', 5) is not None and len(
+            find(a, 'pb_panel', 5).points) == 5)
+        traj = find(arr, 'pb_panel', 5)
+        self.assertEqual(traj.type, Marker.LINE_STRIP)
+        self.assertEqual(traj.header.frame_id, 'base_link')
+        # the trajectory ends where it started (back at l500_phi30), and its first and last points
+        # sit on the table point of l500_phi30 (same panel mapping, 3 mm further out of the panel)
+        pts = find(arr, 'pb_panel', 4).points
+        k = info.labels.index('l500_phi30')
+        for q in (traj.points[0], traj.points[-1]):
+            self.assertAlmostEqual(q.y, pts[k].y, delta=1e-9)
+            self.assertAlmostEqual(q.z, pts[k].z, delta=1e-9)
+        self.assertGreater(math.hypot(traj.points[1].y - traj.points[0].y, traj.points[1].z - traj.points[0].z), 0.02,
+                           'p moved between trained states but the plot did not')
+        cur = find(arr, 'pb_panel', 6)
+        self.assertEqual(cur.action, Marker.ADD)
+        # the nearest trained state: the learning node's label, drawn orange in the panel
+        text = find(arr, 'pb_status', 0).text
+        self.assertIn('nearest l500_phi30  (distance 0.000)', text)
+        self.assertIn('p = [%.3f, %.3f]' % table['l500_phi30'], text)
+        self.assertIn('mode p', text)
+        self.assertRegex(text, r'buffer 0 / \d+')
+        self.assertNotIn('dim 2', text)
+        label = [m for m in arr.markers if m.ns == 'pb_labels' and m.text == 'l500_phi30']
+        self.assertEqual(len(label), 1)
+        self.assertGreater(label[0].color.r, 0.9)
+        self.assertLess(label[0].color.b, 0.1)
+        # the estimated tip against the simulator's ground truth: both are near the gripper, so
+        # the error is finite and under 0.5 m (wrong frames or units would give metres or nothing)
+        arr = self.wait_markers('a tip error', lambda a: 'vs ground truth' in find(a, 'pb_status', 0).text)
+        err = float(re.search(r'tip error ([0-9.]+) mm vs ground truth', find(arr, 'pb_status', 0).text).group(1))
+        self.assertLess(err, 500.0)
+
+    def test_2_bad_grasping_states_are_skipped(self):
+        self.model_info()
+        p0 = self.set_p(label='l500_phi30')
+        before = self.wait_markers('p at l500_phi30', lambda a: 'p = [%.3f, %.3f]' % p0 in find(a, 'pb_status', 0).text)
+        n_before = len(find(before, 'pb_panel', 5).points)
+        pub = rospy.Publisher('/tbnpb/grasping_state', GraspingState, queue_size=5)
+        deadline = time.time() + WAIT
+        while pub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.05)
+        self.assertGreater(pub.get_num_connections(), 0, 'state_display does not subscribe /tbnpb/grasping_state')
+        for p in ([float('nan'), 0.0], [0.1, 0.2, 0.3], [], [float('inf'), 1.0]):
+            pub.publish(GraspingState(p=p, nearest_label='bad', update_mode='p'))
+        time.sleep(1.0)
+        # still publishing, nothing of the bad states shown
+        arr = self.wait_markers('markers after the bad states', lambda a: True)
+        self.assertEqual(len(find(arr, 'pb_panel', 5).points), n_before)
+        text = find(arr, 'pb_status', 0).text
+        self.assertIn('p = [%.3f, %.3f]' % p0, text)
+        self.assertNotIn('bad', text)
+
+    def test_3_screenshot(self):
+        self.model_info()
+        # a trajectory to see: from l300_phi0 to l700_phi60 through the middle of the table
+        for lab in ('l300_phi0', 'l500_phi30', 'l700_phi60', 'l500_phi30'):
+            self.set_p(label=lab)
+        self.wait_markers('the trajectory', lambda a: find(a, 'pb_panel', 5) is not None and len(
+            find(a, 'pb_panel', 5).points) >= 3)
+        tmp = tempfile.mkdtemp(prefix='test_rviz_config-')
+        png, log = os.path.join(tmp, 'demo.png'), os.path.join(tmp, 'rviz.log')
+        tool = os.path.join(rospkg.RosPack().get_path('launch_scripts'), 'scripts', 'rviz_screenshot')
+        r = subprocess.run([tool, '--config', rospy.get_param('~config'), '--output', png, '--log', log,
+                            '--settle', str(SETTLE), '--timeout', str(SCREENSHOT_TIMEOUT)],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True,
+                           timeout=SCREENSHOT_TIMEOUT + 30)
+        self.assertEqual(r.returncode, 0, 'rviz_screenshot failed:\n%s%s' % (r.stdout, r.stderr))
+        self.assertRegex(r.stdout.strip(), r'^rviz_screenshot: wrote %s \(1200x800' % re.escape(png))
+        with open(log, errors='replace') as f:
+            errors = [ln for ln in (ANSI.sub('', x) for x in f) if ln.lstrip().startswith('[ERROR]')]
+        self.assertEqual(errors, [], 'rviz logged errors')
+        img = matplotlib.image.imread(png)[..., :3]
+        # the screen is the config's window geometry
+        self.assertEqual(img.shape, (800, 1200, 3))
+        # the 3-D view (right of the Displays panel, above the status bar) is not just background:
+        # the robot, the cloud, the duster and the panel cover more than 10 % of it
+        view = img[80:760, 380:1180]
+        differ = np.abs(view - BACKGROUND).max(axis=-1) > 0.05
+        self.assertGreater(differ.mean(), 0.10, 'the 3-D view is mostly background')
+        # The duster's cloth (rgb 1.0, 0.08, 0.35, shaded by rviz's light): pink pixels, red well
+        # above blue so that the red TF axes and the red measured-tip marker do not count. Seen
+        # here: ~900 from the Duster markers, ~500 from the camera cloud alone; at least 300.
+        pink = colour_mask(view, (0.45, 0.0, 0.12), (1.0, 0.25, 0.6)) & (view[..., 0] > 2.0 * view[..., 2])
+        self.assertGreater(int(pink.sum()), 300, 'too few duster-pink pixels in %s' % png)
+        # The PB panel: the trajectory (cyan 0, 0.85, 1; ~500 pixels seen) and the current p and
+        # nearest label (orange 1, 0.55, 0; ~150 seen). Nothing else in the scene has these colours
+        # (0 pixels of each in a shot without state_markers); at least 50 each.
+        cyan = colour_mask(view, (0.0, 0.6, 0.75), (0.25, 1.0, 1.0))
+        orange = colour_mask(view, (0.8, 0.35, 0.0), (1.0, 0.7, 0.15))
+        for name, mask in (('trajectory cyan', cyan), ('current-p orange', orange)):
+            self.assertGreater(int(mask.sum()), 50, 'too few %s pixels in %s' % (name, png))
+
+    def test_4_broken_config_fails(self):
+        with open(rospy.get_param('~config')) as f:
+            text = f.read()
+        self.assertIn('Class: rviz/MarkerArray', text)
+        tmp = tempfile.mkdtemp(prefix='test_rviz_config-')
+        cfg, png = os.path.join(tmp, 'broken.rviz'), os.path.join(tmp, 'broken.png')
+        with open(cfg, 'w') as f:
+            f.write(text.replace('Class: rviz/MarkerArray', 'Class: rviz/NoSuchDisplay', 1))
+        tool = os.path.join(rospkg.RosPack().get_path('launch_scripts'), 'scripts', 'rviz_screenshot')
+        r = subprocess.run([tool, '--config', cfg, '--output', png, '--settle', '1', '--timeout',
+                            str(SCREENSHOT_TIMEOUT)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           universal_newlines=True, timeout=SCREENSHOT_TIMEOUT + 30)
+        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+        self.assertIn('rviz logged errors', r.stderr)
+        self.assertIn('rviz/NoSuchDisplay', r.stderr)
+        self.assertFalse(os.path.exists(png), 'a PNG was written for a config that did not load')
+
+
+if __name__ == '__main__':
+    rostest.rosrun('tbnpb_test', 'rviz_config', RvizConfig)
