@@ -5,7 +5,7 @@ find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
 
-catkin_install_python(PROGRAMS scripts/arm_motion scripts/demo_recorder
+catkin_install_python(PROGRAMS scripts/arm_motion scripts/demo_recorder scripts/state_display scripts/rviz_screenshot
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch rviz config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(PROGRAMS setup demo test lint bench env.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
