@@ -129,7 +129,7 @@ class RvizConfig(unittest.TestCase):
         self.assertIn('nearest l500_phi30  (distance 0.000)', text)
         self.assertIn('p = [%.3f, %.3f]' % table['l500_phi30'], text)
         self.assertIn('mode p', text)
-        self.assertRegex(text, r'buffer 0 / \d+')
+        self.assertRegex(text, r'buffer 0/\d+')
         self.assertNotIn('dim 2', text)
         label = [m for m in arr.markers if m.ns == 'pb_labels' and m.text == 'l500_phi30']
         self.assertEqual(len(label), 1)
