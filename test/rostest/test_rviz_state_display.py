@@ -1,0 +1,142 @@
+#!/usr/bin/python3
+"""state_display without a learning node: a 3-D p is plotted by its first two components and
+the text says so; the trajectory is bounded; bad states and tips are skipped; the tip error
+is |estimated - ground truth| for tips of one frame and close stamps, in mm."""
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from geometry_msgs.msg import Point, PointStamped
+from std_msgs.msg import Header
+from tbnpb_msgs.msg import GraspingState
+from visualization_msgs.msg import Marker, MarkerArray
+
+WAIT = 15.0  # [s] for each marker update (published at 5 Hz)
+
+
+def find(arr, ns, mid):
+    for m in arr.markers:
+        if m.ns == ns and m.id == mid:
+            return m
+    return None
+
+
+def text_of(arr):
+    m = find(arr, 'pb_status', 0)
+    return m.text if m else ''
+
+
+class StateDisplayAlone(unittest.TestCase):
+    markers = None
+    count = 0
+    lock = threading.Lock()
+
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('test_rviz_state_display')
+        rospy.Subscriber('/tbnpb/state_markers', MarkerArray, cls.on_markers, queue_size=5)
+        cls.state_pub = rospy.Publisher('/tbnpb/grasping_state', GraspingState, queue_size=10)
+        cls.tip_pubs = {name: rospy.Publisher(topic, PointStamped, queue_size=10) for name, topic in (
+            ('estimated', '/tbnpb/estimated_tool_tip'), ('measured', '/tool_tip/measured'),
+            ('gt', '/tbnpb_sim/ground_truth/tool_tip'), ('target', '/test/target'))}
+
+    @classmethod
+    def on_markers(cls, msg):
+        with cls.lock:
+            cls.markers = msg
+            cls.count += 1
+
+    def wait_connected(self, pub):
+        deadline = time.time() + WAIT
+        while pub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.05)
+        self.assertGreater(pub.get_num_connections(), 0, 'state_display does not subscribe %s' % pub.name)
+
+    def wait_markers(self, what, cond):
+        with self.lock:
+            start = self.count
+        deadline = time.time() + WAIT
+        last = None
+        while time.time() < deadline:
+            with self.lock:
+                arr, n = self.markers, self.count
+            if arr is not None and n > start:
+                last = arr
+                if cond(arr):
+                    return arr
+            time.sleep(0.05)
+        self.fail('no /tbnpb/state_markers with %s within %.0f s (last text: %r)' % (
+            what, WAIT, text_of(last) if last else None))
+
+    def state(self, p, label='s1'):
+        return GraspingState(p=p, nearest_label=label, nearest_distance=0.25, buffered_samples=3,
+                             buffer_capacity=20, updater_active=False, update_mode='p', update_count=7,
+                             mean_residual=0.0042)
+
+    def test_1_dim3_without_model(self):
+        self.wait_connected(self.state_pub)
+        arr = self.wait_markers('the waiting text', lambda a: 'waiting for the learning node' in text_of(a))
+        self.assertIn('waiting for /tbnpb/grasping_state', text_of(arr))
+        # five distinct 3-D states; ~trajectory_length is 4
+        ps = [[0.1 * k, -0.1 * k, 5.0] for k in range(5)]
+        for p in ps:
+            self.state_pub.publish(self.state(p))
+            time.sleep(0.05)
+        arr = self.wait_markers('p = %s' % ps[-1], lambda a: 'p = [0.400, -0.400, 5.000]' in text_of(a))
+        text = text_of(arr)
+        self.assertIn('(dim 3: plotting p[0], p[1])', text)
+        self.assertIn('nearest s1  (distance 0.250)', text)
+        self.assertIn('buffer 3/20  mode p  updates 7', text)
+        self.assertIn('mean residual 4.2 mm', text)
+        self.assertIn('model info: waiting for the learning node', text)
+        traj = find(arr, 'pb_panel', 5)
+        self.assertEqual(traj.type, Marker.LINE_STRIP)
+        self.assertEqual(len(traj.points), 4, 'the trajectory keeps ~trajectory_length points')
+        # no PB table: the table markers are deleted, no labels
+        self.assertEqual(find(arr, 'pb_panel', 4).action, Marker.DELETE)
+        self.assertFalse([m for m in arr.markers if m.ns == 'pb_labels'])
+        # p[0] grows and p[1] falls along the trajectory: right and down on the panel
+        self.assertGreater(traj.points[-1].y, traj.points[0].y)
+        self.assertLess(traj.points[-1].z, traj.points[0].z)
+        # the current p sits at the trajectory's end (in the panel frame: same height)
+        cur = find(arr, 'pb_panel', 6)
+        self.assertAlmostEqual(cur.pose.position.z - arr.markers[0].pose.position.z, traj.points[-1].z, delta=1e-9)
+
+        # bad states: a 2-D p after 3-D ones, NaN, empty; none is shown
+        for p in ([1.0, 2.0], [float('nan'), 0.0, 1.0], []):
+            self.state_pub.publish(self.state(p, label='bad'))
+        time.sleep(0.5)
+        arr = self.wait_markers('markers after bad states', lambda a: True)
+        self.assertIn('p = [0.400, -0.400, 5.000]', text_of(arr))
+        self.assertNotIn('bad', text_of(arr))
+
+    def test_2_tip_error(self):
+        for pub in self.tip_pubs.values():
+            self.wait_connected(pub)
+        now = rospy.Time.now()
+        base = Header(stamp=now, frame_id='base_link')
+        # estimated and ground truth 12.3 mm apart; measured in another frame: not compared
+        self.tip_pubs['estimated'].publish(PointStamped(header=base, point=Point(0.8, -0.1, 1.6)))
+        self.tip_pubs['gt'].publish(PointStamped(header=base, point=Point(0.8, -0.1, 1.6123)))
+        self.tip_pubs['measured'].publish(PointStamped(header=Header(stamp=now, frame_id='other'),
+                                                       point=Point(0.0, 0.0, 0.0)))
+        self.tip_pubs['target'].publish(PointStamped(header=base, point=Point(0.7, 0.0, 1.5)))
+        arr = self.wait_markers('a tip error', lambda a: 'vs ground truth' in text_of(a))
+        self.assertIn('tip error 12.3 mm vs ground truth', text_of(arr))
+        self.assertNotIn('vs measured', text_of(arr))
+        target = find(arr, 'target', 0)
+        self.assertIsNotNone(target, 'no target marker')
+        self.assertEqual((target.pose.position.x, target.pose.position.z), (0.7, 1.5))
+        # a non-finite estimate is skipped: the error stays the one of the last good estimate
+        self.tip_pubs['estimated'].publish(PointStamped(header=base, point=Point(float('nan'), 0.0, 0.0)))
+        time.sleep(0.3)
+        arr = self.wait_markers('markers after a NaN tip', lambda a: True)
+        self.assertIn('tip error 12.3 mm vs ground truth', text_of(arr))
+        # tips older than ~max_tip_age (1 s) are not compared
+        arr = self.wait_markers('no tip error', lambda a: 'no tips to compare' in text_of(a))
+
+
+if __name__ == '__main__':
+    rostest.rosrun('tbnpb_test', 'rviz_state_display', StateDisplayAlone)
