@@ -10,6 +10,7 @@ rviz_screenshot and checks the PNG.
 import math
 import os
 import re
+import shutil
 import subprocess
 import tempfile
 import threading
@@ -200,19 +201,21 @@ class RvizConfig(unittest.TestCase):
         orange = colour_mask(view, (0.8, 0.35, 0.0), (1.0, 0.7, 0.15))
         for name, mask in (('trajectory cyan', cyan), ('current-p orange', orange)):
             self.assertGreater(int(mask.sum()), 50, 'too few %s pixels in %s' % (name, png))
+        shutil.rmtree(tmp)  # kept when an assertion failed: the PNG and rviz's log are what to look at
 
     def test_4_broken_config_fails(self):
         with open(rospy.get_param('~config')) as f:
             text = f.read()
         self.assertIn('Class: rviz/MarkerArray', text)
         tmp = tempfile.mkdtemp(prefix='test_rviz_config-')
+        self.addCleanup(shutil.rmtree, tmp, True)
         cfg, png = os.path.join(tmp, 'broken.rviz'), os.path.join(tmp, 'broken.png')
         with open(cfg, 'w') as f:
             f.write(text.replace('Class: rviz/MarkerArray', 'Class: rviz/NoSuchDisplay', 1))
         tool = os.path.join(rospkg.RosPack().get_path('launch_scripts'), 'scripts', 'rviz_screenshot')
-        r = subprocess.run([tool, '--config', cfg, '--output', png, '--settle', '1', '--timeout',
-                            str(SCREENSHOT_TIMEOUT)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           universal_newlines=True, timeout=SCREENSHOT_TIMEOUT + 30)
+        r = subprocess.run([tool, '--config', cfg, '--output', png, '--log', os.path.join(tmp, 'rviz.log'),
+                            '--settle', '1', '--timeout', str(SCREENSHOT_TIMEOUT)], stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, universal_newlines=True, timeout=SCREENSHOT_TIMEOUT + 30)
         self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
         self.assertIn('rviz logged errors', r.stderr)
         self.assertIn('rviz/NoSuchDisplay', r.stderr)
