@@ -1,4 +1,4 @@
 from setuptools import setup
 from catkin_pkg.python_setup import generate_distutils_setup
 
-setup(**generate_distutils_setup(packages=['launch_scripts'], package_dir={'': 'src'}))
+setup(**generate_distutils_setup(packages=['launch_scripts', 'launch_scripts.experiments'], package_dir={'': 'src'}))

@@ -1,0 +1,41 @@
+<launch>
+  <!-- Training data on the simulated PR2, as fast as the simulation runs (simulated time).
+       Stage 1 (the paper's simulator): the tip at rest from the simulator, the nine grasping
+       states, 1000 samples each. Stage 2 (the "real robot"): profile:=real, the tip through
+       perception, fewer samples (see launch_scripts/train_models). -->
+  <arg name="out_csv" doc="samples go here (resumed if it exists)"/>
+  <arg name="out_bag" default="" doc="and here once complete (tbnpb_msgs/ToolTipSample on /tbnpb/samples)"/>
+  <arg name="states" default="paper" doc="grasp labels, comma separated, or paper (the nine)"/>
+  <arg name="samples_per_state" default="1000"/>
+  <arg name="source" default="ground_truth" doc="ground_truth or perception"/>
+  <arg name="profile" default="sim" doc="sim or real (tbnpb_sim/config/real_profile.yaml)"/>
+  <arg name="tool_type" default="normal"/>
+  <arg name="spread" default="0.6" doc="[rad] half width of the posture box around the working posture"/>
+  <arg name="seed" default="1"/>
+  <arg name="settle" default="1.2" doc="[s] of simulated time after each move"/>
+
+  <include file="$(find tbnpb_sim)/launch/pr2_sim.launch">
+    <arg name="use_sim_time" value="true"/>
+    <arg name="real_time_factor" value="0"/>
+    <arg name="clock_rate" value="100"/>
+    <arg name="profile" value="$(arg profile)"/>
+    <arg name="tool_type" value="$(arg tool_type)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <!-- the method's data-collection rate: a frame per sample is enough -->
+    <arg name="camera_rate" value="5"/>
+  </include>
+  <include if="$(eval source == 'perception')" file="$(find tbnpb_perception)/launch/tool_tip_perception.launch">
+    <arg name="surface_offset" value="0.0167"/>
+  </include>
+  <node pkg="launch_scripts" type="collect_data" name="collect_data" required="true" output="screen">
+    <param name="out_csv" value="$(arg out_csv)"/>
+    <param name="out_bag" value="$(arg out_bag)"/>
+    <param name="states" value="$(arg states)"/>
+    <param name="samples_per_state" value="$(arg samples_per_state)"/>
+    <param name="source" value="$(arg source)"/>
+    <param name="tool_type" value="$(arg tool_type)"/>
+    <param name="spread" value="$(arg spread)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="settle" value="$(arg settle)"/>
+  </node>
+</launch>

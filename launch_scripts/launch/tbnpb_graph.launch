@@ -1,0 +1,59 @@
+<launch>
+  <!-- The whole tbnpb graph on the simulated PR2: simulator -> perception -> learning -> control.
+         pr2_sim (tbnpb_sim)                 /joint_states, tf, the head camera's cloud
+         tool_tip_perception (nodelets)      /tool_tip/measured
+         /tbnpb/learning (tbnpb_learning)    p online, /tbnpb/grasping_state, /tbnpb/estimated_tool_tip
+         /tbnpb/controller (tbnpb_control)   action /tbnpb/controller/reach -> /r_arm_controller/command
+       The demo, the experiments and the whole-graph tests include this file. -->
+  <arg name="model_path" doc="the TBNPB model (launch_scripts/train_models writes models/stage{1,2}.tbnpb)"/>
+  <arg name="controller_model_path" default="$(arg model_path)"
+       doc="the model file the controller follows (the learning node's adapted_model_path in mode W)"/>
+  <arg name="adapted_model_path" default=""/>
+  <arg name="model_check_period" default="1.0" doc="[s] the controller checks its model file this often"/>
+  <arg name="state_path" default=""/>
+  <arg name="initial_label" default="" doc="the trained state p starts at (empty: the PB table's centre)"/>
+  <arg name="mode" default="p" doc="updater mode: p (the method) or W (the baseline)"/>
+  <arg name="profile" default="sim" doc="simulator profile: sim or real"/>
+  <arg name="tool_type" default="normal"/>
+  <arg name="l_tool" default="0.5"/>
+  <arg name="phi_tool" default="0.5236"/>
+  <arg name="camera_width" default="640"/>
+  <arg name="camera_height" default="480"/>
+  <arg name="use_sim_time" default="false"/>
+  <arg name="real_time_factor" default="1.0"/>
+  <arg name="seed" default="1"/>
+  <arg name="perception" default="true" doc="false: the learning node sees the simulator's ground truth instead"/>
+  <arg name="output" default="log"/>
+
+  <include file="$(find tbnpb_sim)/launch/pr2_sim.launch">
+    <arg name="use_sim_time" value="$(arg use_sim_time)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="clock_rate" value="200"/>
+    <arg name="profile" value="$(arg profile)"/>
+    <arg name="tool_type" value="$(arg tool_type)"/>
+    <arg name="l_tool" value="$(arg l_tool)"/>
+    <arg name="phi_tool" value="$(arg phi_tool)"/>
+    <arg name="camera_width" value="$(arg camera_width)"/>
+    <arg name="camera_height" value="$(arg camera_height)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <!-- the tip lies 2/3 of a cloth ball's radius behind the surface the camera sees -->
+  <include if="$(arg perception)" file="$(find tbnpb_perception)/launch/tool_tip_perception.launch">
+    <arg name="surface_offset" value="0.0167"/>
+  </include>
+  <include file="$(find tbnpb_learning)/launch/learning.launch">
+    <arg name="model_path" value="$(arg model_path)"/>
+    <arg name="adapted_model_path" value="$(arg adapted_model_path)"/>
+    <arg name="state_path" value="$(arg state_path)"/>
+    <arg name="initial_label" value="$(arg initial_label)"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="measured_tip" value="$(eval '/tool_tip/measured' if arg('perception') else '/tbnpb_sim/ground_truth/tool_tip')"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <include file="$(find tbnpb_control)/launch/tool_tip_controller.launch">
+    <arg name="model_path" value="$(arg controller_model_path)"/>
+    <arg name="model_check_period" value="$(arg model_check_period)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+</launch>

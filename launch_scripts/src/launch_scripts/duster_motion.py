@@ -1,0 +1,57 @@
+"""The duster task of the method: tip targets, and a client that sends them to the controller.
+
+From a reference point r in the base frame the tip alternately moves `dy` in y, then `dxz` in
+(x, z) and back; after `y_span` in y the y direction reverses. One cycle goes out and back in y.
+"""
+import actionlib
+import rospy
+from geometry_msgs.msg import Point, PointStamped
+
+from tbnpb_msgs.msg import ReachToolTipAction, ReachToolTipGoal
+
+
+def duster_targets(reference, dy=0.1, dxz=(0.2, -0.2), y_span=0.5, cycles=1, y_direction=1.0):
+    """The targets [(x, y, z)] of `cycles` cycles, starting at the reference point."""
+    if not (dy > 0 and y_span >= dy and cycles >= 1 and y_direction in (1.0, -1.0, 1, -1)):
+        raise ValueError('need dy > 0, y_span >= dy, cycles >= 1 and y_direction +-1')
+    x0, y0, z0 = reference
+    steps = int(round(y_span / dy))
+    out = [(x0, y0, z0)]
+    # y offsets of one cycle: out to y_span and back to 0, a step at a time
+    ys = [k * dy for k in range(1, steps + 1)] + [k * dy for k in range(steps - 1, -1, -1)]
+    for _ in range(cycles):
+        for y in ys:
+            yy = y0 + y_direction * y
+            prev = out[-1]
+            out.append((prev[0] + dxz[0], prev[1], prev[2] + dxz[1]))  # (x, z) out ...
+            out.append(prev)  # ... and back
+            out.append((x0, yy, z0))  # then the y step
+    return out
+
+
+class DusterTask:
+    """Sends targets to the ReachToolTip action (/tbnpb/controller/reach by default) one by one."""
+
+    def __init__(self, action='/tbnpb/controller/reach', frame='base_link', reference_posture=None, alpha=0.3,
+                 constraint=None, timeout=30.0):
+        self.client = actionlib.SimpleActionClient(action, ReachToolTipAction)
+        self.action, self.frame, self.timeout = action, frame, timeout
+        self.reference_posture = list(reference_posture or [])
+        self.alpha = alpha
+        self.constraint = constraint or (ReachToolTipGoal.CONSTRAINT_NEAR_REFERENCE if self.reference_posture
+                                         else ReachToolTipGoal.CONSTRAINT_NONE)
+
+    def wait(self, timeout=60.0):
+        if not self.client.wait_for_server(rospy.Duration(timeout)):
+            raise RuntimeError('no ReachToolTip action server on %s' % self.action)
+
+    def reach(self, target):
+        """Send one target and wait for the result: (actionlib state, ReachToolTipResult or None)."""
+        goal = ReachToolTipGoal(target=PointStamped(point=Point(*target)), constraint=self.constraint,
+                                reference_command=self.reference_posture, alpha=self.alpha, execute=True)
+        goal.target.header.frame_id = self.frame
+        self.client.send_goal(goal)
+        if not self.client.wait_for_result(rospy.Duration(self.timeout)):
+            self.client.cancel_goal()
+            return actionlib.GoalStatus.ABORTED, None
+        return self.client.get_state(), self.client.get_result()
