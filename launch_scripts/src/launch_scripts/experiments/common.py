@@ -1,0 +1,138 @@
+"""What every experiment needs: its own ROS master, the node graph, recorders and outputs."""
+import csv
+import datetime
+import os
+import signal
+import socket
+import subprocess
+import threading
+import time
+
+import rospkg
+import yaml
+
+from launch_scripts.files import write_atomically  # noqa: F401 (used by the experiments)
+
+
+def repo_root():
+    return os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..', '..', '..'))
+
+
+def commit():
+    try:
+        return subprocess.check_output(['git', '-C', repo_root(), 'rev-parse', '--short', 'HEAD'],
+                                       stderr=subprocess.DEVNULL, text=True).strip()
+    except (OSError, subprocess.CalledProcessError):
+        return 'unknown'
+
+
+def load_profile(name):
+    path = os.path.join(rospkg.RosPack().get_path('launch_scripts'), 'config', 'profiles', name + '.yaml')
+    if not os.path.exists(path):
+        raise ValueError("no robot profile '%s' (expected %s)" % (name, path))
+    with open(path) as f:
+        profile = yaml.safe_load(f)
+    with open(os.path.join(os.path.dirname(os.path.dirname(path)), profile['task'])) as f:
+        profile['task'] = yaml.safe_load(f)
+    return profile
+
+
+def model_path(profile, which):
+    models = os.environ.get('TBNPB_MODELS', os.path.join(repo_root(), 'models'))
+    path = os.path.join(models, profile['models'][which])
+    if not os.path.exists(path):
+        raise ValueError('no model %s: run launch_scripts/train_models first' % path)
+    return path
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(('127.0.0.1', 0))
+        return s.getsockname()[1]
+
+
+class Master:
+    """A roscore of the experiment's own on a free port (ROS_MASTER_URI set for this process)."""
+
+    def __init__(self, log_dir):
+        self.port = free_port()
+        os.environ['ROS_MASTER_URI'] = 'http://127.0.0.1:%d' % self.port
+        self.log = open(os.path.join(log_dir, 'roscore.log'), 'w')
+        self.proc = subprocess.Popen(['roscore', '-p', str(self.port)], stdout=self.log, stderr=subprocess.STDOUT,
+                                     start_new_session=True)
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            try:
+                with socket.create_connection(('127.0.0.1', self.port), timeout=1):
+                    break
+            except OSError:
+                time.sleep(0.2)
+        else:
+            raise RuntimeError('roscore did not start on port %d' % self.port)
+        time.sleep(1.0)
+
+    def stop(self):
+        stop_process(self.proc)
+        self.log.close()
+
+
+def stop_process(proc, timeout=15):
+    if proc.poll() is None:
+        os.killpg(proc.pid, signal.SIGINT)
+        try:
+            proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+
+
+class Graph:
+    """One roslaunch of the robot's graph (against the running master); stopped with stop()."""
+
+    def __init__(self, profile, log_path, **args):
+        pkg, launch = profile['graph']
+        cmd = ['roslaunch', '--wait', pkg, launch] + ['%s:=%s' % (k, v) for k, v in args.items()]
+        self.log = open(log_path, 'w')
+        self.proc = subprocess.Popen(cmd, stdout=self.log, stderr=subprocess.STDOUT, start_new_session=True)
+
+    def alive(self):
+        return self.proc.poll() is None
+
+    def stop(self):
+        stop_process(self.proc)
+        self.log.close()
+
+
+class Series:
+    """A thread-safe list of (t, values...) rows with a CSV writer."""
+
+    def __init__(self, columns):
+        self.columns = columns
+        self.rows = []
+        self.lock = threading.Lock()
+
+    def add(self, *row):
+        with self.lock:
+            self.rows.append(row)
+
+    def snapshot(self):
+        with self.lock:
+            return list(self.rows)
+
+    def write_csv(self, path):
+        rows = self.snapshot()
+
+        def write(f):
+            w = csv.writer(f)
+            w.writerow(self.columns)
+            w.writerows([('%.6g' % v) if isinstance(v, float) else v for v in r] for r in rows)
+        write_atomically(path, write)
+
+
+def summary_header(title, seed, extra=''):
+    return ('# %s\n\nseed %s, commit %s, %s UTC%s\n\n' %
+            (title, seed, commit(), datetime.datetime.utcnow().strftime('%Y-%m-%d %H:%M'), extra))
+
+
+def verdict(ok):
+    return 'met' if ok else '**missed**'

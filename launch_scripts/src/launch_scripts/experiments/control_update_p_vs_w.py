@@ -1,0 +1,107 @@
+"""control_update_p_vs_w: control with the updater on p against the updater on the weights.
+
+PB starts at the trained (500 mm, 30 deg) state while the true grasp is (500 mm, 60 deg). The
+duster task runs through the controller, once with the method's updater on p and once with
+the baseline updating the weights W (lr 0.01; the controller follows the adapted network through
+the learning node's ~adapted_model_path). Then the updaters are stopped and the same tip
+trajectory is run from a very different posture (the task stays near the profile's
+other_posture). The control error is |true tip - target| when the arm has arrived.
+The paper: about 240 mm at first; 31.5 mm (p) and 19.2 mm (W) after 20 samples; 22.6 mm (p)
+and 207 mm (W, over-fitted) from the other posture. Targets: p at most 25 mm at both postures,
+and W at the other posture at least 3x worse than p.
+"""
+import math
+import os
+import shutil
+
+import numpy as np
+import rospy
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from . import common, plots
+
+TITLE = 'control_update_p_vs_w: control error with the updater on p or on W'
+RUNS = ('p', 'W')
+START, TRUTH = 'l500_phi30', 'l500_phi60'
+PAPER = {'initial': 240.0, ('p', 'adapted'): 31.5, ('W', 'adapted'): 19.2, ('p', 'other'): 22.6,
+         ('W', 'other'): 207.0}
+TARGET_P = 25.0  # [mm]
+TARGET_RATIO = 3.0
+
+
+def graph_args(args, profile, run):
+    model = common.model_path(profile, 'sim')
+    out = args.out
+    a = dict(model_path=model, initial_label=START, mode=run, l_tool=0.5, phi_tool=math.radians(60), seed=args.seed)
+    if run == 'W':
+        adapted = os.path.join(out, 'adapted.tbnpb')
+        shutil.copyfile(model, adapted)
+        a.update(adapted_model_path=adapted, controller_model_path=adapted, model_check_period=0.2)
+    return a
+
+
+def move_arm(joints, posture, duration=3.0):
+    pub = rospy.Publisher('/r_arm_controller/command', JointTrajectory, queue_size=1, latch=True)
+    msg = JointTrajectory(joint_names=list(joints))
+    msg.points = [JointTrajectoryPoint(positions=list(posture), time_from_start=rospy.Duration(duration))]
+    pub.publish(msg)
+    rospy.sleep(duration + 1.5)
+
+
+def run_one(session, args, out, run):
+    targets = session.targets(cycles=1)
+    if args.quick:
+        targets = targets[:16]
+    rows = []  # (t, error_m, phase, samples collected so far)
+    n0 = session.collected
+
+    def go(phase):
+        for x in targets:
+            state, res, err = session.reach(x)
+            if err is not None:
+                rows.append((rospy.Time.now().to_sec(), err, phase, session.collected - n0))
+            if not session.succeeded(state):
+                rospy.logwarn('experiment: target %s: %s', x, res.message if res else 'no result')
+
+    go('adapt')
+    session.configure(enabled=False)
+    other = session.profile['other_posture']
+    move_arm(session.profile['joints'], other)
+    session.task.reference_posture = list(other)
+    go('other')
+    session.states.write_csv(os.path.join(out, 'grasping_state.csv'))
+    adapted = [r[1] for r in rows if r[2] == 'adapt' and r[3] >= 20]
+    other_errs = [r[1] for r in rows if r[2] == 'other']
+    return dict(rows=rows, initial_mm=1000 * rows[0][1] if rows else float('nan'),
+                adapted_mm=1000 * float(np.mean(adapted)) if adapted else float('nan'),
+                other_mm=1000 * float(np.mean(other_errs)) if other_errs else float('nan'),
+                samples=session.collected - n0)
+
+
+def aggregate(results, args, out):
+    runs = {'update %s' % k: [(r[0], r[1]) for r in v['rows']] for k, v in results.items()}
+    n_adapt = sum(1 for r in results['p']['rows'] if r[2] == 'adapt')
+    plots.control_errors(runs, os.path.join(out, 'control_error.png'),
+                         [(0, 'adapting'), (n_adapt, 'updaters stopped, other posture')])
+    with open(os.path.join(out, 'control_error.csv'), 'w') as f:
+        f.write('run,index,t,error_m,phase,samples\n')
+        for k, v in results.items():
+            for i, r in enumerate(v['rows']):
+                f.write('%s,%d,%.3f,%.5f,%s,%d\n' % (k, i, r[0], r[1], r[2], r[3]))
+    p, w = results['p'], results['W']
+    ok_p = p['adapted_mm'] <= TARGET_P and p['other_mm'] <= TARGET_P
+    ratio = w['other_mm'] / p['other_mm'] if p['other_mm'] > 0 else float('nan')
+    ok_ratio = ratio >= TARGET_RATIO
+    text = ('| | update p | update W | paper (p / W) | target |\n|---|---|---|---|---|\n'
+            '| initial control error | %.1f mm | %.1f mm | about %.0f mm | |\n'
+            '| after >= 20 samples (mean) | %.1f mm | %.1f mm | %.1f / %.1f mm | p <= %.0f mm: %s |\n'
+            '| updaters stopped, other posture (mean) | %.1f mm | %.1f mm | %.1f / %.1f mm | p <= %.0f mm: %s |\n'
+            '| W / p at the other posture | | %.1fx | %.1fx | >= %.0fx: %s |\n\n' % (
+                p['initial_mm'], w['initial_mm'], PAPER['initial'], p['adapted_mm'], w['adapted_mm'],
+                PAPER[('p', 'adapted')], PAPER[('W', 'adapted')], TARGET_P,
+                common.verdict(p['adapted_mm'] <= TARGET_P), p['other_mm'], w['other_mm'], PAPER[('p', 'other')],
+                PAPER[('W', 'other')], TARGET_P, common.verdict(p['other_mm'] <= TARGET_P), ratio,
+                PAPER[('W', 'other')] / PAPER[('p', 'other')], TARGET_RATIO, common.verdict(ok_ratio)))
+    text += ('PB started at %s, the true grasp was %s; samples collected while adapting: p %d, W %d.\n\n'
+             '![control error](control_error.png)\n' % (START, TRUTH, p['samples'], w['samples']))
+    return ok_p and ok_ratio, text

@@ -1,0 +1,89 @@
+"""online_update: the grasp changes during the duster motion; the estimation error over time.
+
+Two scenarios of the paper, run one after the other on one graph (the updater on p, the
+stage-1 model, the tip through perception): (500 mm, 60 deg) -> (500 mm, 0 deg) and
+(700 mm, 30 deg) -> (300 mm, 30 deg). Each starts with p at the first state's trained value and
+the grasp there, runs the duster task, changes the grasp, and goes on until `after` samples were
+collected after the change. The figure of the paper: the mean estimation error |h(u, p) - x|
+once at least 20 samples were collected after the change (52.2 and 25.9 mm); ours must be at
+most 30 and 20 mm.
+"""
+import os
+import threading
+
+import numpy as np
+import rospy
+
+from . import common, plots
+
+TITLE = 'online_update: the estimation error after a grasp change'
+SCENARIOS = (('l500_phi60', 'l500_phi0', 52.2, 30.0), ('l700_phi30', 'l300_phi30', 25.9, 20.0))
+
+
+def graph_args(args, profile):
+    return dict(model_path=common.model_path(profile, 'sim'), initial_label=SCENARIOS[0][0], mode='p',
+                l_tool=0.5, phi_tool=1.0472, seed=args.seed)
+
+
+def run(session, args, out):
+    after = 30 if args.quick else 40
+    results = []
+    stop = threading.Event()
+    targets = session.targets(cycles=100)
+
+    def motion():
+        i = 0
+        try:
+            while not stop.is_set() and not rospy.is_shutdown():
+                session.reach(targets[i % len(targets)], settle=0.0)
+                i += 1
+        except rospy.ROSInterruptException:
+            pass
+
+    mover = None
+    for first, second, paper, target in SCENARIOS:
+        session.set_grasp(first)
+        session.set_pb(first)
+        if mover is None:
+            mover = threading.Thread(target=motion, daemon=True)
+            mover.start()
+        wait_samples(session, 12)  # settle on the first state
+        t_change = rospy.Time.now().to_sec()
+        session.set_grasp(second)
+        n0 = session.collected
+        wait_samples(session, after)
+        t_end = rospy.Time.now().to_sec()
+        # the time the 20th sample after the change was collected
+        rows = [r for r in session.states.snapshot() if r[0] > t_change]
+        t20 = rows[19][0] if len(rows) >= 20 else t_end
+        err = np.array([r for r in session.estimation.snapshot() if t_change - 5 <= r[0] <= t_end])
+        before = err[err[:, 0] < t_change, 1] if len(err) else np.array([])
+        late = err[err[:, 0] >= t20, 1] if len(err) else np.array([])
+        results.append(dict(first=first, second=second, paper=paper, target=target, t_change=t_change, t20=t20,
+                            t_end=t_end, n=session.collected - n0, before_mm=1000 * float(np.mean(before)) if len(
+                                before) else float('nan'), after20_mm=1000 * float(np.mean(late)) if len(late) else
+                            float('nan'), series=err))
+    stop.set()
+    session.estimation.write_csv(os.path.join(out, 'estimation_error.csv'))
+    session.states.write_csv(os.path.join(out, 'grasping_state.csv'))
+    plots.online_update(results, session.states.snapshot(), os.path.join(out, 'online_update.png'))
+    lines = ['| change | samples after | mean error after >= 20 samples | paper | target | |',
+             '|---|---|---|---|---|---|']
+    ok = True
+    for r in results:
+        good = r['after20_mm'] <= r['target']
+        ok &= good
+        lines.append('| %s -> %s | %d | %.1f mm | %.1f mm | <= %.0f mm | %s |' % (
+            r['first'], r['second'], r['n'], r['after20_mm'], r['paper'], r['target'], common.verdict(good)))
+    text = '\n'.join(lines) + '\n\nThe estimation error before the change (last 5 s): %s.\n' % ', '.join(
+        '%.1f mm' % r['before_mm'] for r in results)
+    return ok, text
+
+
+def wait_samples(session, n, timeout=600.0):
+    start = session.collected
+    deadline = rospy.Time.now() + rospy.Duration(timeout)
+    while session.collected - start < n and rospy.Time.now() < deadline and not rospy.is_shutdown():
+        rospy.sleep(0.2)
+    if session.collected - start < n:
+        raise RuntimeError('only %d of %d samples were collected in %.0f s' % (session.collected - start, n, timeout))

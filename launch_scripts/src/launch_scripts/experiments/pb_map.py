@@ -1,0 +1,96 @@
+"""pb_map: the PB table of the trained stage-1 model in 2-D (PCA), labelled by l_tool / phi_tool.
+
+Measured, not eyeballed: the Spearman rank correlation of l_tool and of phi_tool with each PCA
+axis (target: at least 0.9 in absolute value for both, each on its best axis), and whether the
+spread of the states over phi_tool grows with l_tool, as the paper found (the distance between
+the phi 0 and phi 60 states for each l_tool).
+"""
+import os
+import re
+import subprocess
+
+import numpy as np
+
+from launch_scripts import grasps
+
+from . import common, plots
+
+TITLE = 'pb_map: the parametric bias of the trained model'
+NEEDS_GRAPH = False
+TARGET_RHO = 0.9
+
+_ROW = re.compile(r'^\s+(l\d+_phi-?\d+)\s+p =\s+(.*?)\s+PCA \(\s*([-\d.e+]+),\s*([-\d.e+]+)\)')
+
+
+def read_pb_table(model):
+    """[(label, p vector, (pca1, pca2))] of a model file, through `rosrun tbnpb_learning inspect`."""
+    text = subprocess.check_output(['rosrun', 'tbnpb_learning', 'inspect', model], text=True)
+    rows = []
+    for line in text.splitlines():
+        m = _ROW.match(line)
+        if m:
+            rows.append((m.group(1), [float(v) for v in m.group(2).split()], (float(m.group(3)), float(m.group(4)))))
+    if not rows:
+        raise RuntimeError('no PB table in the output of inspect %s' % model)
+    return rows
+
+
+def ranks(x):
+    order = np.argsort(x, kind='stable')
+    r = np.empty(len(x))
+    r[order] = np.arange(len(x))
+    # ties share their mean rank
+    for v in np.unique(x):
+        idx = np.where(x == v)[0]
+        r[idx] = r[idx].mean()
+    return r
+
+
+def spearman(a, b):
+    ra, rb = ranks(np.asarray(a, float)), ranks(np.asarray(b, float))
+    if ra.std() == 0 or rb.std() == 0:
+        return 0.0
+    return float(np.corrcoef(ra, rb)[0, 1])
+
+
+def analyse(rows):
+    labels = [r[0] for r in rows]
+    pca = np.array([r[2] for r in rows])
+    l_mm = np.array([round(grasps.parse_label(lab)[0] * 1000) for lab in labels])
+    phi = np.array([round(np.degrees(grasps.parse_label(lab)[1])) for lab in labels])
+    rho = {'l_tool': [spearman(l_mm, pca[:, k]) for k in range(2)],
+           'phi_tool': [spearman(phi, pca[:, k]) for k in range(2)]}
+    spread = {}
+    for length in sorted(set(l_mm)):
+        pts = {p: pca[i] for i, p in enumerate(phi) if l_mm[i] == length}
+        if min(pts) != max(pts):
+            spread[int(length)] = float(np.linalg.norm(pts[max(pts)] - pts[min(pts)]))
+    lengths = sorted(spread)
+    grows = all(spread[a] < spread[b] for a, b in zip(lengths, lengths[1:]))
+    return labels, pca, l_mm, phi, rho, spread, grows
+
+
+def run(_session, args, out):
+    profile = common.load_profile(args.profile)
+    model = common.model_path(profile, 'sim')
+    labels, pca, l_mm, phi, rho, spread, grows = analyse(read_pb_table(model))
+    plots.pb_map(pca, labels, l_mm, phi, os.path.join(out, 'pb_map.png'))
+
+    def write(f):
+        f.write('label,l_tool_mm,phi_tool_deg,pca1,pca2\n')
+        for i, lab in enumerate(labels):
+            f.write('%s,%d,%d,%.6f,%.6f\n' % (lab, l_mm[i], phi[i], pca[i, 0], pca[i, 1]))
+    common.write_atomically(os.path.join(out, 'pb_map.csv'), write)
+    best = {k: max(abs(v[0]), abs(v[1])) for k, v in rho.items()}
+    ok = all(b >= TARGET_RHO for b in best.values())
+    text = ('Model `%s`.\n\n| quantity | PCA 1 | PCA 2 | best abs | target | |\n|---|---|---|---|---|---|\n' %
+            os.path.basename(model))
+    for k in ('l_tool', 'phi_tool'):
+        text += '| rank correlation with %s | %.3f | %.3f | %.3f | >= %.1f | %s |\n' % (
+            k, rho[k][0], rho[k][1], best[k], TARGET_RHO, common.verdict(best[k] >= TARGET_RHO))
+    text += ('\nSpread over phi_tool (distance between the phi 0 and phi 60 states in the PCA plane): %s; '
+             'it %s with l_tool (the paper: it grows).\n' % (
+                 ', '.join('l %d mm: %.3f' % (k, v) for k, v in sorted(spread.items())),
+                 'grows' if grows else 'does **not** grow'))
+    text += '\n![PB map](pb_map.png)\n'
+    return ok, text

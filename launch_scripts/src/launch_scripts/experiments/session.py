@@ -1,0 +1,119 @@
+"""The ROS side of an experiment: recorders of the graph's topics and the calls that drive it."""
+import bisect
+import math
+import threading
+
+import actionlib
+import dynamic_reconfigure.client
+import rospy
+from geometry_msgs.msg import PointStamped
+
+from launch_scripts import grasps
+from launch_scripts.duster_motion import DusterTask, duster_targets
+from tbnpb_msgs.msg import GraspingState
+from tbnpb_msgs.srv import SetGraspState, SetParametricBias
+
+from .common import Series
+
+
+class TipHistory:
+    """Stamped points of one topic, looked up by time."""
+
+    def __init__(self, topic, keep=60000):
+        self.t, self.x, self.keep = [], [], keep
+        self.lock = threading.Lock()
+        self.sub = rospy.Subscriber(topic, PointStamped, self.on, queue_size=100)
+
+    def on(self, msg):
+        with self.lock:
+            self.t.append(msg.header.stamp.to_sec())
+            self.x.append((msg.point.x, msg.point.y, msg.point.z))
+            if len(self.t) > self.keep:
+                del self.t[:1000], self.x[:1000]
+
+    def at(self, t, tolerance=0.05):
+        """The point nearest to time t within tolerance [s], or None."""
+        with self.lock:
+            i = bisect.bisect_left(self.t, t)
+            best = None
+            for j in (i - 1, i):
+                if 0 <= j < len(self.t) and abs(self.t[j] - t) <= tolerance:
+                    if best is None or abs(self.t[j] - t) < abs(self.t[best] - t):
+                        best = j
+            return self.x[best] if best is not None else None
+
+    def latest(self):
+        with self.lock:
+            return (self.t[-1], self.x[-1]) if self.t else None
+
+
+class Session:
+    """Drives the graph of tbnpb_graph.launch and records what an experiment plots."""
+
+    def __init__(self, profile):
+        self.profile = profile
+        self.truth = TipHistory('/tbnpb_sim/ground_truth/tool_tip')
+        self.estimated = TipHistory('/tbnpb/estimated_tool_tip')
+        self.state = None
+        self.states = Series(['t', 'p0', 'p1', 'nearest', 'buffered', 'updates', 'mode'])
+        self.collected = 0  # grasping-state messages seen: one per collected sample
+        self.estimation = Series(['t', 'error_m'])
+        rospy.Subscriber('/tbnpb/grasping_state', GraspingState, self.on_state, queue_size=50)
+        rospy.Subscriber('/tbnpb/estimated_tool_tip', PointStamped, self.on_estimate, queue_size=50)
+
+    def on_state(self, msg):
+        self.state = msg
+        self.collected += 1
+        p = list(msg.p) + [float('nan')] * 2
+        self.states.add(msg.header.stamp.to_sec(), p[0], p[1], msg.nearest_label, msg.buffered_samples,
+                        msg.update_count, msg.update_mode)
+
+    def on_estimate(self, msg):
+        t = msg.header.stamp.to_sec()
+        truth = self.truth.at(t)
+        if truth is not None:
+            self.estimation.add(t, math.dist(truth, (msg.point.x, msg.point.y, msg.point.z)))
+
+    def wait_ready(self, timeout=90.0):
+        for srv in ('/pr2_sim/set_grasp_state', '/tbnpb/learning/set_parametric_bias'):
+            rospy.wait_for_service(srv, timeout=timeout)
+        init = rospy.get_param('/pr2_sim/initial_positions')
+        self.reference_posture = [float(init[j]) for j in self.profile['joints']]
+        self.task = DusterTask(reference_posture=self.reference_posture, alpha=self.profile['task']['alpha'])
+        self.task.wait(timeout)
+        self.reconf = dynamic_reconfigure.client.Client('/tbnpb/learning', timeout=timeout)
+        deadline = rospy.Time.now() + rospy.Duration(timeout)
+        while self.truth.latest() is None and rospy.Time.now() < deadline:
+            rospy.sleep(0.1)
+
+    def set_grasp(self, label, tool_type=''):
+        l_tool, phi = grasps.parse_label(label)
+        res = rospy.ServiceProxy('/pr2_sim/set_grasp_state', SetGraspState)(tool_type=tool_type, l_tool=l_tool,
+                                                                            phi_tool=phi, psi_tool=0.0)
+        if not res.success:
+            raise RuntimeError('set_grasp_state %s: %s' % (label, res.message))
+
+    def set_pb(self, label, clear_buffer=True):
+        res = rospy.ServiceProxy('/tbnpb/learning/set_parametric_bias', SetParametricBias)(
+            label=label, clear_buffer=clear_buffer)
+        if not res.success:
+            raise RuntimeError('set_parametric_bias %s: %s' % (label, res.message))
+        return list(res.p)
+
+    def configure(self, **values):
+        self.reconf.update_configuration(values)
+
+    def targets(self, cycles=1):
+        t = self.profile['task']
+        return duster_targets(t['reference'], t['dy'], t['dxz'], t['y_span'], cycles, t['y_direction'])
+
+    def reach(self, target, settle=0.3):
+        """Send one target and wait; then (actionlib state, result, |true tip - target| [m] or None)."""
+        state, res = self.task.reach(target)
+        rospy.sleep(settle)
+        latest = self.truth.latest()
+        err = math.dist(latest[1], target) if latest else None
+        return state, res, err
+
+    def succeeded(self, state):
+        return state == actionlib.GoalStatus.SUCCEEDED
