@@ -13,10 +13,13 @@
   <arg name="spread" default="0.6" doc="[rad] half width of the posture box around the working posture"/>
   <arg name="seed" default="1"/>
   <arg name="settle" default="1.2" doc="[s] of simulated time after each move"/>
+  <!-- moves run as fast as they can (move_and_settle); between them the simulator runs at this
+       rate: with perception, slow enough for tf to keep up with the camera -->
+  <arg name="real_time_factor" default="$(eval 2.0 if source == 'perception' else 0.0)"/>
 
   <include file="$(find tbnpb_sim)/launch/pr2_sim.launch">
     <arg name="use_sim_time" value="true"/>
-    <arg name="real_time_factor" value="0"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="clock_rate" value="100"/>
     <arg name="profile" value="$(arg profile)"/>
     <arg name="tool_type" value="$(arg tool_type)"/>

@@ -144,7 +144,9 @@ class Pr2SimNode {
  private:
   ros::Time stamp() const { return sim_time_ ? ros::Time(1.0 + sim_->time()) : ros::Time::now(); }
 
-  void publishAll(bool force) {
+  // camera = false skips the head camera (move_and_settle: frames of a moving tool are not wanted
+  // and rendering would dominate the call).
+  void publishAll(bool force, bool camera = true) {
     const double t = sim_->time();
     const ros::Time now = stamp();
     if (sim_time_ && (force || t >= next_clock_ - 1e-9)) {
@@ -183,7 +185,7 @@ class Pr2SimNode {
       next_marker_ = t + 1.0 / 30;
       publishToolMarkers(now);
     }
-    if ((force || t >= next_cam_) && cloud_pub_.getNumSubscribers() > 0) {
+    if (camera && (force || t >= next_cam_) && cloud_pub_.getNumSubscribers() > 0) {
       next_cam_ = t + cam_period_;
       publishCloud(now);
     }
@@ -409,7 +411,7 @@ class Pr2SimNode {
     for (long k = 0; k < steps && ros::ok(); ++k) {
       if (k == last) before = sim_->tipInModelFrame();
       sim_->step();
-      publishAll(false);
+      publishAll(false, /*camera=*/false);
     }
     const Eigen::Vector3d x = sim_->tipInModelFrame();
     res.tip.header.stamp = stamp();
