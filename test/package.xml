@@ -11,6 +11,11 @@
   <test_depend>launch_scripts</test_depend>
   <test_depend>tbnpb_sim</test_depend>
   <test_depend>tbnpb_perception</test_depend>
+  <test_depend>tbnpb_learning</test_depend>
+  <test_depend>tbnpb_control</test_depend>
+  <test_depend>tbnpb_msgs</test_depend>
+  <test_depend>actionlib</test_depend>
+  <test_depend>rosnode</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>sensor_msgs</test_depend>
   <test_depend>tf2_ros</test_depend>

@@ -1,0 +1,136 @@
+#!/usr/bin/python3
+"""The whole graph adapts to a grasp change and a push, reaches targets, and survives bad goals
+and a perception restart (whole_graph.test).
+
+Bounds (the small test model: 5 states x 200 samples, 3 hidden layers of 100):
+- estimation error after >= 20 samples: mean over the last 5 s below 40 mm, and below half the
+  error right after the change (after a push, which moves the tip less, only the first bound).
+  The full stage-1 model reaches about 20 mm in the same motion
+  (results/online_update); the small model is coarser, perception adds about 10 mm.
+- control error |true tip - target| below 70 mm: the estimation bound (40 mm) plus the
+  controller's goal tolerance (30 mm, tbnpb_control/config/controller.yaml).
+"""
+import math
+import subprocess
+import time
+import unittest
+
+import actionlib
+import rospy
+import rostest
+import rosnode
+from geometry_msgs.msg import PointStamped, Vector3
+
+from launch_scripts.experiments.common import load_profile
+from launch_scripts.experiments.session import Session
+from tbnpb_msgs.msg import ReachToolTipGoal, ReachToolTipResult
+from tbnpb_msgs.srv import ApplyDisturbance, EstimateToolTip, GetModelInfo
+
+ESTIMATION_BOUND = 0.040  # [m]
+CONTROL_BOUND = 0.070  # [m]
+SAMPLES = 20
+
+
+class WholeGraph(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        cls.s = Session(load_profile('pr2'))
+        cls.s.wait_ready(timeout=120.0)
+        cls.targets = cls.s.targets(cycles=20)
+        cls.k = 0
+
+    def run_until_samples(self, n, timeout=400.0):
+        """Run the duster task until n more samples were collected; the time it started [s]."""
+        start, t0 = self.s.collected, rospy.Time.now().to_sec()
+        deadline = time.monotonic() + timeout
+        while self.s.collected - start < n:
+            self.assertLess(time.monotonic(), deadline, 'only %d of %d samples in %.0f s' % (
+                self.s.collected - start, n, timeout))
+            self.s.reach(self.targets[self.k % len(self.targets)], settle=0.0)
+            WholeGraph.k += 1
+        return t0
+
+    def errors_between(self, t0, t1):
+        return [e for t, e in self.s.estimation.snapshot() if t0 <= t <= t1]
+
+    def assert_adapts(self, t_change, what, must_halve=True):
+        self.run_until_samples(SAMPLES)
+        first = self.errors_between(t_change, t_change + 3.0)
+        now = rospy.Time.now().to_sec()
+        last = self.errors_between(now - 5.0, now)
+        self.assertTrue(first and last, 'no estimates to compare')
+        e0, e1 = sum(first) / len(first), sum(last) / len(last)
+        rospy.loginfo('whole_graph: %s: estimation error %.1f mm -> %.1f mm after %d samples', what, 1e3 * e0,
+                      1e3 * e1, SAMPLES)
+        self.assertLess(e1, ESTIMATION_BOUND, '%s: %.1f mm after %d samples' % (what, 1e3 * e1, SAMPLES))
+        if must_halve:
+            self.assertLess(e1, 0.5 * e0, '%s: the error did not fall (%.1f -> %.1f mm)' % (what, 1e3 * e0, 1e3 * e1))
+
+    def test_1_estimation_recovers_after_a_grasp_change(self):
+        # p starts at l500_phi30, the tool is held at l500_phi60 from the start
+        self.assert_adapts(rospy.Time.now().to_sec(), 'grasp l500_phi30 -> l500_phi60')
+
+    def test_2_the_action_moves_the_tip_to_targets(self):
+        for x in self.targets[:4]:
+            state, res, err = self.s.reach(x, settle=0.5)
+            self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message if res else 'no result')
+            self.assertLess(err, CONTROL_BOUND, 'target %s: the tip is %.1f mm away' % (x, 1e3 * err))
+
+    def test_3_a_push_is_recovered_from(self):
+        # re-seat the tool at l500_phi30 (p there too), then push it: 8 N down in the gripper
+        # frame for 0.1 s turns the stick in the hand (the demo's push: 30 -> about 39 deg)
+        self.s.set_grasp('l500_phi30')
+        self.s.set_pb('l500_phi30')
+        self.run_until_samples(3)
+        res = rospy.ServiceProxy('/pr2_sim/apply_disturbance', ApplyDisturbance)(
+            force=Vector3(0, 0, -8.0), frame_id='r_gripper_tool_frame', duration=0.1)
+        self.assertTrue(res.success and res.slipped, res.message)
+        self.assertGreater(abs(math.degrees(res.grasp_after.phi_tool) - 30.0), 5.0, res.message)
+        self.assert_adapts(rospy.Time.now().to_sec(), 'push (%s)' % res.message, must_halve=False)
+
+    def test_4_bad_goals_are_refused_and_the_graph_goes_on(self):
+        for target, frame, extra, code in (
+                ((float('nan'), 0.0, 1.5), 'base_link', {}, ReachToolTipResult.INVALID_GOAL),
+                ((0.8, 0.0, 1.5), 'no_such_frame', {}, ReachToolTipResult.TF_ERROR),
+                ((0.8, 0.0, 1.5), 'base_link', {'constraint': 'near_reference', 'reference_command': [0.0]},
+                 ReachToolTipResult.INVALID_GOAL)):
+            goal = ReachToolTipGoal(target=PointStamped(), execute=True, **extra)
+            goal.target.header.frame_id = frame
+            goal.target.point.x, goal.target.point.y, goal.target.point.z = target
+            self.s.task.client.send_goal(goal)
+            self.assertTrue(self.s.task.client.wait_for_result(rospy.Duration(30.0)))
+            self.assertEqual(self.s.task.client.get_state(), actionlib.GoalStatus.ABORTED)
+            self.assertEqual(self.s.task.client.get_result().error_code, code, self.s.task.client.get_result().message)
+        bad = rospy.ServiceProxy('/tbnpb/learning/estimate', EstimateToolTip)(u=[0.1, 0.2])
+        self.assertFalse(bad.success)
+        state, res, err = self.s.reach(self.targets[0], settle=0.5)
+        self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message if res else 'no result')
+
+    def test_5_perception_restarted_mid_run(self):
+        manager = '/tool_tip_perception_manager'
+        self.assertIn(manager, rosnode.get_node_names())
+        rosnode.kill_nodes([manager])
+        deadline = time.monotonic() + 20
+        while manager in rosnode.get_node_names():
+            self.assertLess(time.monotonic(), deadline, 'the perception manager did not stop')
+            time.sleep(0.5)
+        # the rest of the graph keeps answering without perception
+        info = rospy.ServiceProxy('/tbnpb/learning/get_model_info', GetModelInfo)()
+        self.assertTrue(info.success, info.message)
+        state, res, err = self.s.reach(self.targets[1], settle=0.5)
+        self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message if res else 'no result')
+        proc = subprocess.Popen(['roslaunch', 'tbnpb_perception', 'tool_tip_perception.launch',
+                                 'surface_offset:=0.0167'], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            tip = rospy.wait_for_message('/tool_tip/measured', PointStamped, timeout=60.0)
+            self.assertTrue(all(math.isfinite(v) for v in (tip.point.x, tip.point.y, tip.point.z)))
+            self.run_until_samples(3, timeout=200.0)  # the learning node collects again
+        finally:
+            proc.terminate()
+            proc.wait(30)
+
+
+if __name__ == '__main__':
+    rospy.init_node('test_whole_graph')
+    rostest.rosrun('tbnpb_test', 'whole_graph', WholeGraph)
