@@ -42,7 +42,19 @@ catkin_package(
   CFG_EXTRAS tbnpb_learning-extras.cmake)
 
 set(CORE_SOURCES src/mlp.cpp src/model.cpp src/model_io.cpp src/dataset.cpp src/trainer.cpp src/updater.cpp
-                 src/pca.cpp src/kinematic_duster.cpp)
+                 src/pb_sgd.cpp src/panel_gemm.cpp src/pca.cpp src/kinematic_duster.cpp)
+
+# The online update's AVX-512 kernel: one translation unit built with -mavx512f whatever the
+# machine, called only when the CPU has AVX-512F (checked at run time), so the library still
+# builds and runs on any x86-64.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-mavx512f TBNPB_COMPILER_HAS_AVX512F)
+if(TBNPB_COMPILER_HAS_AVX512F AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  list(APPEND CORE_SOURCES src/panel_gemm_avx512.cpp)
+  set_source_files_properties(src/panel_gemm_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
+  set_source_files_properties(src/panel_gemm.cpp PROPERTIES COMPILE_DEFINITIONS TBNPB_PANEL_GEMM_AVX512)
+  message(STATUS "tbnpb_learning: AVX-512 panel kernel compiled in (used when the CPU has AVX-512F)")
+endif()
 
 # libtbnpb_core: Eigen and the STL only, no ROS.
 add_library(tbnpb_core ${CORE_SOURCES})

@@ -117,6 +117,15 @@ GraspingStateUpdater::Outcome GraspingStateUpdater::update() {
   const Matrix y = model_.normalizeOutput(X);
   const Eigen::Array<Scalar, 3, 1> out_std = model_.normalization().output_std.cast<Scalar>().array();
   Mlp& net = model_.network();
+  if (config_.mode == UpdateMode::kP && !reference_p_update_) {
+    const PbSgd::Losses losses = pb_sgd_.run(net, model_.normalization(), dim_p, in, y, X, config_.n_epoch,
+                                             config_.lr_p, config_.momentum, p_, velocity_p_);
+    out.updated = true;
+    out.loss_before = losses.before;
+    out.loss_after = losses.after;
+    ++update_count_;
+    return out;
+  }
   Matrix dy;
   const Scalar scale = Scalar(2) / static_cast<Scalar>(3 * n);  // d(MSE)/d(out)
 
@@ -140,6 +149,7 @@ GraspingStateUpdater::Outcome GraspingStateUpdater::update() {
         net.weights()[l] += velocity_w_[l];
         net.biases()[l] += velocity_b_[l];
       }
+      pb_sgd_.invalidate();  // its packed weights are stale
     }
   }
   out.updated = true;
@@ -198,6 +208,7 @@ void GraspingStateUpdater::reset() {
   p_ = p0_;
   velocity_p_.setZero();
   model_ = original_;
+  pb_sgd_.invalidate();
   for (auto& v : velocity_w_) v.setZero();
   for (auto& v : velocity_b_) v.setZero();
   update_count_ = 0;

@@ -1,6 +1,9 @@
 // The updater's collection rule and buffer: C_collect, N_thre, N_max, bad samples.
 #include <gtest/gtest.h>
 
+#include <random>
+
+#include "tbnpb_learning/panel_gemm.h"
 #include "tbnpb_learning/updater.h"
 
 using namespace tbnpb;
@@ -95,4 +98,108 @@ TEST(Updater, SmallerNMaxDropsTheOldest) {
   cfg.n_max = 3;
   upd.setConfig(cfg);
   EXPECT_EQ(upd.buffered(), 3);
+}
+
+namespace {
+
+// Runs the same online updates (20 samples, the paper's 3 epochs of momentum SGD on p, then
+// `extra` more updates as new samples arrive) with the reference forward/backward of Mlp and
+// with PbSgd, and compares p, the velocity-driven trajectory and the reported losses.
+void expectFastPathMatchesReference(const std::vector<int>& layers, PbSgd::Kernel kernel, int extra) {
+  const int dim_u = layers.front() - 2;
+  TbnpbModel model(dim_u, 2, layers);
+  model.network().initialize(11);
+  model.normalization().output_std << 0.4, 0.3, 0.2;
+  model.normalization().output_mean << 0.1, -0.2, 0.5;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  auto sample = [&](VectorD& u, VectorD& x) {
+    u.resize(dim_u);
+    x.resize(3);
+    for (int i = 0; i < dim_u; ++i) u[i] = normal(rng);
+    for (int i = 0; i < 3; ++i) x[i] = 0.3 * normal(rng);
+  };
+  VectorD p0(2);
+  p0 << 0.3, -0.6;
+  GraspingStateUpdater ref(model, p0), fast(model, p0);
+  ref.useReferencePUpdate(true);
+  fast.pSgd().setKernel(kernel);
+  VectorD u, x;
+  for (int i = 0; i < 20; ++i) {
+    sample(u, x);
+    ref.add(u, x);
+    fast.add(u, x);
+  }
+  // Tolerance: both run in float32 and differ only in the order of the sums (products of up to
+  // 300 terms, the u and p parts of the first layer added separately, the batch sum taken
+  // before the first layer's transpose, the bias added first). The distance between the two p
+  // measured ~5e-8 of the step p has made (steps of 5e-3 to 0.1 here), the losses ~1e-7
+  // relative: 1e-5 of the step (plus 1e-7 absolute) leaves a margin of ~100, while a wrong
+  // gradient (a dropped layer, a missing tanh', a lost column) moves p by percents of the step.
+  for (int k = 0; k <= extra; ++k) {
+    if (k > 0) {
+      sample(u, x);
+      ref.add(u, x);
+      fast.add(u, x);
+    }
+    const auto r = ref.update(), f = fast.update();
+    ASSERT_TRUE(r.updated && f.updated);
+    const double step = (ref.p() - p0).norm();
+    EXPECT_GT(step, 1e-3) << "the update should move p";
+    EXPECT_LE((fast.p() - ref.p()).norm(), 1e-5 * step + 1e-7)
+        << "update " << k << ": fast p " << fast.p().transpose() << ", reference p " << ref.p().transpose();
+    EXPECT_NEAR(f.loss_before, r.loss_before, 1e-5 * r.loss_before) << "update " << k;
+    EXPECT_NEAR(f.loss_after, r.loss_after, 1e-5 * r.loss_after) << "update " << k;
+  }
+  EXPECT_NEAR(fast.meanResidual(), ref.meanResidual(), 1e-5 * ref.meanResidual());
+}
+
+}  // namespace
+
+TEST(Updater, FastPUpdateMatchesReferencePaperNetwork) {
+  // The paper's 9-300x5-3 network; the panel kernel runs when this CPU has AVX-512.
+  expectFastPathMatchesReference(defaultLayerSizes(7, 2), PbSgd::Kernel::kAuto, 4);
+  expectFastPathMatchesReference(defaultLayerSizes(7, 2), PbSgd::Kernel::kEigen, 0);
+}
+
+TEST(Updater, FastPUpdateMatchesReferenceOddSizes) {
+  // Layer sizes that are no multiple of the kernel's 16-row padding or 32-row panels.
+  expectFastPathMatchesReference({5, 37, 50, 17, 3}, PbSgd::Kernel::kAuto, 2);
+  expectFastPathMatchesReference({5, 37, 50, 17, 3}, PbSgd::Kernel::kEigen, 0);
+  expectFastPathMatchesReference({4, 3}, PbSgd::Kernel::kAuto, 0);  // no hidden layer
+}
+
+TEST(Updater, FastPUpdateReportsItsKernel) {
+  GraspingStateUpdater upd(tinyModel(), VectorD::Zero(2));
+  for (int i = 0; i < 12; ++i) upd.add(cmd(0.3 * i), VectorD::Constant(3, 0.1));
+  upd.update();
+  EXPECT_EQ(upd.pSgd().usedPanelKernel(), panel_gemm::available());
+  upd.pSgd().setKernel(PbSgd::Kernel::kEigen);
+  upd.update();
+  EXPECT_FALSE(upd.pSgd().usedPanelKernel());
+}
+
+TEST(PanelGemm, MatchesEigenProduct) {
+  if (!panel_gemm::available()) GTEST_SKIP() << "no AVX-512 on this CPU";
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<float> uni(-1, 1);
+  for (int m : {1, 16, 31, 33, 300}) {
+    for (int n : {1, 7, 13, 25}) {
+      const int k = 45;
+      Eigen::MatrixXf a(m, k), x(k, n), y(panel_gemm::paddedRows(m), n);
+      Eigen::VectorXf b = Eigen::VectorXf::Zero(panel_gemm::paddedRows(m));
+      for (int i = 0; i < a.size(); ++i) a.data()[i] = uni(rng);
+      for (int i = 0; i < x.size(); ++i) x.data()[i] = uni(rng);
+      for (int i = 0; i < m; ++i) b[i] = uni(rng);
+      std::vector<float> packed(panel_gemm::packedSize(m, k));
+      panel_gemm::pack(a.data(), m, k, m, packed.data());
+      panel_gemm::multiply(packed.data(), m, k, x.data(), k, n, b.data(), y.data(), y.rows());
+      const Eigen::MatrixXf expected = (a * x).colwise() + b.head(m);
+      // 45 products of values in [-1, 1]: float rounding differences stay below 1e-5.
+      EXPECT_LE((y.topRows(m) - expected).cwiseAbs().maxCoeff(), 1e-5f) << m << "x" << n;
+      if (y.rows() > m) {
+        EXPECT_EQ(y.bottomRows(y.rows() - m).cwiseAbs().maxCoeff(), 0.f) << "padding rows of " << m << "x" << n;
+      }
+    }
+  }
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tbnpb_learning/model.h"
+#include "tbnpb_learning/pb_sgd.h"
 
 namespace tbnpb {
 
@@ -69,6 +70,12 @@ class GraspingStateUpdater {
   // Mean ||h(u_i, p) - x_i|| over the buffer [m]; NaN when empty.
   double meanResidual() const;
 
+  // Mode p runs on PbSgd (pb_sgd.h). With `on`, it runs the plain forward/backward of Mlp
+  // instead: the reference the fast path is tested and benchmarked against.
+  void useReferencePUpdate(bool on) { reference_p_update_ = on; }
+  // The fast path itself (to choose its kernel).
+  PbSgd& pSgd() { return pb_sgd_; }
+
  private:
   void checkSample(const VectorD& u, const VectorD& x) const;
   void push(const VectorD& u, const VectorD& x);
@@ -87,6 +94,8 @@ class GraspingStateUpdater {
   MlpWorkspace ws_;
   std::vector<MlpWorkspace> ws_chunks_;
   MlpGradients grads_;
+  PbSgd pb_sgd_;
+  bool reference_p_update_ = false;
 };
 
 }  // namespace tbnpb

@@ -1,0 +1,220 @@
+#include "tbnpb_learning/pb_sgd.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <type_traits>
+
+#include "tbnpb_learning/panel_gemm.h"
+
+namespace tbnpb {
+namespace {
+
+using Stride = Eigen::OuterStride<>;
+using Block = Eigen::Map<Matrix, 0, Stride>;
+
+// The first `rows` x `n` of a buffer whose leading dimension is its row count.
+Block top(Matrix& m, int rows, int n) { return Block(m.data(), rows, n, Stride(m.rows())); }
+
+// The panel kernel exists for float only; the float64 build (gradient tests) never selects it.
+// (Templates, so that the float64 build never instantiates the float-only branches.)
+template <typename S>
+void packInto(const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& w, std::vector<float>& out) {
+  if constexpr (std::is_same<S, float>::value) {
+    out.assign(panel_gemm::packedSize(static_cast<int>(w.rows()), static_cast<int>(w.cols())), 0.f);
+    panel_gemm::pack(w.data(), static_cast<int>(w.rows()), static_cast<int>(w.cols()), w.rows(), out.data());
+  } else {
+    out.clear();
+  }
+}
+
+template <typename S>
+void panelMultiply(const std::vector<float>& packed, int m, int k,
+                   const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& x, int n, const std::vector<float>* bias,
+                   Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& y) {
+  if constexpr (std::is_same<S, float>::value) {
+    panel_gemm::multiply(packed.data(), m, k, x.data(), x.rows(), n, bias ? bias->data() : nullptr, y.data(), y.rows());
+  } else {
+    throw std::logic_error("the panel kernel is float only");
+  }
+}
+
+}  // namespace
+
+PbSgd& PbSgd::operator=(const PbSgd& other) {
+  if (this != &other) {
+    kernel_ = other.kernel_;
+    prepared_ = false;
+    columns_.clear();
+  }
+  return *this;
+}
+
+void PbSgd::setKernel(Kernel kernel) {
+  kernel_ = kernel;
+  prepared_ = false;
+}
+
+void PbSgd::prepare(const Mlp& net, int dim_p) {
+  if (net.numLayers() < 1 || net.inputSize() < dim_p) throw std::invalid_argument("PbSgd: network and dim(p) differ");
+  sizes_ = net.layerSizes();
+  use_panel_ = kernel_ == Kernel::kAuto && std::is_same<Scalar, float>::value && panel_gemm::available();
+  const size_t n_layers = static_cast<size_t>(net.numLayers());
+  fwd_.assign(n_layers, {});
+  bwd_.assign(n_layers, {});
+  bias_.assign(n_layers, {});
+  if (use_panel_) {
+    for (size_t l = 1; l < n_layers; ++l) {
+      const Matrix& w = net.weights()[l];
+      packInto(w, fwd_[l]);
+      packInto(Matrix(w.transpose()), bwd_[l]);
+      bias_[l].assign(static_cast<size_t>(panel_gemm::paddedRows(sizes_[l + 1])), 0.f);
+      for (int r = 0; r < sizes_[l + 1]; ++r) bias_[l][static_cast<size_t>(r)] = static_cast<float>(net.biases()[l][r]);
+    }
+  }
+  columns_.clear();
+  prepared_ = true;
+}
+
+void PbSgd::forward(const Mlp& net, int dim_p, Columns& c, int n, const Vector& p_in) const {
+  const int n_layers = net.numLayers();
+  // Layer 0: the cached u part plus the p part, the same for every column.
+  if (dim_p > 0) {
+    c.p_term.noalias() = net.weights()[0].rightCols(dim_p) * p_in;
+  } else {
+    c.p_term.setZero();
+  }
+  Block z0 = top(c.act[0], sizes_[1], n);
+  z0 = top(c.first_u, sizes_[1], n).colwise() + c.p_term;
+  if (n_layers > 1) z0 = z0.array().tanh();
+  for (int l = 1; l < n_layers; ++l) {
+    const size_t li = static_cast<size_t>(l);
+    if (use_panel_) {
+      panelMultiply(fwd_[li], sizes_[li + 1], sizes_[li], c.act[li - 1], n, &bias_[li], c.act[li]);
+    } else {
+      Block z = top(c.act[li], sizes_[li + 1], n);
+      z.noalias() = net.weights()[li] * top(c.act[li - 1], sizes_[li], n);
+      z.colwise() += net.biases()[li];
+    }
+    if (l + 1 < n_layers) {
+      Block z = top(c.act[li], sizes_[li + 1], n);
+      z = z.array().tanh();
+    }
+  }
+}
+
+void PbSgd::backward(const Mlp& net, int dim_p, Columns& c, int n, double* grad) const {
+  // c.delta holds dL/d(output) of the n columns.
+  const int n_layers = net.numLayers();
+  for (int l = n_layers - 1; l >= 1; --l) {
+    const size_t li = static_cast<size_t>(l);
+    if (use_panel_) {
+      panelMultiply(bwd_[li], sizes_[li], sizes_[li + 1], c.delta, n, nullptr, c.delta_prev);
+    } else {
+      top(c.delta_prev, sizes_[li], n).noalias() = net.weights()[li].transpose() * top(c.delta, sizes_[li + 1], n);
+    }
+    // tanh'(z) = 1 - tanh(z)^2, from the stored activation of the layer's input
+    top(c.delta_prev, sizes_[li], n).array() *= Scalar(1) - top(c.act[li - 1], sizes_[li], n).array().square();
+    c.delta.swap(c.delta_prev);
+  }
+  // p enters every column the same: dL/dp_in = W0[:, p]^T * (sum of the columns' dL/dz0).
+  c.delta_sum.noalias() = top(c.delta, sizes_[1], n).rowwise().sum();
+  for (int j = 0; j < dim_p; ++j) {
+    grad[j] = static_cast<double>(net.weights()[0].col(sizes_[0] - dim_p + j).dot(c.delta_sum));
+  }
+}
+
+PbSgd::Losses PbSgd::run(const Mlp& net, const Normalization& norm, int dim_p, const Eigen::Ref<const Matrix>& in,
+                         const Eigen::Ref<const Matrix>& y, const Eigen::Ref<const MatrixD>& tips, int epochs,
+                         double lr, double momentum, VectorD& p, VectorD& velocity) {
+  const int n = static_cast<int>(in.cols());
+  if (!prepared_ || sizes_ != net.layerSizes()) prepare(net, dim_p);
+  const int n_layers = net.numLayers(), n_out = sizes_.back(), dim_u = sizes_[0] - dim_p;
+  if (n < 1 || in.rows() != sizes_[0] || y.rows() != n_out || y.cols() != n || tips.rows() != n_out ||
+      tips.cols() != n || p.size() != dim_p || velocity.size() != dim_p) {
+    throw std::invalid_argument("PbSgd::run: sizes do not match");
+  }
+  // The columns are split between two threads when there are enough.
+  const int threads = (n >= 8 && omp_get_max_threads() >= 2) ? 2 : 1;
+  const int per_thread = (n + threads - 1) / threads;
+  if (static_cast<int>(columns_.size()) != threads || columns_[0].cols < per_thread) {
+    int max_rows = 0;
+    for (int s : sizes_) max_rows = std::max(max_rows, panel_gemm::paddedRows(s));
+    columns_.assign(static_cast<size_t>(threads), {});
+    for (Columns& c : columns_) {
+      c.cols = per_thread;
+      c.first_u = Matrix::Zero(sizes_[1], per_thread);
+      for (int l = 0; l < n_layers; ++l)
+        c.act.push_back(Matrix::Zero(panel_gemm::paddedRows(sizes_[l + 1]), per_thread));
+      c.delta = Matrix::Zero(max_rows, per_thread);
+      c.delta_prev = Matrix::Zero(max_rows, per_thread);
+      c.p_term = Vector::Zero(sizes_[1]);
+      c.delta_sum = Vector::Zero(sizes_[1]);
+    }
+  }
+  partial_grad_.assign(static_cast<size_t>(2 * threads * std::max(dim_p, 1)), 0.0);
+  double err_before[2] = {0, 0}, err_after[2] = {0, 0};
+  const Scalar scale = Scalar(2) / static_cast<Scalar>(n_out * n);  // d(MSE)/d(output)
+  const Eigen::Array<Scalar, Eigen::Dynamic, 1> out_std = norm.output_std.cast<Scalar>().array();
+  const VectorD p_mean = norm.input_mean.tail(dim_p), p_std = norm.input_std.tail(dim_p);
+
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const int begin = n * t / threads, cols = n * (t + 1) / threads - begin;
+    Columns& c = columns_[static_cast<size_t>(t)];
+    top(c.first_u, sizes_[1], cols).noalias() = net.weights()[0].leftCols(dim_u) * in.block(0, begin, dim_u, cols);
+    top(c.first_u, sizes_[1], cols).colwise() += net.biases()[0];
+    VectorD p_t = p, v_t = velocity;  // every thread steps its own copy the same way
+    Vector p_in(dim_p);
+    for (int e = 0; e < epochs; ++e) {
+      p_in = ((p_t - p_mean).array() / p_std.array()).matrix().cast<Scalar>();
+      forward(net, dim_p, c, cols, p_in);
+      Block dy = top(c.delta, n_out, cols);
+      dy = top(c.act.back(), n_out, cols) - y.middleCols(begin, cols);
+      if (e == 0) {
+        double err = 0;
+        for (int s = 0; s < cols; ++s) err += static_cast<double>((dy.col(s).array() * out_std).matrix().norm());
+        err_before[t] = err;
+      }
+      dy *= scale;
+      double* slot = partial_grad_.data() + static_cast<size_t>(((e % 2) * threads + t) * dim_p);
+      backward(net, dim_p, c, cols, slot);
+#pragma omp barrier
+      // Every thread adds the halves in the same order, so the copies of p stay equal.
+      const double* sum = partial_grad_.data() + static_cast<size_t>((e % 2) * threads * dim_p);
+      for (int j = 0; j < dim_p; ++j) {
+        double g = 0;
+        for (int h = 0; h < threads; ++h) g += sum[h * dim_p + j];
+        v_t[j] = momentum * v_t[j] - lr * g;
+        p_t[j] += v_t[j];
+      }
+    }
+    // The residual at the final p, in metres.
+    p_in = ((p_t - p_mean).array() / p_std.array()).matrix().cast<Scalar>();
+    forward(net, dim_p, c, cols, p_in);
+    const Block out = top(c.act.back(), n_out, cols);
+    double err = 0;
+    for (int s = 0; s < cols; ++s) {
+      double sq = 0;
+      for (int r = 0; r < n_out; ++r) {
+        const double tip = static_cast<double>(out(r, s)) * norm.output_std[r] + norm.output_mean[r];
+        sq += (tip - tips(r, begin + s)) * (tip - tips(r, begin + s));
+      }
+      err += std::sqrt(sq);
+    }
+    err_after[t] = err;
+    if (t == 0) {
+      p = p_t;
+      velocity = v_t;
+    }
+  }
+  Losses losses;
+  losses.before = (err_before[0] + err_before[1]) / static_cast<double>(n);
+  losses.after = (err_after[0] + err_after[1]) / static_cast<double>(n);
+  return losses;
+}
+
+}  // namespace tbnpb
