@@ -144,6 +144,9 @@ void expectFastPathMatchesReference(const std::vector<int>& layers, PbSgd::Kerne
     }
     const auto r = ref.update(), f = fast.update();
     ASSERT_TRUE(r.updated && f.updated);
+    // The first update computes every column; later ones only the new sample's (the others'
+    // activations at this p are kept from the last update's final forward pass).
+    EXPECT_EQ(fast.pSgd().freshColumns(), k == 0 ? 20 : 1) << "update " << k;
     const double step = (ref.p() - p0).norm();
     EXPECT_GT(step, 1e-3) << "the update should move p";
     EXPECT_LE((fast.p() - ref.p()).norm(), 1e-5 * step + 1e-7)
@@ -152,6 +155,22 @@ void expectFastPathMatchesReference(const std::vector<int>& layers, PbSgd::Kerne
     EXPECT_NEAR(f.loss_after, r.loss_after, 1e-5 * r.loss_after) << "update " << k;
   }
   EXPECT_NEAR(fast.meanResidual(), ref.meanResidual(), 1e-5 * ref.meanResidual());
+  // Once more on the same buffer (nothing new: every column kept), then after p was set from
+  // outside (nothing kept).
+  for (int k = 0; k < 2; ++k) {
+    if (k == 1) {
+      const VectorD q = 0.5 * ref.p();
+      ref.setP(q);
+      fast.setP(q);
+    }
+    const VectorD before = ref.p();
+    const auto r = ref.update(), f = fast.update();
+    EXPECT_EQ(fast.pSgd().freshColumns(), k == 0 ? 0 : 20);
+    const double step = (ref.p() - before).norm();
+    EXPECT_LE((fast.p() - ref.p()).norm(), 1e-5 * step + 1e-7) << "repeat " << k;
+    EXPECT_NEAR(f.loss_before, r.loss_before, 1e-5 * r.loss_before) << "repeat " << k;
+    EXPECT_NEAR(f.loss_after, r.loss_after, 1e-5 * r.loss_after) << "repeat " << k;
+  }
 }
 
 }  // namespace
@@ -202,4 +221,30 @@ TEST(PanelGemm, MatchesEigenProduct) {
       }
     }
   }
+}
+
+TEST(Updater, FastPUpdateFollowsWeightChangesOfModeW) {
+  // p, then W (the weights change), then p again: the fast path must not keep the old weights'
+  // packed copy or activations. Same tolerance as above (float rounding only).
+  TbnpbModel model(7, 2, {9, 40, 40, 3});
+  model.network().initialize(4);
+  GraspingStateUpdater ref(model, VectorD::Zero(2)), fast(model, VectorD::Zero(2));
+  ref.useReferencePUpdate(true);
+  for (int i = 0; i < 16; ++i) {
+    VectorD u = VectorD::LinSpaced(7, 0.1 * i, -0.05 * i);
+    VectorD x = VectorD::Constant(3, 0.02 * i);
+    ref.add(u, x);
+    fast.add(u, x);
+  }
+  for (UpdateMode mode : {UpdateMode::kP, UpdateMode::kW, UpdateMode::kP}) {
+    UpdaterConfig cfg = ref.config();
+    cfg.mode = mode;
+    ref.setConfig(cfg);
+    fast.setConfig(cfg);
+    const VectorD before = ref.p();
+    const auto r = ref.update(), f = fast.update();
+    EXPECT_LE((fast.p() - ref.p()).norm(), 1e-5 * (ref.p() - before).norm() + 1e-7) << updateModeName(mode);
+    EXPECT_NEAR(f.loss_after, r.loss_after, 1e-5 * r.loss_after) << updateModeName(mode);
+  }
+  EXPECT_EQ(fast.pSgd().freshColumns(), 16) << "the weights changed: nothing to keep";
 }

@@ -5,6 +5,9 @@
 //    and the p part as one small product shared by every column;
 //  - runs no weight gradient and sums dL/d(layer 1) over the batch before the product with the
 //    p columns of the first layer;
+//  - keeps the activations of its last forward pass (at the final p of the last update): the
+//    next update starts from that p, so its first epoch recomputes only the columns whose u is
+//    new (one per update once the buffer is full);
 //  - splits the batch's columns between two threads for the whole update (one barrier per
 //    epoch to add the two halves of the gradient), not one fork and join per epoch;
 //  - uses preallocated buffers (nothing is allocated during the epochs);
@@ -41,8 +44,11 @@ class PbSgd {
   Kernel kernel() const { return kernel_; }
   // True when the last run() used the AVX-512 panel kernel.
   bool usedPanelKernel() const { return use_panel_; }
-  // Call after the network's weights changed (the packed copy is rebuilt on the next run).
+  // Call after the network's weights changed (the packed copy and the kept activations are
+  // rebuilt on the next run).
   void invalidate() { prepared_ = false; }
+  // Columns whose first-epoch forward pass the last run computed (the others were kept).
+  int freshColumns() const { return fresh_columns_; }
 
   // Runs `epochs` steps of velocity = momentum * velocity - lr * dMSE/dp_in, p += velocity, where
   // MSE is the mean squared error of the normalised output over the batch and p_in = the
@@ -53,17 +59,24 @@ class PbSgd {
              double momentum, VectorD& p, VectorD& velocity);
 
  private:
-  // One thread's columns: each buffer has capacity for `cols` columns, leading dimension = rows.
+  // One thread's columns (slots): each buffer has capacity for `cols` columns, leading
+  // dimension = its rows; slots 0 .. used - 1 are in use.
   struct Columns {
-    int cols = 0;
-    Matrix first_u;           // u part of the first layer plus its bias
-    std::vector<Matrix> act;  // act[l] = output of layer l (after tanh for the hidden layers)
+    int cols = 0, used = 0, kept = 0;
+    std::vector<int> batch_index;  // slot -> column of the batch
+    Matrix u_in;                   // network input u of each slot
+    Matrix first_u;                // u part of the first layer plus its bias
+    std::vector<Matrix> act;       // act[l] = output of layer l (after tanh for the hidden layers)
     Matrix delta, delta_prev;
+    Matrix y;
+    MatrixD tips;
     Vector p_term, delta_sum;
   };
 
   void prepare(const Mlp& net, int dim_p);
-  void forward(const Mlp& net, int dim_p, Columns& c, int n, const Vector& p_in) const;
+  int arrange(const Eigen::Ref<const Matrix>& in, int dim_u, int threads, bool reuse);
+  void moveColumn(Columns& c, int from, int to) const;
+  void forward(const Mlp& net, int dim_p, Columns& c, int c0, int n, const Vector& p_in) const;
   void backward(const Mlp& net, int dim_p, Columns& c, int n, double* grad) const;
 
   Kernel kernel_ = Kernel::kAuto;
@@ -75,6 +88,9 @@ class PbSgd {
   std::vector<std::vector<float>> bias_;  // bias_[l]: b_l padded, panel kernel only
   std::vector<Columns> columns_;          // one per thread
   std::vector<double> partial_grad_;      // [epoch parity][thread][dim_p]
+  bool cache_valid_ = false;              // act holds the last run's final forward at cached_p_in_
+  Vector cached_p_in_;
+  int fresh_columns_ = 0;
 };
 
 }  // namespace tbnpb
