@@ -65,6 +65,30 @@ int main(int argc, char** argv) {
     update_s.push_back(since(t));
   }
 
+  // The same with the plain forward/backward of Mlp (the reference the fast path is tested against).
+  GraspingStateUpdater reference(r.model, VectorD::Zero(2));
+  reference.useReferencePUpdate(true);
+  for (int i = 0; i < 20; ++i) reference.add(data.U.col(i * 450), data.X.col(i * 450));
+  std::vector<double> reference_s;
+  for (int i = 0; i < updates; ++i) {
+    const auto t = Clock::now();
+    reference.update();
+    reference_s.push_back(since(t));
+  }
+
+  // The same as samples arrive online: one new sample (the oldest dropped) before each update,
+  // timed without the add.
+  GraspingStateUpdater online(r.model, VectorD::Zero(2));
+  for (int i = 0; i < 20; ++i) online.add(data.U.col(i * 450), data.X.col(i * 450));
+  std::vector<double> online_s;
+  for (int i = 0; i < updates; ++i) {
+    const int j = (20 + i) * 450 % data.size() + i % 450;
+    online.add(data.U.col(j), data.X.col(j));
+    const auto t = Clock::now();
+    online.update();
+    online_s.push_back(since(t));
+  }
+
   // Estimate h(u, p) of one command, and with dx/du.
   std::vector<double> est_s, jac_s;
   VectorD p = r.model.pbTable().values.col(4);
@@ -80,9 +104,11 @@ int main(int argc, char** argv) {
     jac_s.push_back(since(t));
   }
   std::printf(
-      "{\"train_epoch_s\": %.4f, \"update_p50_ms\": %.4f, \"update_p99_ms\": %.4f, \"estimate_p50_us\": %.2f, "
+      "{\"train_epoch_s\": %.4f, \"update_p50_ms\": %.4f, \"update_p99_ms\": %.4f, \"update_new_sample_p50_ms\": %.4f, "
+      "\"update_reference_p50_ms\": %.4f, \"estimate_p50_us\": %.2f, "
       "\"estimate_jacobian_p50_us\": %.2f, \"samples\": %d, \"check\": %.3g}\n",
       percentile(epoch_s, 0.5), 1e3 * percentile(update_s, 0.5), 1e3 * percentile(update_s, 0.99),
-      1e6 * percentile(est_s, 0.5), 1e6 * percentile(jac_s, 0.5), data.size(), sink * 0);
+      1e3 * percentile(online_s, 0.5), 1e3 * percentile(reference_s, 0.5), 1e6 * percentile(est_s, 0.5),
+      1e6 * percentile(jac_s, 0.5), data.size(), sink * 0);
   return 0;
 }
