@@ -13,7 +13,11 @@ void multiplyAvx512(const float* packed, int m, int k, const float* x, std::ptrd
 
 bool available() {
 #ifdef TBNPB_PANEL_GEMM_AVX512
-  static const bool has = __builtin_cpu_supports("avx512f");
+  // libgcc's check includes the OS's support of the AVX-512 register state (XCR0).
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx512f") != 0;
+  }();
   return has;
 #else
   return false;
