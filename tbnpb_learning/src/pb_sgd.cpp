@@ -246,55 +246,62 @@ PbSgd::Losses PbSgd::run(const Mlp& net, const Normalization& norm, int dim_p, c
 
 #pragma omp parallel num_threads(threads)
   {
-    const int t = omp_get_thread_num();
-    Columns& c = columns_[static_cast<size_t>(t)];
-    const int m = c.used, fresh = reuse ? c.kept : 0;
-    cols(c.first_u, sizes_[1], fresh, m - fresh).noalias() =
-        net.weights()[0].leftCols(dim_u) * cols(c.u_in, dim_u, fresh, m - fresh);
-    cols(c.first_u, sizes_[1], fresh, m - fresh).colwise() += net.biases()[0];
+    // Group g of columns is columns_[g]. The team can be smaller than asked (a nested region,
+    // OMP_DYNAMIC): a thread then runs several groups.
+    const int team = omp_get_num_threads(), t = omp_get_thread_num();
+    for (int g = t; g < threads; g += team) {
+      Columns& c = columns_[static_cast<size_t>(g)];
+      const int m = c.used, fresh = reuse ? c.kept : 0;
+      cols(c.first_u, sizes_[1], fresh, m - fresh).noalias() =
+          net.weights()[0].leftCols(dim_u) * cols(c.u_in, dim_u, fresh, m - fresh);
+      cols(c.first_u, sizes_[1], fresh, m - fresh).colwise() += net.biases()[0];
+    }
     VectorD p_t = p, v_t = velocity;  // every thread steps its own copy the same way
     Vector p_in = p_in0;
     for (int e = 0; e < epochs; ++e) {
       if (e > 0) p_in = ((p_t - p_mean).array() / p_std.array()).matrix().cast<Scalar>();
-      if (e == 0) {
-        forward(net, dim_p, c, fresh, m - fresh, p_in);  // the kept columns are at p_in already
-      } else {
-        forward(net, dim_p, c, 0, m, p_in);
+      for (int g = t; g < threads; g += team) {
+        Columns& c = columns_[static_cast<size_t>(g)];
+        const int m = c.used, fresh = (reuse && e == 0) ? c.kept : 0;
+        forward(net, dim_p, c, fresh, m - fresh, p_in);  // in epoch 0 the kept columns are at p_in already
+        Block dy = cols(c.delta, n_out, 0, m);
+        dy = cols(c.act.back(), n_out, 0, m) - c.y.leftCols(m);
+        if (e == 0) {
+          double err = 0;
+          for (int s = 0; s < m; ++s) err += static_cast<double>((dy.col(s).array() * out_std).matrix().norm());
+          err_before[g] = err;
+        }
+        dy *= scale;
+        backward(net, dim_p, c, m, partial_grad_.data() + static_cast<size_t>(((e % 2) * threads + g) * dim_p));
       }
-      Block dy = cols(c.delta, n_out, 0, m);
-      dy = cols(c.act.back(), n_out, 0, m) - c.y.leftCols(m);
-      if (e == 0) {
-        double err = 0;
-        for (int s = 0; s < m; ++s) err += static_cast<double>((dy.col(s).array() * out_std).matrix().norm());
-        err_before[t] = err;
-      }
-      dy *= scale;
-      double* slot = partial_grad_.data() + static_cast<size_t>(((e % 2) * threads + t) * dim_p);
-      backward(net, dim_p, c, m, slot);
 #pragma omp barrier
-      // Every thread adds the halves in the same order, so the copies of p stay equal.
+      // Every thread adds the groups in the same order, so the copies of p stay equal.
       const double* sum = partial_grad_.data() + static_cast<size_t>((e % 2) * threads * dim_p);
       for (int j = 0; j < dim_p; ++j) {
-        double g = 0;
-        for (int h = 0; h < threads; ++h) g += sum[h * dim_p + j];
-        v_t[j] = momentum * v_t[j] - lr * g;
+        double grad = 0;
+        for (int h = 0; h < threads; ++h) grad += sum[h * dim_p + j];
+        v_t[j] = momentum * v_t[j] - lr * grad;
         p_t[j] += v_t[j];
       }
     }
     // The residual at the final p, in metres; these activations stay for the next run.
     p_in = ((p_t - p_mean).array() / p_std.array()).matrix().cast<Scalar>();
-    forward(net, dim_p, c, 0, m, p_in);
-    const Block out = cols(c.act.back(), n_out, 0, m);
-    double err = 0;
-    for (int s = 0; s < m; ++s) {
-      double sq = 0;
-      for (int r = 0; r < n_out; ++r) {
-        const double tip = static_cast<double>(out(r, s)) * norm.output_std[r] + norm.output_mean[r];
-        sq += (tip - c.tips(r, s)) * (tip - c.tips(r, s));
+    for (int g = t; g < threads; g += team) {
+      Columns& c = columns_[static_cast<size_t>(g)];
+      const int m = c.used;
+      forward(net, dim_p, c, 0, m, p_in);
+      const Block out = cols(c.act.back(), n_out, 0, m);
+      double err = 0;
+      for (int s = 0; s < m; ++s) {
+        double sq = 0;
+        for (int r = 0; r < n_out; ++r) {
+          const double tip = static_cast<double>(out(r, s)) * norm.output_std[r] + norm.output_mean[r];
+          sq += (tip - c.tips(r, s)) * (tip - c.tips(r, s));
+        }
+        err += std::sqrt(sq);
       }
-      err += std::sqrt(sq);
+      err_after[g] = err;
     }
-    err_after[t] = err;
     if (t == 0) {
       p = p_t;
       velocity = v_t;

@@ -248,3 +248,23 @@ TEST(Updater, FastPUpdateFollowsWeightChangesOfModeW) {
   }
   EXPECT_EQ(fast.pSgd().freshColumns(), 16) << "the weights changed: nothing to keep";
 }
+
+TEST(Updater, FastPUpdateInsideAParallelRegion) {
+  // Called from a thread of a parallel region, the update's own region gets one thread (nested
+  // regions are off): that thread must run both groups of columns. Same tolerance as above.
+  TbnpbModel model(7, 2, {9, 40, 40, 3});
+  model.network().initialize(6);
+  GraspingStateUpdater ref(model, VectorD::Zero(2)), fast(model, VectorD::Zero(2));
+  ref.useReferencePUpdate(true);
+  for (int i = 0; i < 20; ++i) {
+    ref.add(VectorD::Constant(7, 0.1 * i), VectorD::Constant(3, 0.01 * i));
+    fast.add(VectorD::Constant(7, 0.1 * i), VectorD::Constant(3, 0.01 * i));
+  }
+  ref.update();
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    fast.update();
+  }
+  EXPECT_LE((fast.p() - ref.p()).norm(), 1e-5 * ref.p().norm() + 1e-7);
+}
