@@ -114,9 +114,8 @@ class Pr2SimNode {
   }
 
   void run() {
-    using Clock = std::chrono::steady_clock;
-    const auto wall0 = Clock::now();
-    double sim0 = 0;
+    pace_wall0_ = PaceClock::now();
+    pace_sim0_ = sim_->time();
     publishAll(true);
     while (ros::ok()) {
       bool paused;
@@ -135,7 +134,12 @@ class Pr2SimNode {
       }
       if (rtf_ > 0) {
         // pace simulated time against the wall clock
-        const double ahead = (sim_->time() - sim0) / rtf_ - std::chrono::duration<double>(Clock::now() - wall0).count();
+        double ahead;
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          ahead = (sim_->time() - pace_sim0_) / rtf_ -
+                  std::chrono::duration<double>(PaceClock::now() - pace_wall0_).count();
+        }
         if (ahead > 0.002) std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
       }
     }
@@ -358,6 +362,8 @@ class Pr2SimNode {
     std::lock_guard<std::mutex> lock(mutex_);
     sim_->reset();
     next_js_ = next_cam_ = next_gt_ = next_clock_ = 0;
+    pace_wall0_ = PaceClock::now();
+    pace_sim0_ = sim_->time();
     res.success = true;
     res.message = "simulation reset";
     return true;
@@ -413,6 +419,9 @@ class Pr2SimNode {
       sim_->step();
       publishAll(false, /*camera=*/false);
     }
+    // the call ran ahead of the wall clock on purpose: pace from here on, not back to the old schedule
+    pace_wall0_ = PaceClock::now();
+    pace_sim0_ = sim_->time();
     const Eigen::Vector3d x = sim_->tipInModelFrame();
     res.tip.header.stamp = stamp();
     res.tip.header.frame_id = sim_->params().model_frame;
@@ -438,6 +447,9 @@ class Pr2SimNode {
   int pending_steps_ = 0;
   double rtf_ = 1.0, js_period_ = 0.01, cam_period_ = 1.0 / 15, gt_period_ = 0.02, step_duration_ = 0.1;
   double clock_period_ = 0.001, next_clock_ = 0;
+  using PaceClock = std::chrono::steady_clock;
+  PaceClock::time_point pace_wall0_;  // real_time_factor pacing: wall time and sim time it counts from
+  double pace_sim0_ = 0;
   double next_js_ = 0, next_cam_ = 0, next_gt_ = 0, next_marker_ = 0;
   ros::Publisher js_pub_, cloud_pub_, tip_pub_, grasp_pub_, clock_pub_, marker_pub_;
   ros::Subscriber traj_sub_, target_sub_;
