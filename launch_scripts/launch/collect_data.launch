@@ -29,6 +29,8 @@
   </include>
   <include if="$(eval source == 'perception')" file="$(find tbnpb_perception)/launch/tool_tip_perception.launch">
     <arg name="surface_offset" value="0.0167"/>
+    <!-- right after a move the transforms of its burst of joint states may still be on their way -->
+    <arg name="tf_timeout" value="0.5"/>
   </include>
   <node pkg="launch_scripts" type="collect_data" name="collect_data" required="true" output="screen">
     <param name="out_csv" value="$(arg out_csv)"/>

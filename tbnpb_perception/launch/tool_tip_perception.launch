@@ -8,6 +8,7 @@
   <arg name="target_frame" default="base_link"/>
   <arg name="surface_offset" default="0.0"
        doc="[m] publish the tip this far behind the visible surface along the viewing ray (0: the centroid itself)"/>
+  <arg name="tf_timeout" default="0.1" doc="[s] of ROS time to wait for the cloud's transform"/>
   <arg name="lazy" default="true" doc="subscribe to the input only while someone listens to an output"/>
   <arg name="manager" default="tool_tip_perception_manager"/>
   <arg name="launch_manager" default="true" doc="false: load into an existing manager named by the manager arg"/>
@@ -28,6 +29,7 @@
       <rosparam command="load" file="$(arg params)"/>
       <param name="target_frame" value="$(arg target_frame)"/>
       <param name="surface_offset" value="$(arg surface_offset)"/>
+      <param name="tf_timeout" value="$(arg tf_timeout)"/>
       <param name="lazy" value="$(arg lazy)"/>
     </node>
 
@@ -56,6 +58,7 @@
       <rosparam command="load" file="$(arg params)"/>
       <param name="target_frame" value="$(arg target_frame)"/>
       <param name="surface_offset" value="$(arg surface_offset)"/>
+      <param name="tf_timeout" value="$(arg tf_timeout)"/>
       <param name="lazy" value="$(arg lazy)"/>
     </node>
   </group>
