@@ -10,6 +10,11 @@
        doc="the model file the controller follows (the learning node's adapted_model_path in mode W)"/>
   <arg name="adapted_model_path" default=""/>
   <arg name="model_check_period" default="1.0" doc="[s] the controller checks its model file this often"/>
+  <!-- Beyond the paper, for precision: the controller's refined line search with 30 iterations
+       (tbnpb_control/README.md: about 1 cm instead of about 4 cm of optimiser error). refine:=false
+       iterations:=10 are the paper's settings. -->
+  <arg name="refine" default="true"/>
+  <arg name="iterations" default="30"/>
   <arg name="state_path" default=""/>
   <arg name="initial_label" default="" doc="the trained state p starts at (empty: the PB table's centre)"/>
   <arg name="mode" default="p" doc="updater mode: p (the method) or W (the baseline)"/>
@@ -54,6 +59,8 @@
   <include file="$(find tbnpb_control)/launch/tool_tip_controller.launch">
     <arg name="model_path" value="$(arg controller_model_path)"/>
     <arg name="model_check_period" value="$(arg model_check_period)"/>
+    <arg name="refine" value="$(arg refine)"/>
+    <arg name="iterations" value="$(arg iterations)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
 </launch>
