@@ -50,25 +50,30 @@ def move_arm(joints, posture, duration=3.0):
 
 def run_one(session, args, out, run):
     targets = session.targets(cycles=1)
-    if args.quick:
-        targets = targets[:16]
+    # adapt: the duster motion until 20 samples were collected, then `after` more targets to
+    # measure; then one pass of the motion from the other posture
+    after = 8 if args.quick else 20
+    other_targets = targets[:12] if args.quick else targets
     rows = []  # (t, error_m, phase, samples collected so far)
     n0 = session.collected
 
-    def go(phase):
-        for x in targets:
-            state, res, err = session.reach(x)
-            if err is not None:
-                rows.append((rospy.Time.now().to_sec(), err, phase, session.collected - n0))
-            if not session.succeeded(state):
-                rospy.logwarn('experiment: target %s: %s', x, res.message if res else 'no result')
+    def reach(x, phase):
+        state, res, err = session.reach(x)
+        if err is not None:
+            rows.append((rospy.Time.now().to_sec(), err, phase, session.collected - n0))
+        if not session.succeeded(state):
+            rospy.logwarn('experiment: target %s: %s', x, res.message if res else 'no result')
 
-    go('adapt')
+    k = 0
+    while sum(1 for r in rows if r[3] >= 20) < after and k < 10 * len(targets) and not rospy.is_shutdown():
+        reach(targets[k % len(targets)], 'adapt')
+        k += 1
     session.configure(enabled=False)
     other = session.profile['other_posture']
     move_arm(session.profile['joints'], other)
     session.task.reference_posture = list(other)
-    go('other')
+    for x in other_targets:
+        reach(x, 'other')
     session.states.write_csv(os.path.join(out, 'grasping_state.csv'))
     adapted = [r[1] for r in rows if r[2] == 'adapt' and r[3] >= 20]
     other_errs = [r[1] for r in rows if r[2] == 'other']
