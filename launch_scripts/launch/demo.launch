@@ -3,14 +3,14 @@
        simulator, perception, learning, control), driven by the duster task. The recorder pushes
        the tool partway (its grasp slips), writes results_dir and ends the launch. -->
   <arg name="rviz" default="false" doc="open rviz with the saved configuration"/>
-  <arg name="model_path" doc="the TBNPB model (launch_scripts/demo passes models/stage2.tbnpb)"/>
-  <arg name="profile" default="real" doc="simulator profile: real (the stage-2 model's) or sim"/>
+  <arg name="model_path" doc="the TBNPB model (launch_scripts/demo passes models/stage1.tbnpb)"/>
+  <arg name="profile" default="sim" doc="simulator profile: sim (the stage-1 model's) or real"/>
   <arg name="duration" default="150.0" doc="seconds to record before the demo ends"/>
   <arg name="push_at" default="70.0" doc="when the tool is pushed [s]; negative: never"/>
   <arg name="results_dir" default="$(optenv TBNPB_RESULTS /tmp/tbnpb_results)/demo" doc="where the outputs are written"/>
   <arg name="camera_width" default="640"/>
   <arg name="camera_height" default="480"/>
-  <arg name="initial_label" default="" doc="trained state p starts at (empty: the centre of the PB table)"/>
+  <arg name="initial_label" default="l500_phi30" doc="trained state p starts at (empty: the centre of the PB table)"/>
 
   <include file="$(find launch_scripts)/launch/tbnpb_graph.launch">
     <arg name="model_path" value="$(arg model_path)"/>

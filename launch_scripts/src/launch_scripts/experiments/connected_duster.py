@@ -1,7 +1,9 @@
-"""connected_duster: the deformable tool (a second stick on a flexible joint) on the real profile.
+"""connected_duster: the deformable tool (a second stick on a flexible joint).
 
-The stage-2 model (fine-tuned on the real profile with the normal duster) drives the duster
-task while the PR2 holds the connected duster; p starts at the centre of the PB table. The
+The stage-1 model (trained with the normal duster only) drives the duster task while the PR2
+holds the connected duster; p starts at the centre of the PB table, and has to absorb a tool
+it was never trained on. (The stage-2 model, fine-tuned on the real profile, is not used: its
+1500 samples from a narrower box leave it poor over the task's region.) The
 control error |true tip - target| is measured at first, once adapted (>= 20 samples), right
 after a push that makes the grasp slip, and once re-adapted (>= 20 samples after the push).
 The paper (real PR2): about 890 -> 160 mm, then 450 -> 190 mm after the push. Target: adapted
@@ -23,7 +25,7 @@ TARGET_ADAPTED = 50.0  # [mm]
 
 
 def graph_args(args, profile):
-    return dict(model_path=common.model_path(profile, 'real'), profile='real', tool_type='connected', l_tool=0.5,
+    return dict(model_path=common.model_path(profile, 'sim'), profile='sim', tool_type='connected', l_tool=0.5,
                 phi_tool=0.5236, seed=args.seed)
 
 
