@@ -10,6 +10,12 @@
   <exec_depend>tbnpb_msgs</exec_depend>
   <exec_depend>tbnpb_sim</exec_depend>
   <exec_depend>tbnpb_perception</exec_depend>
+  <exec_depend>tbnpb_learning</exec_depend>
+  <exec_depend>tbnpb_control</exec_depend>
+  <exec_depend>actionlib</exec_depend>
+  <exec_depend>dynamic_reconfigure</exec_depend>
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>

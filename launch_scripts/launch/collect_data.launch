@@ -3,7 +3,7 @@
        Stage 1 (the paper's simulator): the tip at rest from the simulator, the nine grasping
        states, 1000 samples each. Stage 2 (the "real robot"): profile:=real, the tip through
        perception, fewer samples (see launch_scripts/train_models). -->
-  <arg name="out_csv" doc="samples go here (resumed if it exists)"/>
+  <arg name="out_csv" default="" doc="samples go here (resumed if it exists; required)"/>
   <arg name="out_bag" default="" doc="and here once complete (tbnpb_msgs/ToolTipSample on /tbnpb/samples)"/>
   <arg name="states" default="paper" doc="grasp labels, comma separated, or paper (the nine)"/>
   <arg name="samples_per_state" default="1000"/>

@@ -3,7 +3,7 @@
        simulator, perception, learning, control), driven by the duster task. The recorder pushes
        the tool partway (its grasp slips), writes results_dir and ends the launch. -->
   <arg name="rviz" default="false" doc="open rviz with the saved configuration"/>
-  <arg name="model_path" doc="the TBNPB model (launch_scripts/demo passes models/stage1.tbnpb)"/>
+  <arg name="model_path" default="" doc="the TBNPB model (required; launch_scripts/demo passes models/stage1.tbnpb)"/>
   <arg name="profile" default="sim" doc="simulator profile: sim (the stage-1 model's) or real"/>
   <arg name="duration" default="150.0" doc="seconds to record before the demo ends"/>
   <arg name="push_at" default="70.0" doc="when the tool is pushed [s]; negative: never"/>

@@ -5,7 +5,7 @@
          /tbnpb/learning (tbnpb_learning)    p online, /tbnpb/grasping_state, /tbnpb/estimated_tool_tip
          /tbnpb/controller (tbnpb_control)   action /tbnpb/controller/reach -> /r_arm_controller/command
        The demo, the experiments and the whole-graph tests include this file. -->
-  <arg name="model_path" doc="the TBNPB model (launch_scripts/train_models writes models/stage{1,2}.tbnpb)"/>
+  <arg name="model_path" default="" doc="the TBNPB model (required; launch_scripts/train_models writes models/stage{1,2}.tbnpb)"/>
   <arg name="controller_model_path" default="$(arg model_path)"
        doc="the model file the controller follows (the learning node's adapted_model_path in mode W)"/>
   <arg name="adapted_model_path" default=""/>

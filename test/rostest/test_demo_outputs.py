@@ -46,12 +46,13 @@ class DemoOutputs(unittest.TestCase):
         for png in ('tip.png', 'errors.png', 'pb.png'):
             self.assertGreater(os.path.getsize(os.path.join(out, png)), 1000, png)
         # the duster task reached targets through the controller (a target every ~3 s), and the
-        # learning node estimated the tip (10 Hz) and published its grasping state
+        # learning node estimated the tip and published its grasping state
         with open(os.path.join(out, 'control.csv')) as f:
             control = list(csv.DictReader(f))
         self.assertGreaterEqual(len(control), 3, 'only %d targets reached' % len(control))
         with open(os.path.join(out, 'estimation.csv')) as f:
-            self.assertGreater(len(list(csv.DictReader(f))), 100)
+            # at least 5 s of the 10 Hz estimates: the learning node starts last (it loads the model)
+            self.assertGreater(len(list(csv.DictReader(f))), 50)
         with open(os.path.join(out, 'pb.csv')) as f:
             self.assertGreater(len(list(csv.DictReader(f))), 1)
         self.assertIn('| estimation |', text)
