@@ -18,12 +18,19 @@ def repo_root():
     return os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..', '..', '..'))
 
 
-def commit():
+def _head():
     try:
         return subprocess.check_output(['git', '-C', repo_root(), 'rev-parse', '--short', 'HEAD'],
                                        stderr=subprocess.DEVNULL, text=True).strip()
     except (OSError, subprocess.CalledProcessError):
         return 'unknown'
+
+
+_COMMIT = _head()  # when the experiment started, not when its summary is written
+
+
+def commit():
+    return _COMMIT
 
 
 def load_profile(name):
