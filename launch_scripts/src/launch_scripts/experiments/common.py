@@ -96,8 +96,8 @@ def stop_process(proc, timeout=15):
 class Graph:
     """One roslaunch of the robot's graph (against the running master); stopped with stop()."""
 
-    def __init__(self, profile, log_path, **args):
-        pkg, launch = profile['graph']
+    def __init__(self, robot, log_path, **args):
+        pkg, launch = robot['graph']
         cmd = ['roslaunch', '--wait', pkg, launch] + ['%s:=%s' % (k, v) for k, v in args.items()]
         self.log = open(log_path, 'w')
         self.proc = subprocess.Popen(cmd, stdout=self.log, stderr=subprocess.STDOUT, start_new_session=True)
