@@ -138,9 +138,16 @@ void DusterWorld::setGrasp(const GraspState& g, const Eigen::Isometry3d& hand) {
   if (g.tool_type == "connected") {
     stick2_length_ = params_.connected_length;
     stick2_ = makeStick(end, d, stick2_length_);
-    foam_joint_ = dJointCreateBall(world_, joints_);
+    // The foam cover bends but does not twist: a universal joint (two bending axes across the
+    // stick), sprung and damped in step(). (A ball joint let the thin sticks roll against each
+    // other, and the damper on that roll, with its tiny inertia, blew up.)
+    foam_joint_ = dJointCreateUniversal(world_, joints_);
     dJointAttach(foam_joint_, stick_, stick2_);
-    dJointSetBallAnchor(foam_joint_, end.x(), end.y(), end.z());
+    dJointSetUniversalAnchor(foam_joint_, end.x(), end.y(), end.z());
+    const Eigen::Vector3d across = d.unitOrthogonal();
+    const Eigen::Vector3d across2 = d.cross(across);
+    dJointSetUniversalAxis1(foam_joint_, across.x(), across.y(), across.z());
+    dJointSetUniversalAxis2(foam_joint_, across2.x(), across2.y(), across2.z());
     end += stick2_length_ * d;
   }
   // Cloth: balls hanging straight down from the end, joined by ball joints.
@@ -196,7 +203,9 @@ void DusterWorld::step(const Eigen::Isometry3d& hand, double dt) {
     const dReal* w1 = dBodyGetAngularVel(stick_);
     const dReal* w2 = dBodyGetAngularVel(stick2_);
     const Eigen::Vector3d dw(w2[0] - w1[0], w2[1] - w1[1], w2[2] - w1[2]);
-    const Eigen::Vector3d t = -params_.connected_stiffness * angle * axis - params_.connected_damping * dw;
+    Eigen::Vector3d t = -params_.connected_stiffness * angle * axis - params_.connected_damping * dw;
+    const Eigen::Vector3d along = axisZ(stick_);
+    t -= t.dot(along) * along;  // bending only: the joint holds the twist
     dBodyAddTorque(stick2_, t.x(), t.y(), t.z());
     dBodyAddTorque(stick_, -t.x(), -t.y(), -t.z());
   }
