@@ -30,20 +30,23 @@ def graph_args(args, profile):
 
 
 def run(session, args, out):
-    targets = session.targets(cycles=3)
-    n_adapt = 14 if args.quick else 31
+    targets = session.targets(cycles=1)
+    after = 5 if args.quick else 12  # targets measured once 20 samples were collected in a phase
     rows = []  # (t, error, phase, samples since the phase began)
     push = None
-    phase, n_phase = 'adapt', session.collected
-    for i, x in enumerate(targets[:2 * n_adapt]):
-        if i == n_adapt:
+    k = 0
+    for phase in ('adapt', 'pushed'):
+        n_phase = session.collected
+        if phase == 'pushed':
             res = rospy.ServiceProxy('/pr2_sim/apply_disturbance', ApplyDisturbance)(
                 force=Vector3(0, 0, -8.0), frame_id='r_gripper_tool_frame', duration=0.1)
             push = res.message
-            phase, n_phase = 'pushed', session.collected
-        state, res, err = session.reach(x)
-        if err is not None:
-            rows.append((rospy.Time.now().to_sec(), err, phase, session.collected - n_phase))
+        while (sum(1 for r in rows if r[2] == phase and r[3] >= 20) < after and k < 20 * len(targets)
+               and not rospy.is_shutdown()):
+            state, res, err = session.reach(targets[k % len(targets)])
+            k += 1
+            if err is not None:
+                rows.append((rospy.Time.now().to_sec(), err, phase, session.collected - n_phase))
     session.states.write_csv(os.path.join(out, 'grasping_state.csv'))
     with open(os.path.join(out, 'control_error.csv'), 'w') as f:
         f.write('index,t,error_m,phase,samples\n')
