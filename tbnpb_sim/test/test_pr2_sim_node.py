@@ -85,6 +85,8 @@ class Pr2SimNode(unittest.TestCase):
         self.send([-0.4, 0.2, -0.3, -1.2, 0.5, -0.6, 0.3], 0.5)
 
     def test_3_grasp_changes_on_request(self):
+        # with the arm at rest (test 2 ends with a move): a moving hand could slip the new grasp
+        self.wait(lambda: max(abs(v) for v in self.js.velocity) < 0.01, 'the arm at rest')
         r = self.set_grasp(tool_type='', l_tool=0.3, phi_tool=math.radians(60), psi_tool=0.0)
         self.assertTrue(r.success, r.message)
         self.wait(lambda: self.gt is not None and self.gt.label == 'l300_phi60', 'the ground truth grasp l300_phi60')
