@@ -4,7 +4,7 @@ and a perception restart (whole_graph.test).
 
 Bounds (the small test model: 5 states x 200 samples, 3 hidden layers of 100):
 - estimation error after >= 20 samples: mean over the last 5 s below 40 mm, and below half the
-  error right after the change (after a push, which moves the tip less, only the first bound).
+  error in the 5 s after the change (after a push, which moves the tip less, only the first bound).
   The full stage-1 model reaches about 20 mm in the same motion
   (results/online_update); the small model is coarser, perception adds about 10 mm.
 - control error |true tip - target| below 70 mm: the estimation bound (40 mm) plus the
@@ -56,7 +56,7 @@ class WholeGraph(unittest.TestCase):
 
     def assert_adapts(self, t_change, what, must_halve=True):
         self.run_until_samples(SAMPLES)
-        first = self.errors_between(t_change, t_change + 3.0)
+        first = self.errors_between(t_change, t_change + 5.0)
         now = rospy.Time.now().to_sec()
         last = self.errors_between(now - 5.0, now)
         self.assertTrue(first and last, 'no estimates to compare')
@@ -108,12 +108,15 @@ class WholeGraph(unittest.TestCase):
         self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message if res else 'no result')
 
     def test_5_perception_restarted_mid_run(self):
-        manager = '/tool_tip_perception_manager'
-        self.assertIn(manager, rosnode.get_node_names())
-        rosnode.kill_nodes([manager])
+        # the whole of perception: the manager and the detector's loader (a loader left behind
+        # would unload the new detector from the new manager of the same name when it goes)
+        nodes = ['/tool_tip_perception_manager', '/tool_tip/detector']
+        for n in nodes:
+            self.assertIn(n, rosnode.get_node_names())
+        rosnode.kill_nodes(nodes)
         deadline = time.monotonic() + 20
-        while manager in rosnode.get_node_names():
-            self.assertLess(time.monotonic(), deadline, 'the perception manager did not stop')
+        while set(nodes) & set(rosnode.get_node_names()):
+            self.assertLess(time.monotonic(), deadline, 'perception did not stop')
             time.sleep(0.5)
         # the rest of the graph keeps answering without perception
         info = rospy.ServiceProxy('/tbnpb/learning/get_model_info', GetModelInfo)()
@@ -122,11 +125,16 @@ class WholeGraph(unittest.TestCase):
         self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message if res else 'no result')
         proc = subprocess.Popen(['roslaunch', 'tbnpb_perception', 'tool_tip_perception.launch',
                                  'surface_offset:=0.0167'], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        tips = []
+        sub = rospy.Subscriber('/tool_tip/measured', PointStamped, tips.append)
         try:
-            tip = rospy.wait_for_message('/tool_tip/measured', PointStamped, timeout=60.0)
-            self.assertTrue(all(math.isfinite(v) for v in (tip.point.x, tip.point.y, tip.point.z)))
-            self.run_until_samples(3, timeout=200.0)  # the learning node collects again
+            # the duster task goes on (the tip in and out of view) until the learning node has
+            # collected again from the restarted perception
+            self.run_until_samples(3, timeout=120.0)
+            self.assertTrue(tips, 'no tip from the restarted perception')
+            self.assertTrue(all(math.isfinite(v) for v in (tips[-1].point.x, tips[-1].point.y, tips[-1].point.z)))
         finally:
+            sub.unregister()
             proc.terminate()
             proc.wait(30)
 
