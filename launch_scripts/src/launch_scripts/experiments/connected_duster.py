@@ -48,10 +48,12 @@ def run(session, args, out):
             if err is not None:
                 rows.append((rospy.Time.now().to_sec(), err, phase, session.collected - n_phase))
     session.states.write_csv(os.path.join(out, 'grasping_state.csv'))
-    with open(os.path.join(out, 'control_error.csv'), 'w') as f:
+
+    def write(f):
         f.write('index,t,error_m,phase,samples\n')
         for i, r in enumerate(rows):
             f.write('%d,%.3f,%.5f,%s,%d\n' % (i, r[0], r[1], r[2], r[3]))
+    common.write_atomically(os.path.join(out, 'control_error.csv'), write)
     plots.control_errors({'connected duster': rows}, os.path.join(out, 'control_error.png'),
                          [(0, 'adapting'), (sum(1 for r in rows if r[2] == 'adapt'), 'pushed')])
 

@@ -1,26 +1,16 @@
 """The experiments' figures (matplotlib, Agg; written atomically)."""
-import os
-import tempfile
-
 import matplotlib
 
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from launch_scripts.files import write_atomically  # noqa: E402
+
 
 def save(fig, path):
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), prefix='.plot', suffix='.png')
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=100)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
-    finally:
-        plt.close(fig)
+    write_atomically(path, lambda f: fig.savefig(f, format='png', dpi=100), mode='wb')
+    plt.close(fig)
 
 
 def online_update(results, states, path):
