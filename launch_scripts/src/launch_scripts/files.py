@@ -1,6 +1,27 @@
 """Writing result and data files so that a crash never leaves half of one behind."""
+import contextlib
 import os
 import tempfile
+
+
+@contextlib.contextmanager
+def replacing(path):
+    """Yield a temporary path beside `path`; on success it replaces `path`, on an exception it goes.
+
+    For writers that open the file themselves (rosbag); `write_atomically` for file objects.
+    """
+    d = os.path.dirname(os.path.abspath(path))
+    os.makedirs(d, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=d, prefix='.' + os.path.basename(path))
+    os.close(fd)
+    try:
+        yield tmp
+        os.chmod(tmp, 0o644)  # mkstemp creates 0600
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
 
 
 def write_atomically(path, write, mode='w'):
@@ -9,16 +30,8 @@ def write_atomically(path, write, mode='w'):
     `write(f)` fills the open temporary file; on any exception the temporary file is removed
     and `path` keeps its old contents.
     """
-    d = os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=d, prefix='.' + os.path.basename(path))
-    try:
-        with os.fdopen(fd, mode, **({'newline': ''} if 'b' not in mode else {})) as f:
+    with replacing(path) as tmp:
+        with open(tmp, mode, **({'newline': ''} if 'b' not in mode else {})) as f:
             write(f)
             f.flush()
             os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)  # mkstemp creates 0600
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
