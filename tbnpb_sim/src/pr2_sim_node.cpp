@@ -391,7 +391,8 @@ class Pr2SimNode {
   }
 
   // Moves the arm and steps the simulation synchronously (holding the lock, so the run loop
-  // waits) until the tool has settled; every topic keeps being published on the way.
+  // waits) until the tool has settled; every topic keeps being published on the way, unless
+  // the request is quiet (then only the state at the end is).
   bool moveAndSettle(tbnpb_msgs::MoveAndSettle::Request& req, tbnpb_msgs::MoveAndSettle::Response& res) {
     if (!(req.move_time > 0 && req.settle_time >= 0 && req.move_time + req.settle_time <= 30.0)) {
       res.success = false;
@@ -417,8 +418,9 @@ class Pr2SimNode {
     for (long k = 0; k < steps && ros::ok(); ++k) {
       if (k == last) before = sim_->tipInModelFrame();
       sim_->step();
-      publishAll(false, /*camera=*/false);
+      if (!req.quiet) publishAll(false, /*camera=*/false);
     }
+    if (req.quiet) publishAll(/*force=*/true, /*camera=*/false);
     // the call ran ahead of the wall clock on purpose: pace from here on, not back to the old schedule
     pace_wall0_ = PaceClock::now();
     pace_sim0_ = sim_->time();

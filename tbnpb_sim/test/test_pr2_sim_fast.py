@@ -1,13 +1,18 @@
 #!/usr/bin/python3
 """With /use_sim_time and ~real_time_factor 0, simulated time runs faster than the wall clock;
-~pause stops it and ~step advances it by ~step_duration."""
+~pause stops it and ~step advances it by ~step_duration; ~move_and_settle moves and settles the
+tool synchronously, quietly or not, with the same physics."""
 import time
 import unittest
+
+import math
 
 import rospy
 import rostest
 from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
+from tbnpb_msgs.srv import MoveAndSettle
 from visualization_msgs.msg import MarkerArray
 
 TIMEOUT = 15.0  # [s] wall
@@ -30,6 +35,48 @@ class FastSim(unittest.TestCase):
         # physics alone runs at ~90x real time on this machine (tbnpb_sim bench); the node's
         # publishing costs some of that: 5x is a floor with margin for a loaded CI machine
         self.assertGreater(rate, 5.0, 'simulated time ran at only %.1fx the wall clock' % rate)
+
+    def test_move_and_settle(self):
+        joints = ['r_shoulder_pan_joint', 'r_shoulder_lift_joint', 'r_upper_arm_roll_joint', 'r_elbow_flex_joint',
+                  'r_forearm_roll_joint', 'r_wrist_flex_joint', 'r_wrist_roll_joint']
+        target = [0.0, 0.3, 0.5, -0.6, -0.7, -1.5, 0.2]
+        for s in ('pause', 'reset', 'move_and_settle'):
+            rospy.wait_for_service('/pr2_sim/' + s, timeout=TIMEOUT)
+        pause = rospy.ServiceProxy('/pr2_sim/pause', SetBool)
+        reset = rospy.ServiceProxy('/pr2_sim/reset', Trigger)
+        move = rospy.ServiceProxy('/pr2_sim/move_and_settle', MoveAndSettle)
+        states = []
+        rospy.Subscriber('/joint_states', JointState, states.append)
+        self.assertTrue(pause(True).success)
+        try:
+            tips = {}
+            for quiet in (False, True):
+                self.assertTrue(reset().success)
+                time.sleep(0.3)
+                del states[:]
+                res = move(joint_names=joints, positions=target, move_time=0.4, settle_time=1.2, quiet=quiet)
+                self.assertTrue(res.success, res.message)
+                time.sleep(0.5)  # the last messages of the call arrive
+                # publishing does not touch the physics: from the same start, the same tip (to 1 um)
+                tips[quiet] = (res.tip.point.x, res.tip.point.y, res.tip.point.z)
+                # joint states at 100 Hz on the way (1.6 s: 160), or only the end when quiet
+                if quiet:
+                    self.assertLessEqual(len(states), 1, 'a quiet call published %d joint states' % len(states))
+                else:
+                    self.assertGreater(len(states), 100)
+                self.assertEqual(res.tip.header.frame_id, 'base_link')
+                self.assertLess(res.residual_motion, 0.01)  # settled: under 1 cm in its last 0.1 s
+            self.assertLess(math.dist(tips[False], tips[True]), 1e-6, tips)
+            # bad requests are refused and move nothing
+            for bad in (dict(positions=[float('nan')] + target[1:], move_time=0.4, settle_time=1.0),
+                        dict(positions=target[:3], move_time=0.4, settle_time=1.0),
+                        dict(positions=target, move_time=0.0, settle_time=1.0),
+                        dict(positions=target, move_time=0.4, settle_time=40.0)):
+                res = move(joint_names=joints, **bad)
+                self.assertFalse(res.success, bad)
+                self.assertTrue(res.message)
+        finally:
+            pause(False)
 
     def test_pause_and_step(self):
         pause = rospy.ServiceProxy('/pr2_sim/pause', SetBool)
