@@ -5,7 +5,8 @@ find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
 
-catkin_install_python(PROGRAMS scripts/arm_motion scripts/demo_recorder scripts/state_display scripts/rviz_screenshot
+catkin_install_python(PROGRAMS scripts/arm_motion scripts/collect_data scripts/demo_recorder scripts/duster_task
+                      scripts/experiment scripts/merge_samples scripts/rviz_screenshot scripts/state_display
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch rviz config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(PROGRAMS setup demo test lint bench env.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -20,7 +20,7 @@ CENTRE = [0.08, 0.114, 0.629, -0.341, -0.757, -1.755, 0.041]
 class PostureWalk(unittest.TestCase):
 
     def test_inside_box_and_limits(self):
-        w = collection.posture_walk(CENTRE, 0.6, LIMITS, 3000, seed=1, state_index=0)
+        w = collection.posture_walk(CENTRE, 0.6, LIMITS, 3000, seed=1, label='l500_phi30')
         lo = np.maximum(np.array(CENTRE) - 0.6, [a for a, _ in LIMITS])
         hi = np.minimum(np.array(CENTRE) + 0.6, [b for _, b in LIMITS])
         self.assertTrue(np.all(w >= lo - 1e-12) and np.all(w <= hi + 1e-12))
@@ -30,7 +30,7 @@ class PostureWalk(unittest.TestCase):
     def test_covers_the_box(self):
         # 1000 steps of 0.12 rad cover each joint's range: every fifth of the box is visited
         # at least 5 % of the time (a uniform spread gives 20 %; a stuck walk fails this)
-        w = collection.posture_walk(CENTRE, 0.6, LIMITS, 1000, seed=1, state_index=0)
+        w = collection.posture_walk(CENTRE, 0.6, LIMITS, 1000, seed=1, label='l500_phi30')
         lo = np.maximum(np.array(CENTRE) - 0.6, [a for a, _ in LIMITS])
         hi = np.minimum(np.array(CENTRE) + 0.6, [b for _, b in LIMITS])
         for j in range(7):
@@ -38,16 +38,16 @@ class PostureWalk(unittest.TestCase):
             self.assertGreater(hist.min() / len(w), 0.05, 'joint %d: %s' % (j, hist))
 
     def test_deterministic_per_seed_and_state(self):
-        a = collection.posture_walk(CENTRE, 0.5, LIMITS, 50, seed=3, state_index=2)
-        b = collection.posture_walk(CENTRE, 0.5, LIMITS, 50, seed=3, state_index=2)
-        c = collection.posture_walk(CENTRE, 0.5, LIMITS, 50, seed=3, state_index=1)
+        a = collection.posture_walk(CENTRE, 0.5, LIMITS, 50, seed=3, label='l700_phi60')
+        b = collection.posture_walk(CENTRE, 0.5, LIMITS, 50, seed=3, label='l700_phi60')
+        c = collection.posture_walk(CENTRE, 0.5, LIMITS, 50, seed=3, label='l300_phi0')
         np.testing.assert_array_equal(a, b)
         self.assertGreater(np.abs(a[1:] - c[1:]).max(), 0.01)
         np.testing.assert_allclose(a[0], CENTRE)  # the walk starts at the centre
 
     def test_box_outside_limits_is_refused(self):
         with self.assertRaises(ValueError):
-            collection.posture_walk([5.0] * 7, 0.1, LIMITS, 10, 1, 0)
+            collection.posture_walk([5.0] * 7, 0.1, LIMITS, 10, 1, 'l500_phi30')
 
 
 class CsvLog(unittest.TestCase):
@@ -96,6 +96,24 @@ class CsvLog(unittest.TestCase):
             f.write('grasp,u0,x,y,z\n')
         with self.assertRaisesRegex(ValueError, 'line 1: header'):
             collection.CsvLog(self.path, 7)
+
+    def test_merge_keeps_the_order_and_refuses_unfinished_parts(self):
+        a, b = self.path, os.path.join(self.dir.name, 'b.csv')
+        for path, label, n in ((a, 'l300_phi0', 2), (b, 'l700_phi60', 3)):
+            log = collection.CsvLog(path, 7)
+            for i in range(n):
+                log.append(label, [0.1 * i] * 7, (0.8, -0.1, 1.6 + i))
+            log.close()
+        out = os.path.join(self.dir.name, 'all.csv')
+        collection.merge_csv([a, b], out)
+        rows = collection.read_rows(out, 7)
+        self.assertEqual([r[0] for r in rows], ['l300_phi0'] * 2 + ['l700_phi60'] * 3)
+        self.assertEqual(rows[4][2], (0.8, -0.1, 3.6))
+        with open(b, 'a') as f:
+            f.write('l700_phi60,0.1')  # a worker killed mid-line
+        with self.assertRaisesRegex(ValueError, 'partial line'):
+            collection.merge_csv([a, b], out)
+        self.assertEqual(len(collection.read_rows(out, 7)), 5)  # the merged file was left as it was
 
     def test_wrong_sample_size_is_refused(self):
         log = collection.CsvLog(self.path, 7)

@@ -3,8 +3,9 @@
 The postures of one grasping state are a seeded random walk inside a box around a working
 posture, intersected with the joint limits. A walk (rather than independent draws) keeps each
 move short, so the duster settles quickly, while a few hundred steps still cover the box. The
-sequence depends only on (seed, state index), so a resumed collection visits exactly the
-postures an uninterrupted one would have.
+sequence depends only on (seed, grasp label), so a resumed collection visits exactly the
+postures an uninterrupted one would have, and a state collected by another worker (see
+launch_scripts/train_models) gets the postures it would have had in one run.
 
 The CSV is the learning tools' format (header grasp,u0..u{n-1},x,y,z; SI units). It is written
 one complete line at a time and flushed; a collection killed mid-line leaves a partial last
@@ -13,14 +14,18 @@ line, which `read_rows` drops (and `CsvLog` truncates) on resume.
 import csv
 import math
 import os
+import zlib
 
 import numpy as np
 
+from launch_scripts import files
 
-def posture_walk(centre, spread, limits, n, seed, state_index, step=0.12):
+
+def posture_walk(centre, spread, limits, n, seed, label, step=0.12):
     """n postures (n x dim array): a random walk of N(0, step) moves in centre +- spread, inside limits.
 
     The walk reflects at the box's faces. The first posture is the centre (clipped to the box).
+    The random stream is (seed, CRC-32 of the grasp label).
     """
     centre = np.asarray(centre, dtype=float)
     spread = np.broadcast_to(np.asarray(spread, dtype=float), centre.shape)
@@ -28,7 +33,7 @@ def posture_walk(centre, spread, limits, n, seed, state_index, step=0.12):
     hi = np.minimum(centre + spread, [lim[1] for lim in limits])
     if np.any(hi <= lo):
         raise ValueError('the sampling box around the centre posture lies outside the joint limits')
-    rng = np.random.default_rng([int(seed), int(state_index)])
+    rng = np.random.default_rng([int(seed), zlib.crc32(str(label).encode())])
     out = np.empty((n, centre.size))
     q = np.clip(centre, lo, hi)
     for i in range(n):
@@ -113,3 +118,39 @@ class CsvLog:
 
     def close(self):
         self.f.close()
+
+
+def read_complete(path):
+    """(dim_u, rows) of a finished collection CSV, dim(u) from its header; ValueError if it is not finished."""
+    with open(path, newline='') as f:
+        text = f.read()
+    if not text.endswith('\n'):
+        raise ValueError('%s ends in a partial line (an unfinished collection)' % path)
+    dim_u = len(next(csv.reader([text.split('\n', 1)[0]]))) - 4
+    return dim_u, read_rows(path, dim_u)
+
+
+def merge_csv(parts, out):
+    """The rows of several finished collection CSVs, in order, written to `out` at once; returns the rows.
+
+    The parts must have the same dim(u); else ValueError, and `out` is not touched.
+    """
+    rows = []
+    dim_u = None
+    for p in parts:
+        d, r = read_complete(p)
+        if dim_u is not None and d != dim_u:
+            raise ValueError('%s has dim(u) = %d, %s has %d' % (p, d, parts[0], dim_u))
+        dim_u = d
+        rows += r
+    if dim_u is None:
+        raise ValueError('no collection CSV to merge')
+
+    def write(f):
+        w = csv.writer(f, lineterminator='\n')
+        w.writerow(header(dim_u))
+        for label, u, tip in rows:
+            w.writerow([label] + ['%.9g' % v for v in list(u) + list(tip)])
+
+    files.write_atomically(out, write)
+    return rows
