@@ -2,7 +2,8 @@
   <!-- Training data on the simulated PR2, as fast as the simulation runs (simulated time).
        Stage 1 (the paper's simulator): the tip at rest from the simulator, the nine grasping
        states, 1000 samples each. Stage 2 (the "real robot"): profile:=real, the tip through
-       perception, fewer samples (see launch_scripts/train_models). -->
+       perception, fewer samples from the duster motion (postures:=task, planned by the controller
+       with the stage-1 model; see launch_scripts/train_models). -->
   <arg name="out_csv" default="" doc="samples go here (resumed if it exists; required)"/>
   <arg name="out_bag" default="" doc="and here once complete (tbnpb_msgs/ToolTipSample on /tbnpb/samples)"/>
   <arg name="states" default="paper" doc="grasp labels, comma separated, or paper (the nine)"/>
@@ -10,7 +11,11 @@
   <arg name="source" default="ground_truth" doc="ground_truth or perception"/>
   <arg name="profile" default="sim" doc="sim or real (tbnpb_sim/config/real_profile.yaml)"/>
   <arg name="tool_type" default="normal"/>
-  <arg name="spread" default="0.6" doc="[rad] half width of the posture box around the working posture"/>
+  <arg name="postures" default="walk" doc="walk (random joint angles) or task (the duster motion, planned)"/>
+  <arg name="spread" default="0.6" doc="[rad] half width of the posture box around the working posture (walk)"/>
+  <arg name="plan_model_path" default="" doc="postures:=task: the model the controller plans with (stage 1)"/>
+  <arg name="references" default="3" doc="postures:=task: reference points of the duster motion per state"/>
+  <arg name="reference_spread" default="0.1" doc="[m] postures:=task: the other reference points lie within this of the task's"/>
   <arg name="seed" default="1"/>
   <arg name="settle" default="1.2" doc="[s] of simulated time after each move"/>
   <!-- moves run as fast as they can (move_and_settle); between them the simulator runs at this
@@ -32,7 +37,21 @@
     <!-- right after a move the transforms of its burst of joint states may still be on their way -->
     <arg name="tf_timeout" value="0.5"/>
   </include>
+  <group if="$(eval postures == 'task')">
+    <include file="$(find tbnpb_learning)/launch/learning.launch">
+      <arg name="model_path" value="$(arg plan_model_path)"/>
+    </include>
+    <include file="$(find tbnpb_control)/launch/tool_tip_controller.launch">
+      <arg name="model_path" value="$(arg plan_model_path)"/>
+      <arg name="refine" value="true"/>
+      <arg name="iterations" value="30"/>
+    </include>
+  </group>
   <node pkg="launch_scripts" type="collect_data" name="collect_data" required="true" output="screen">
+    <param name="postures" value="$(arg postures)"/>
+    <rosparam if="$(eval postures == 'task')" ns="task" file="$(find launch_scripts)/config/duster_task.yaml" command="load"/>
+    <param name="references" value="$(arg references)"/>
+    <param name="reference_spread" value="$(arg reference_spread)"/>
     <param name="out_csv" value="$(arg out_csv)"/>
     <param name="out_bag" value="$(arg out_bag)"/>
     <param name="states" value="$(arg states)"/>

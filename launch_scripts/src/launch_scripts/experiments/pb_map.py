@@ -1,9 +1,11 @@
-"""pb_map: the PB table of the trained stage-1 model in 2-D (PCA), labelled by l_tool / phi_tool.
+"""pb_map: the PB tables of the trained models in 2-D (PCA), labelled by l_tool / phi_tool.
 
 Measured, not eyeballed: the Spearman rank correlation of l_tool and of phi_tool with each PCA
 axis (target: at least 0.9 in absolute value for both, each on its best axis), and whether the
 spread of the states over phi_tool grows with l_tool, as the paper found (the distance between
-the phi 0 and phi 60 states for each l_tool).
+the phi 0 and phi 60 states for each l_tool). The stage-1 model (the paper's simulation figure)
+and, when it has been trained, the stage-2 model (the paper's real-PR2 figure: the long and
+short grasps x phi 0/30/60, "neatly distributed" after fine-tuning) are measured alike.
 """
 import os
 import re
@@ -15,7 +17,7 @@ from launch_scripts import grasps
 
 from . import common, plots
 
-TITLE = 'pb_map: the parametric bias of the trained model'
+TITLE = 'pb_map: the parametric bias of the trained models'
 NEEDS_GRAPH = False
 TARGET_RHO = 0.9
 
@@ -70,21 +72,20 @@ def analyse(rows):
     return labels, pca, l_mm, phi, rho, spread, grows
 
 
-def run(_session, args, out):
-    profile = common.load_profile(args.profile)
-    model = common.model_path(profile, 'sim')
+def measure(model, out, name):
+    """(ok, markdown) for one model; writes NAME.png and NAME.csv."""
     labels, pca, l_mm, phi, rho, spread, grows = analyse(read_pb_table(model))
-    plots.pb_map(pca, labels, l_mm, phi, os.path.join(out, 'pb_map.png'))
+    plots.pb_map(pca, labels, l_mm, phi, os.path.join(out, name + '.png'))
 
     def write(f):
         f.write('label,l_tool_mm,phi_tool_deg,pca1,pca2\n')
         for i, lab in enumerate(labels):
             f.write('%s,%d,%d,%.6f,%.6f\n' % (lab, l_mm[i], phi[i], pca[i, 0], pca[i, 1]))
-    common.write_atomically(os.path.join(out, 'pb_map.csv'), write)
+    common.write_atomically(os.path.join(out, name + '.csv'), write)
     best = {k: max(abs(v[0]), abs(v[1])) for k, v in rho.items()}
     ok = all(b >= TARGET_RHO for b in best.values())
-    text = ('Model `%s`.\n\n| quantity | PCA 1 | PCA 2 | best abs | target | |\n|---|---|---|---|---|---|\n' %
-            os.path.basename(model))
+    text = ('Model `%s` (%d states).\n\n| quantity | PCA 1 | PCA 2 | best abs | target | |\n'
+            '|---|---|---|---|---|---|\n' % (os.path.basename(model), len(labels)))
     for k in ('l_tool', 'phi_tool'):
         text += '| rank correlation with %s | %.3f | %.3f | %.3f | >= %.1f | %s |\n' % (
             k, rho[k][0], rho[k][1], best[k], TARGET_RHO, common.verdict(best[k] >= TARGET_RHO))
@@ -92,5 +93,18 @@ def run(_session, args, out):
              'it %s with l_tool (the paper: it grows).\n' % (
                  ', '.join('l %d mm: %.3f' % (k, v) for k, v in sorted(spread.items())),
                  'grows' if grows else 'does **not** grow'))
-    text += '\n![PB map](pb_map.png)\n'
+    text += '\n![PB map](%s.png)\n' % name
     return ok, text
+
+
+def run(_session, args, out):
+    profile = common.load_profile(args.profile)
+    ok, text = measure(common.model_path(profile, 'sim'), out, 'pb_map')
+    text = '### Stage 1 (the simulator)\n\n' + text
+    try:
+        stage2 = common.model_path(profile, 'real')
+    except ValueError as e:
+        text += '\n### Stage 2 (the real profile, fine-tuned)\n\nNot measured: %s.\n' % e
+        return ok, text
+    ok2, text2 = measure(stage2, out, 'pb_map_stage2')
+    return ok and ok2, text + '\n### Stage 2 (the real profile, fine-tuned)\n\n' + text2

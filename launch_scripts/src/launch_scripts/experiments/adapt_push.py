@@ -1,0 +1,73 @@
+"""The procedure of the paper's duster experiments on the PR2: adapt, get pushed, adapt again.
+
+The duster task runs through the controller with the updater on p. The control error
+|true tip - target| is measured when the arm has arrived: at first, once adapted (>= 20
+samples), right after a push (8 N down in the gripper frame for 0.1 s, so the grasp slips),
+and once re-adapted (>= 20 samples after the push). connected_duster and real_duster use it.
+"""
+import os
+
+import numpy as np
+import rospy
+from geometry_msgs.msg import Vector3
+
+from tbnpb_msgs.srv import ApplyDisturbance
+
+from . import common
+
+PHASES = (('initial', 'initial control error'), ('adapted', 'adapted (mean, >= 20 samples)'),
+          ('pushed', 'right after the push'), ('readapted', 're-adapted (mean, >= 20 samples)'))
+
+
+def run(session, args):
+    """Runs both phases; returns (rows [(t, error_m, phase, samples since the phase began)], push message)."""
+    targets = session.targets(cycles=1)
+    after = 5 if args.quick else 12  # targets measured once 20 samples were collected in a phase
+    rows = []
+    push = None
+    k = 0
+    for phase in ('adapt', 'pushed'):
+        n_phase = session.collected
+        if phase == 'pushed':
+            res = rospy.ServiceProxy('/pr2_sim/apply_disturbance', ApplyDisturbance)(
+                force=Vector3(0, 0, -8.0), frame_id='r_gripper_tool_frame', duration=0.1)
+            push = res.message
+        while (sum(1 for r in rows if r[2] == phase and r[3] >= 20) < after and k < 20 * len(targets)
+               and not rospy.is_shutdown()):
+            _, _, err = session.reach(targets[k % len(targets)])
+            k += 1
+            if err is not None:
+                rows.append((rospy.Time.now().to_sec(), err, phase, session.collected - n_phase))
+    return rows, push
+
+
+def write_csv(path, rows, run=None):
+    """The rows of one run (or {run: rows}) as CSV."""
+    runs = rows if isinstance(rows, dict) else {run: rows}
+
+    def write(f):
+        f.write(('run,' if run is None else '') + 'index,t,error_m,phase,samples\n')
+        for name, rr in runs.items():
+            for i, r in enumerate(rr):
+                f.write(('%s,' % name if run is None else '') + '%d,%.3f,%.5f,%s,%d\n' % (i, r[0], r[1], r[2], r[3]))
+    common.write_atomically(path, write)
+
+
+def figures(rows):
+    """{initial, adapted, pushed, readapted} control errors [mm] of one run (NaN when not measured)."""
+    def mean_mm(sel):
+        v = [r[1] for r in rows if sel(r)]
+        return 1000 * float(np.mean(v)) if v else float('nan')
+    first_pushed = next((r for r in rows if r[2] == 'pushed'), None)
+    return dict(initial=1000 * rows[0][1] if rows else float('nan'),
+                adapted=mean_mm(lambda r: r[2] == 'adapt' and r[3] >= 20),
+                pushed=1000 * first_pushed[1] if first_pushed else float('nan'),
+                readapted=mean_mm(lambda r: r[2] == 'pushed' and r[3] >= 20))
+
+
+def phase_marks(rows):
+    return [(0, 'adapting'), (sum(1 for r in rows if r[2] == 'adapt'), 'pushed')]
+
+
+def save_grasping_state(session, out):
+    session.states.write_csv(os.path.join(out, 'grasping_state.csv'))

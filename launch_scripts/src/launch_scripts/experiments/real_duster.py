@@ -1,0 +1,54 @@
+"""real_duster: the "real robot" dusting, with the fine-tuned (stage-2) model and without it.
+
+The paper's real-PR2 experiment with the normal duster: the simulator's real profile (another
+cloth, joint offsets, backlash, camera noise), the grasp at (500 mm, 30 deg), which is not one
+of the stage-2 states (long/short x phi 0/30/60), and the duster task with the updater on p,
+starting at the centre of the PB table. adapt_push's procedure: the control error at first,
+once adapted (>= 20 samples), right after a push, and once re-adapted. Two runs: the stage-2
+model (fine-tuned on the real profile's data from the duster motion, launch_scripts/train_models)
+and, for comparison, the stage-1 model it was fine-tuned from. The paper: about 350 -> 100 mm,
+unchanged by a push. Targets: stage 2 adapted and re-adapted at most 50 mm (as connected_duster),
+and not worse than stage 1 once adapted.
+"""
+import os
+
+from . import adapt_push, common, plots
+
+TITLE = 'real_duster: the real profile with the fine-tuned model'
+RUNS = ('stage2', 'stage1')
+MODELS = {'stage2': 'real', 'stage1': 'sim'}
+PAPER = {'initial': 350.0, 'adapted': 100.0, 'pushed': float('nan'), 'readapted': 100.0}
+TARGET = 50.0  # [mm]
+
+
+def graph_args(args, profile, run):
+    return dict(model_path=common.model_path(profile, MODELS[run]), profile='real', tool_type='normal', l_tool=0.5,
+                phi_tool=0.5236, seed=args.seed)
+
+
+def run_one(session, args, out, run):
+    rows, push = adapt_push.run(session, args)
+    adapt_push.save_grasping_state(session, out)
+    return dict(rows=rows, push=push, figures=adapt_push.figures(rows), samples=session.collected)
+
+
+def aggregate(results, args, out):
+    rows = {k: v['rows'] for k, v in results.items()}
+    adapt_push.write_csv(os.path.join(out, 'control_error.csv'), rows)
+    plots.control_errors({'%s model' % k: r for k, r in rows.items()}, os.path.join(out, 'control_error.png'),
+                         adapt_push.phase_marks(rows['stage2']))
+    s2, s1 = results['stage2']['figures'], results['stage1']['figures']
+    ok_s2 = s2['adapted'] <= TARGET and s2['readapted'] <= TARGET
+    ok_vs = s2['adapted'] <= s1['adapted']
+    text = '| | stage 2 (fine-tuned) | stage 1 | paper (real PR2) | target |\n|---|---|---|---|---|\n'
+    for k, name in adapt_push.PHASES:
+        tgt = ''
+        if k in ('adapted', 'readapted'):
+            tgt = 'stage 2 <= %.0f mm: %s' % (TARGET, common.verdict(s2[k] <= TARGET))
+        if k == 'adapted':
+            tgt += '; stage 2 <= stage 1: %s' % common.verdict(ok_vs)
+        paper = 'about %.0f mm' % PAPER[k] if PAPER[k] == PAPER[k] else ''
+        text += '| %s | %.1f mm | %.1f mm | %s | %s |\n' % (name, s2[k], s1[k], paper, tgt)
+    text += ('\nThe push: stage 2: %s; stage 1: %s.\n\n![control error](control_error.png)\n' %
+             (results['stage2']['push'] or 'not applied', results['stage1']['push'] or 'not applied'))
+    return ok_s2 and ok_vs, text
