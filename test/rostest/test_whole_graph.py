@@ -101,14 +101,25 @@ class WholeGraph(unittest.TestCase):
             goal = ReachToolTipGoal(target=PointStamped(), execute=True, **extra)
             goal.target.header.frame_id = frame
             goal.target.point.x, goal.target.point.y, goal.target.point.z = target
-            self.s.task.client.send_goal(goal)
-            self.assertTrue(self.s.task.client.wait_for_result(rospy.Duration(30.0)))
-            self.assertEqual(self.s.task.client.get_state(), actionlib.GoalStatus.ABORTED)
-            self.assertEqual(self.s.task.client.get_result().error_code, code, self.s.task.client.get_result().message)
+            state, res = self.s.task.client.call(goal, 30.0)
+            self.assertIsNotNone(res, 'no result for a bad goal')
+            self.assertEqual(state, actionlib.GoalStatus.ABORTED)
+            self.assertEqual(res.error_code, code, res.message)
         bad = rospy.ServiceProxy('/tbnpb/learning/estimate', EstimateToolTip)(u=[0.1, 0.2])
         self.assertFalse(bad.success)
         state, res, err = self.s.reach(self.targets[0], settle=0.5)
         self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message if res else 'no result')
+
+    def test_4b_plans_in_quick_succession_are_all_answered(self):
+        # goals the server finishes at once (no execution), back to back, as collect_data sends
+        # them: every one answered (the SimpleActionClient packaged here could lose such a result)
+        for k in range(60):
+            goal = ReachToolTipGoal(target=PointStamped(), execute=False, iterations=2)
+            goal.target.header.frame_id = 'base_link'
+            goal.target.point.x, goal.target.point.y, goal.target.point.z = self.targets[k % len(self.targets)]
+            state, res = self.s.task.client.call(goal, 5.0)
+            self.assertIsNotNone(res, 'plan %d was not answered within 5 s' % k)
+            self.assertEqual(len(res.command), 7)
 
     def test_5_perception_restarted_mid_run(self):
         # the whole of perception: the manager and the detector's loader (a loader left behind
