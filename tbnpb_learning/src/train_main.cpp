@@ -39,6 +39,7 @@ MODEL.pb.png (the PB table, PCA to 2-D) next to it. Files are written atomically
   --schedule NAME       cosine (default: decays to lr/100, measured best) or constant (the paper's)
   --seed N              initialisation and shuffling seed (default 1)
   --validation F        hold out this fraction of the samples (default 0)
+  --pb-only-epochs N    the first N of the epochs train only the PB table, W fixed (default 0)
   --dim-p N             PB dimension (default 2)
   --hidden-units N      units per hidden layer (default 300)
   --hidden-layers N     hidden layers (default 5)
@@ -116,6 +117,8 @@ int main(int argc, char** argv) {
       cfg.seed = static_cast<uint64_t>(integer("--seed", v));
     else if (a == "--validation")
       cfg.validation_fraction = number("--validation", v);
+    else if (a == "--pb-only-epochs")
+      cfg.pb_only_epochs = integer("--pb-only-epochs", v);
     else if (a == "--dim-p")
       cfg.dim_p = integer("--dim-p", v);
     else if (a == "--hidden-units")
@@ -203,6 +206,7 @@ int main(int argc, char** argv) {
     md["datasets"] = datasets;
     md["samples"] = std::to_string(data.size());
     md["epochs"] = std::to_string(cfg.epochs);
+    if (cfg.pb_only_epochs > 0) md["pb_only_epochs"] = std::to_string(cfg.pb_only_epochs);
     md["batch_size"] = std::to_string(cfg.batch_size);
     md["learning_rate"] = std::to_string(cfg.learning_rate);
     md["schedule"] = scheduleName(cfg.schedule);

@@ -25,6 +25,7 @@ std::string TrainerConfig::validate() const {
   if (hidden_units < 1 || hidden_layers < 0) return "the network needs hidden_units >= 1 and hidden_layers >= 0";
   if (epochs < 1) return "epochs must be >= 1";
   if (batch_size < 1) return "batch_size must be >= 1";
+  if (pb_only_epochs < 0 || pb_only_epochs > epochs) return "pb_only_epochs must be within 0..epochs";
   if (!(learning_rate > 0) || !std::isfinite(learning_rate)) return "learning_rate must be > 0";
   if (!(final_lr_fraction >= 0 && final_lr_fraction <= 1)) return "final_lr_fraction must be within 0..1";
   if (!(validation_fraction >= 0 && validation_fraction < 1)) return "validation_fraction must be within [0, 1)";
@@ -146,7 +147,13 @@ TrainResult run(TbnpbModel model, const Dataset& data, const TrainerConfig& cfg,
         net.backward(ch.ws, ch.dy, &ch.grads, dim_p > 0 ? &ch.dx : nullptr);
       }
       err_sum += err[0] + err[1];
+      const bool pb_only = e < cfg.pb_only_epochs;
       for (int l = 0; l < net.numLayers(); ++l) {
+        if (pb_only) {  // W fixed: zero gradients leave Adam's moments, and so the weights, at rest
+          grads.weights[l].setZero();
+          grads.biases[l].setZero();
+          continue;
+        }
         grads.weights[l] = chunk[0].grads.weights[l];
         grads.biases[l] = chunk[0].grads.biases[l];
         if (chunks > 1) {

@@ -230,6 +230,32 @@ TEST_F(Training, FineTuningKeepsWAndStartsPAtZero) {
   EXPECT_LT(tuned.final_train_error, 0.6 * base_err) << "fine-tuning did not adapt";
 }
 
+TEST_F(Training, PbOnlyEpochsLeaveWAsItWas) {
+  Dataset real;
+  const Dataset raw = makeData(40, 7, 0.02);
+  for (int i = 0; i < raw.size(); ++i) real.add("real_" + raw.labels[raw.state[i]], raw.U.col(i), raw.X.col(i));
+  TrainerConfig cfg = smallConfig();
+  cfg.epochs = 20;
+  cfg.batch_size = 30;
+  cfg.pb_only_epochs = 20;  // every epoch: only p moves
+  const TrainResult r = fineTune(result_->model, real, cfg);
+  for (size_t l = 0; l < r.model.network().weights().size(); ++l) {
+    EXPECT_EQ(r.model.network().weights()[l], result_->model.network().weights()[l]) << "layer " << l;
+    EXPECT_EQ(r.model.network().biases()[l], result_->model.network().biases()[l]) << "layer " << l;
+  }
+  EXPECT_GT(r.model.pbTable().values.cwiseAbs().maxCoeff(), 0.01) << "p did not move";
+  // and p did the fitting: the error is well below that of the start (every p at 0)
+  TbnpbModel at_zero = r.model;
+  at_zero.pbTable().values.setZero();
+  std::vector<int> all(static_cast<size_t>(real.size()));
+  std::iota(all.begin(), all.end(), 0);
+  const double start_err = meanTipError(at_zero, real, all), end_err = meanTipError(r.model, real, all);
+  std::printf("p only: %.4f m at p = 0 -> %.4f m\n", start_err, end_err);
+  EXPECT_LT(end_err, 0.5 * start_err);
+  cfg.pb_only_epochs = 21;
+  EXPECT_THROW(fineTune(result_->model, real, cfg), std::invalid_argument);
+}
+
 TEST(Trainer, RefusesBadConfigAndData) {
   TrainerConfig c;
   c.epochs = 0;

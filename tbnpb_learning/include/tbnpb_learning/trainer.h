@@ -32,6 +32,10 @@ struct TrainerConfig {
   double adam_beta2 = 0.999;
   double adam_epsilon = 1e-8;
   double validation_fraction = 0.0;  // held out at random (seeded), 0 = none
+  // The first this many of the epochs train the PB table only, with W fixed (then both). For
+  // fine-tuning: the new PB table first finds its place in the trained model's PB space
+  // before the weights move. 0 = the paper's joint training from the start.
+  int pb_only_epochs = 0;
   uint64_t seed = 1;
 
   // Returns an empty string when usable, else what is wrong.

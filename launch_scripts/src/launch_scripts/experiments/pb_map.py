@@ -55,6 +55,12 @@ def spearman(a, b):
     return float(np.corrcoef(ra, rb)[0, 1])
 
 
+def largest_rho(levels):
+    """The rank correlation of `levels` with an axis that orders them perfectly (ties broken)."""
+    levels = np.asarray(levels, float)
+    return spearman(levels, np.argsort(np.argsort(levels, kind='stable'), kind='stable'))
+
+
 def analyse(rows):
     labels = [r[0] for r in rows]
     pca = np.array([r[2] for r in rows])
@@ -83,12 +89,16 @@ def measure(model, out, name):
             f.write('%s,%d,%d,%.6f,%.6f\n' % (lab, l_mm[i], phi[i], pca[i, 0], pca[i, 1]))
     common.write_atomically(os.path.join(out, name + '.csv'), write)
     best = {k: max(abs(v[0]), abs(v[1])) for k, v in rho.items()}
-    ok = all(b >= TARGET_RHO for b in best.values())
+    # with few levels (two lengths over six states) even a perfect order has a rank correlation
+    # below 0.9: the target is then the perfect order's
+    target = {'l_tool': min(TARGET_RHO, largest_rho(l_mm)), 'phi_tool': min(TARGET_RHO, largest_rho(phi))}
+    ok = all(best[k] >= target[k] - 1e-9 for k in best)
     text = ('Model `%s` (%d states).\n\n| quantity | PCA 1 | PCA 2 | best abs | target | |\n'
             '|---|---|---|---|---|---|\n' % (os.path.basename(model), len(labels)))
     for k in ('l_tool', 'phi_tool'):
-        text += '| rank correlation with %s | %.3f | %.3f | %.3f | >= %.1f | %s |\n' % (
-            k, rho[k][0], rho[k][1], best[k], TARGET_RHO, common.verdict(best[k] >= TARGET_RHO))
+        text += '| rank correlation with %s | %.3f | %.3f | %.3f | >= %.3f%s | %s |\n' % (
+            k, rho[k][0], rho[k][1], best[k], target[k], '' if target[k] == TARGET_RHO else ' (a perfect order)',
+            common.verdict(best[k] >= target[k] - 1e-9))
     text += ('\nSpread over phi_tool (distance between the phi 0 and phi 60 states in the PCA plane): %s; '
              'it %s with l_tool (the paper: it grows).\n' % (
                  ', '.join('l %d mm: %.3f' % (k, v) for k, v in sorted(spread.items())),
