@@ -5,10 +5,12 @@ cloth, joint offsets, backlash, camera noise), the grasp at (500 mm, 30 deg), wh
 of the stage-2 states (long/short x phi 0/30/60), and the duster task with the updater on p,
 starting at the centre of the PB table. adapt_push's procedure: the control error at first,
 once adapted (>= 20 samples), right after a push, and once re-adapted. Two runs: the stage-2
-model (fine-tuned on the real profile's data from the duster motion, launch_scripts/train_models)
-and, for comparison, the stage-1 model it was fine-tuned from. The paper: about 350 -> 100 mm,
-unchanged by a push. Targets: stage 2 adapted and re-adapted at most 50 mm (as connected_duster),
-and not worse than stage 1 once adapted.
+model (fine-tuned on the real profile's data from the duster motion: 100 epochs of the PB table
+alone, then 100 of both; launch_scripts/train_models) and, for comparison, the stage-1 model it
+was fine-tuned from. The paper: about 350 -> 100 mm, unchanged by a push. Targets: stage 2
+adapted and re-adapted at most 50 mm (as connected_duster), and not worse than stage 1 once
+adapted. Our real profile is nearer the simulator than a real PR2 is (stage 1 alone starts
+within a few cm), so the gain of fine-tuning is small here.
 """
 import os
 
