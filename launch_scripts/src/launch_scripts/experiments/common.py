@@ -52,6 +52,20 @@ def model_path(profile, which):
     return path
 
 
+def training_postures(model):
+    """(mean, std) of the joint commands a model was trained on, per joint, from its normalisation
+    (through `rosrun tbnpb_learning inspect`)."""
+    text = subprocess.check_output(['rosrun', 'tbnpb_learning', 'inspect', model], text=True)
+    stats = {}
+    for line in text.splitlines():
+        parts = line.split()
+        if len(parts) > 2 and parts[0] == 'input' and parts[1] in ('mean', 'std'):
+            stats[parts[1]] = [float(v) for v in parts[2:]]
+    if set(stats) != {'mean', 'std'}:
+        raise RuntimeError('no input normalisation in the output of inspect %s' % model)
+    return stats['mean'], stats['std']
+
+
 def free_port():
     with socket.socket() as s:
         s.bind(('127.0.0.1', 0))

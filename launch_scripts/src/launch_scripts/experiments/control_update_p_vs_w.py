@@ -109,6 +109,29 @@ def aggregate(results, args, out):
                 common.verdict(p['adapted_mm'] <= TARGET_P), p['other_mm'], w['other_mm'], PAPER[('p', 'other')],
                 PAPER[('W', 'other')], TARGET_P, common.verdict(p['other_mm'] <= TARGET_P), ratio,
                 PAPER[('W', 'other')] / PAPER[('p', 'other')], TARGET_RATIO, common.verdict(ok_ratio)))
-    text += ('PB started at %s, the true grasp was %s; samples collected while adapting: p %d, W %d.\n\n'
-             '![control error](control_error.png)\n' % (START, TRUTH, p['samples'], w['samples']))
+    text += ('PB started at %s, the true grasp was %s; samples collected while adapting: p %d, W %d.\n' %
+             (START, TRUTH, p['samples'], w['samples']))
+    if not ok_p:
+        text += '\n' + why_p_missed(p, common.load_profile(args.profile))
+    text += '\n![control error](control_error.png)\n'
     return ok_p and ok_ratio, text
+
+
+def why_p_missed(p, profile):
+    """Measured reasons for a missed p target: how the errors spread, and how far from the
+    training postures the other posture lies."""
+    text = ''
+    for phase, name in (('adapt', 'after >= 20 samples'), ('other', 'at the other posture')):
+        v = [1000 * r[1] for r in p['rows'] if r[2] == phase and (phase == 'other' or r[3] >= 20)]
+        if v:
+            text += ('- %s: median %.1f mm, 10-90 %% range %.1f-%.1f mm over %d targets (%s).\n' % (
+                name, np.median(v), np.percentile(v, 10), np.percentile(v, 90), len(v),
+                'a steady error, not a few bad targets' if np.percentile(v, 10) > 0.5 * np.median(v)
+                else 'spread out'))
+    mean, std = common.training_postures(common.model_path(profile, 'sim'))
+    z = [abs(u - m) / s for u, m, s in zip(profile['other_posture'], mean, std) if s > 0]
+    j = int(np.argmax(z))
+    text += ('- the other posture lies up to %.2f standard deviations of the training postures from their '
+             'mean (%s), near the edge of the box the model was trained in (1.73 for a uniform box).\n' % (
+                 z[j], profile['joints'][j]))
+    return 'Why the p target was missed (measured):\n\n' + text
