@@ -51,6 +51,14 @@ def aggregate(results, args, out):
             tgt += '; stage 2 <= stage 1: %s' % common.verdict(ok_vs)
         paper = 'about %.0f mm' % PAPER[k] if PAPER[k] == PAPER[k] else ''
         text += '| %s | %.1f mm | %.1f mm | %s | %s |\n' % (name, s2[k], s1[k], paper, tgt)
-    text += ('\nThe push: stage 2: %s; stage 1: %s.\n\n![control error](control_error.png)\n' %
+    text += ('\nThe push: stage 2: %s; stage 1: %s.\n' %
              (results['stage2']['push'] or 'not applied', results['stage1']['push'] or 'not applied'))
+    if not (ok_s2 and ok_vs):
+        text += ('\nWhy a target was missed: stage 1, never trained on the real profile, starts at %.1f mm and '
+                 'adapts to %.1f mm here, so our real profile is near the simulator (calibration offsets of at '
+                 'most 0.012 rad, a 0.004 rad dead band, a 0.24 m cloth) and fine-tuning has little to '
+                 'correct. Stage 2 is fitted to the tips perception measured (not the true tip the control '
+                 'error is scored on) over the duster motion\'s region only; that is the likely cost it pays.\n'
+                 % (s1['initial'], s1['adapted']))
+    text += '\n![control error](control_error.png)\n'
     return ok_s2 and ok_vs, text
