@@ -54,6 +54,14 @@ Dataset makeData(int per_state, uint64_t seed, double z_offset = 0.0) {
   return data;
 }
 
+// A "real robot" that differs by a 2 cm offset; its states are the same, under new labels.
+Dataset realRobotData() {
+  Dataset real;
+  const Dataset raw = makeData(40, 7, 0.02);
+  for (int i = 0; i < raw.size(); ++i) real.add("real_" + raw.labels[raw.state[i]], raw.U.col(i), raw.X.col(i));
+  return real;
+}
+
 TrainerConfig smallConfig() {
   TrainerConfig c;
   c.hidden_units = 64;
@@ -194,10 +202,7 @@ TEST_F(Training, UpdaterFindsAChangedState) {
 }
 
 TEST_F(Training, FineTuningKeepsWAndStartsPAtZero) {
-  // A "real robot" that differs by a 2 cm offset; its states are the same, under new labels.
-  Dataset real;
-  const Dataset raw = makeData(40, 7, 0.02);
-  for (int i = 0; i < raw.size(); ++i) real.add("real_" + raw.labels[raw.state[i]], raw.U.col(i), raw.X.col(i));
+  const Dataset real = realRobotData();
   TrainerConfig cfg = smallConfig();
   cfg.epochs = 1;
   bool first = true;
@@ -231,9 +236,7 @@ TEST_F(Training, FineTuningKeepsWAndStartsPAtZero) {
 }
 
 TEST_F(Training, PbOnlyEpochsLeaveWAsItWas) {
-  Dataset real;
-  const Dataset raw = makeData(40, 7, 0.02);
-  for (int i = 0; i < raw.size(); ++i) real.add("real_" + raw.labels[raw.state[i]], raw.U.col(i), raw.X.col(i));
+  const Dataset real = realRobotData();
   TrainerConfig cfg = smallConfig();
   cfg.epochs = 20;
   cfg.batch_size = 30;
