@@ -6,17 +6,17 @@
 #include <vector>
 
 #include <dynamic_reconfigure/server.h>
-#include <nodelet_topic_tools/nodelet_lazy.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <pluginlib/class_list_macros.hpp>
 
 #include "tbnpb_perception/ColorFilterConfig.h"
 #include "tbnpb_perception/ros/cloud_bridge.h"
 #include "tbnpb_perception/ros/config_params.h"
+#include "tbnpb_perception/ros/lazy_nodelet.h"
 
 namespace tbnpb_perception {
 
-class ColorFilterNodelet : public nodelet_topic_tools::NodeletLazy {
+class ColorFilterNodelet : public LazyNodelet {
  protected:
   void onInit() override {
     NodeletLazy::onInit();

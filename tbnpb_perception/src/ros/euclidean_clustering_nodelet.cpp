@@ -6,7 +6,6 @@
 #include <vector>
 
 #include <dynamic_reconfigure/server.h>
-#include <nodelet_topic_tools/nodelet_lazy.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/Int32.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -14,10 +13,11 @@
 #include "tbnpb_perception/EuclideanClusteringConfig.h"
 #include "tbnpb_perception/ros/cloud_bridge.h"
 #include "tbnpb_perception/ros/config_params.h"
+#include "tbnpb_perception/ros/lazy_nodelet.h"
 
 namespace tbnpb_perception {
 
-class EuclideanClusteringNodelet : public nodelet_topic_tools::NodeletLazy {
+class EuclideanClusteringNodelet : public LazyNodelet {
  protected:
   void onInit() override {
     NodeletLazy::onInit();

@@ -9,17 +9,17 @@
 #include <vector>
 
 #include <geometry_msgs/PointStamped.h>
-#include <nodelet_topic_tools/nodelet_lazy.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <visualization_msgs/Marker.h>
 #include <pluginlib/class_list_macros.hpp>
 
 #include "tbnpb_perception/ros/cloud_bridge.h"
+#include "tbnpb_perception/ros/lazy_nodelet.h"
 #include "tbnpb_perception/ros/tip_output.h"
 
 namespace tbnpb_perception {
 
-class ToolTipCentroidNodelet : public nodelet_topic_tools::NodeletLazy {
+class ToolTipCentroidNodelet : public LazyNodelet {
  protected:
   void onInit() override {
     NodeletLazy::onInit();

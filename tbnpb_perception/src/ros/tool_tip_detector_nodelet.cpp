@@ -11,7 +11,6 @@
 
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PointStamped.h>
-#include <nodelet_topic_tools/nodelet_lazy.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/Int32.h>
 #include <visualization_msgs/Marker.h>
@@ -20,11 +19,12 @@
 #include "tbnpb_perception/ToolTipDetectorConfig.h"
 #include "tbnpb_perception/ros/cloud_bridge.h"
 #include "tbnpb_perception/ros/config_params.h"
+#include "tbnpb_perception/ros/lazy_nodelet.h"
 #include "tbnpb_perception/ros/tip_output.h"
 
 namespace tbnpb_perception {
 
-class ToolTipDetectorNodelet : public nodelet_topic_tools::NodeletLazy {
+class ToolTipDetectorNodelet : public LazyNodelet {
  protected:
   void onInit() override {
     NodeletLazy::onInit();
@@ -35,17 +35,6 @@ class ToolTipDetectorNodelet : public nodelet_topic_tools::NodeletLazy {
     server_ = std::make_shared<dynamic_reconfigure::Server<ToolTipDetectorConfig>>(*pnh_);
     server_->setCallback([this](ToolTipDetectorConfig& c, std::uint32_t) { configure(c); });
     onInitPostProcess();
-    // NodeletLazy can miss a subscriber that connects while the publishers are being set up (a
-    // node already listening when perception is restarted): check again every second.
-    recheck_ = pnh_->createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
-      boost::mutex::scoped_lock lock(connection_mutex_);
-      if (lazy_ && connection_status_ != nodelet_topic_tools::SUBSCRIBED &&
-          (pub_.getNumSubscribers() > 0 || marker_pub_.getNumSubscribers() > 0 || num_pub_.getNumSubscribers() > 0)) {
-        NODELET_INFO("a subscriber connected during start-up: subscribing to the input now");
-        subscribe();
-        connection_status_ = nodelet_topic_tools::SUBSCRIBED;
-      }
-    });
   }
 
   void subscribe() override { sub_ = pnh_->subscribe("input", 1, &ToolTipDetectorNodelet::callback, this); }
@@ -119,7 +108,6 @@ class ToolTipDetectorNodelet : public nodelet_topic_tools::NodeletLazy {
   std::unique_ptr<TipOutput> output_;
   ros::Publisher pub_, marker_pub_, num_pub_;
   ros::Subscriber sub_;
-  ros::WallTimer recheck_;
   std::shared_ptr<dynamic_reconfigure::Server<ToolTipDetectorConfig>> server_;
 };
 
