@@ -105,14 +105,15 @@ class CsvLog(unittest.TestCase):
                 log.append(label, [0.1 * i] * 7, (0.8, -0.1, 1.6 + i))
             log.close()
         out = os.path.join(self.dir.name, 'all.csv')
-        collection.merge_csv([a, b], out)
+        dim_u, parts = collection.read_parts([a, b])
+        collection.write_rows(out, dim_u, [r for part in parts for r in part])
         rows = collection.read_rows(out, 7)
         self.assertEqual([r[0] for r in rows], ['l300_phi0'] * 2 + ['l700_phi60'] * 3)
         self.assertEqual(rows[4][2], (0.8, -0.1, 3.6))
         with open(b, 'a') as f:
             f.write('l700_phi60,0.1')  # a worker killed mid-line
         with self.assertRaisesRegex(ValueError, 'partial line'):
-            collection.merge_csv([a, b], out)
+            collection.read_parts([a, b])
         self.assertEqual(len(collection.read_rows(out, 7)), 5)  # the merged file was left as it was
 
     def test_wrong_sample_size_is_refused(self):

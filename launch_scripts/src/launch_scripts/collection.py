@@ -47,6 +47,11 @@ def posture_walk(centre, spread, limits, n, seed, label, step=0.12):
     return out
 
 
+def _fields(label, u, tip):
+    """The CSV fields of one sample."""
+    return [label] + ['%.9g' % v for v in list(u) + list(tip)]
+
+
 def header(dim_u):
     return ['grasp'] + ['u%d' % i for i in range(dim_u)] + ['x', 'y', 'z']
 
@@ -60,7 +65,11 @@ def read_rows(path, dim_u):
     if not os.path.exists(path):
         return []
     with open(path, newline='') as f:
-        text = f.read()
+        return _parse_rows(path, f.read(), dim_u)
+
+
+def _parse_rows(path, text, dim_u):
+    """read_rows of the text of `path`."""
     lines = text.split('\n')
     if not text.endswith('\n'):
         lines = lines[:-1]  # a partial last line of an interrupted run
@@ -112,7 +121,7 @@ class CsvLog:
     def append(self, label, u, tip):
         if len(u) != self.dim_u:
             raise ValueError('a sample has %d joint values, the file has %d' % (len(u), self.dim_u))
-        self.w.writerow([label] + ['%.9g' % v for v in list(u) + list(tip)])
+        self.w.writerow(_fields(label, u, tip))
         self.f.flush()
         self.rows.append((label, list(u), tuple(tip)))
 
@@ -127,30 +136,30 @@ def read_complete(path):
     if not text.endswith('\n'):
         raise ValueError('%s ends in a partial line (an unfinished collection)' % path)
     dim_u = len(next(csv.reader([text.split('\n', 1)[0]]))) - 4
-    return dim_u, read_rows(path, dim_u)
+    return dim_u, _parse_rows(path, text, dim_u)
 
 
-def merge_csv(parts, out):
-    """The rows of several finished collection CSVs, in order, written to `out` at once; returns the rows.
-
-    The parts must have the same dim(u); else ValueError, and `out` is not touched.
-    """
-    rows = []
-    dim_u = None
+def read_parts(parts):
+    """(dim_u, [rows of each part]) of several finished collection CSVs; ValueError if one is not
+    finished or their dim(u) differ."""
+    dim_u, rows = None, []
     for p in parts:
         d, r = read_complete(p)
         if dim_u is not None and d != dim_u:
             raise ValueError('%s has dim(u) = %d, %s has %d' % (p, d, parts[0], dim_u))
         dim_u = d
-        rows += r
+        rows.append(r)
     if dim_u is None:
         raise ValueError('no collection CSV to merge')
+    return dim_u, rows
 
+
+def write_rows(path, dim_u, rows):
+    """A collection CSV of `rows` [(label, u, tip)], written at once (temporary file, renamed)."""
     def write(f):
         w = csv.writer(f, lineterminator='\n')
         w.writerow(header(dim_u))
-        for label, u, tip in rows:
-            w.writerow([label] + ['%.9g' % v for v in list(u) + list(tip)])
+        for r in rows:
+            w.writerow(_fields(*r))
 
-    files.write_atomically(out, write)
-    return rows
+    files.write_atomically(path, write)
