@@ -14,6 +14,31 @@ from geometry_msgs.msg import Point, PointStamped
 from tbnpb_msgs.msg import ReachToolTipAction, ReachToolTipGoal
 
 
+# The duster task's parameters (config/duster_task.yaml) and their defaults.
+TASK_DEFAULTS = dict(reference=[0.8, 0.15, 1.6], dy=0.1, dxz=[0.2, -0.2], y_span=0.5, y_direction=-1.0, alpha=0.3)
+
+
+def task_parameters(task):
+    """The duster task's parameters from a dict with the keys of config/duster_task.yaml (missing
+    ones take TASK_DEFAULTS; other keys are kept), checked: ValueError when one is wrong."""
+    t = dict(TASK_DEFAULTS, **task)
+    t['reference'] = [float(v) for v in t['reference']]
+    if len(t['reference']) != 3:
+        raise ValueError('the duster task\'s reference needs 3 values (x, y, z) [m]')
+    t['dxz'] = [float(v) for v in t['dxz']]
+    for k in ('dy', 'y_span', 'y_direction', 'alpha'):
+        t[k] = float(t[k])
+    task_targets(t)  # refuses bad steps
+    return t
+
+
+def task_targets(task, reference=None, cycles=1):
+    """The targets of `cycles` cycles of the task `task` (task_parameters), from `reference`
+    (default the task's own)."""
+    return duster_targets(task['reference'] if reference is None else reference, task['dy'], task['dxz'],
+                          task['y_span'], cycles, task['y_direction'])
+
+
 def duster_targets(reference, dy=0.1, dxz=(0.2, -0.2), y_span=0.5, cycles=1, y_direction=1.0):
     """The targets [(x, y, z)] of `cycles` cycles, starting at the reference point."""
     if not (dy > 0 and y_span >= dy and cycles >= 1 and y_direction in (1.0, -1.0, 1, -1)):
@@ -44,7 +69,6 @@ class ReachClient:
     """
 
     def __init__(self, action='/tbnpb/controller/reach'):
-        self.action = action
         self.client = actionlib.ActionClient(action, ReachToolTipAction)
         self.changed = threading.Condition()
 
@@ -85,9 +109,12 @@ class DusterTask:
         if not self.client.wait_for_server(timeout):
             raise RuntimeError('no ReachToolTip action server on %s' % self.action)
 
-    def reach(self, target):
-        """Send one target and wait for the result: (GoalStatus, ReachToolTipResult or None)."""
+    def reach(self, target, execute=True):
+        """Send one target and wait for the result: (GoalStatus, ReachToolTipResult or None).
+
+        execute False: the controller only plans (the command it would send is in the result).
+        """
         goal = ReachToolTipGoal(target=PointStamped(point=Point(*target)), constraint=self.constraint,
-                                reference_command=self.reference_posture, alpha=self.alpha, execute=True)
+                                reference_command=self.reference_posture, alpha=self.alpha, execute=execute)
         goal.target.header.frame_id = self.frame
         return self.client.call(goal, self.timeout)

@@ -11,6 +11,7 @@ import time
 import rospkg
 import yaml
 
+from launch_scripts import duster_motion
 from launch_scripts.files import write_atomically  # noqa: F401 (used by the experiments)
 
 
@@ -40,7 +41,7 @@ def load_profile(name):
     with open(path) as f:
         profile = yaml.safe_load(f)
     with open(os.path.join(os.path.dirname(os.path.dirname(path)), profile['task'])) as f:
-        profile['task'] = yaml.safe_load(f)
+        profile['task'] = duster_motion.task_parameters(yaml.safe_load(f))
     return profile
 
 

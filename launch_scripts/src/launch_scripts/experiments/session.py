@@ -9,7 +9,7 @@ import rospy
 from geometry_msgs.msg import PointStamped
 
 from launch_scripts import grasps
-from launch_scripts.duster_motion import DusterTask, duster_targets
+from launch_scripts.duster_motion import DusterTask, task_targets
 from tbnpb_msgs.msg import GraspingState
 from tbnpb_msgs.srv import SetGraspState, SetParametricBias
 
@@ -104,8 +104,7 @@ class Session:
         self.reconf.update_configuration(values)
 
     def targets(self, cycles=1):
-        t = self.profile['task']
-        return duster_targets(t['reference'], t['dy'], t['dxz'], t['y_span'], cycles, t['y_direction'])
+        return task_targets(self.profile['task'], cycles=cycles)
 
     def reach(self, target, settle=0.3):
         """Send one target and wait; then (actionlib state, result, |true tip - target| [m] or None)."""
