@@ -13,8 +13,6 @@ from geometry_msgs.msg import Vector3
 
 from tbnpb_msgs.srv import ApplyDisturbance
 
-from . import common
-
 PHASES = (('initial', 'initial control error'), ('adapted', 'adapted (mean, >= 20 samples)'),
           ('pushed', 'right after the push'), ('readapted', 're-adapted (mean, >= 20 samples)'))
 
@@ -39,18 +37,6 @@ def run(session, args):
             if err is not None:
                 rows.append((rospy.Time.now().to_sec(), err, phase, session.collected - n_phase))
     return rows, push
-
-
-def write_csv(path, rows, run=None):
-    """The rows of one run (or {run: rows}) as CSV."""
-    runs = rows if isinstance(rows, dict) else {run: rows}
-
-    def write(f):
-        f.write(('run,' if run is None else '') + 'index,t,error_m,phase,samples\n')
-        for name, rr in runs.items():
-            for i, r in enumerate(rr):
-                f.write(('%s,' % name if run is None else '') + '%d,%.3f,%.5f,%s,%d\n' % (i, r[0], r[1], r[2], r[3]))
-    common.write_atomically(path, write)
 
 
 def figures(rows):

@@ -12,7 +12,7 @@ import rospkg
 import yaml
 
 from launch_scripts import duster_motion
-from launch_scripts.files import write_atomically  # noqa: F401 (used by the experiments)
+from launch_scripts.files import write_atomically
 
 
 def repo_root():
@@ -53,12 +53,15 @@ def model_path(profile, which):
     return path
 
 
+def inspect_model(model):
+    """The text `rosrun tbnpb_learning inspect MODEL` prints (the PB table, the normalisation, ...)."""
+    return subprocess.check_output(['rosrun', 'tbnpb_learning', 'inspect', model], text=True)
+
+
 def training_postures(model):
-    """(mean, std) of the joint commands a model was trained on, per joint, from its normalisation
-    (through `rosrun tbnpb_learning inspect`)."""
-    text = subprocess.check_output(['rosrun', 'tbnpb_learning', 'inspect', model], text=True)
+    """(mean, std) of the joint commands a model was trained on, per joint, from its normalisation."""
     stats = {}
-    for line in text.splitlines():
+    for line in inspect_model(model).splitlines():
         parts = line.split()
         if len(parts) > 2 and parts[0] == 'input' and parts[1] in ('mean', 'std'):
             stats[parts[1]] = [float(v) for v in parts[2:]]
@@ -149,6 +152,18 @@ class Series:
             w.writerow(self.columns)
             w.writerows([('%.6g' % v) if isinstance(v, float) else v for v in r] for r in rows)
         write_atomically(path, write)
+
+
+def write_control_errors(path, rows):
+    """Control-error rows [(t, error_m, phase, samples)] of one run as CSV, or of {run: rows} with a run column."""
+    named = isinstance(rows, dict)
+
+    def write(f):
+        f.write(('run,' if named else '') + 'index,t,error_m,phase,samples\n')
+        for name, rr in (rows.items() if named else [(None, rows)]):
+            for i, r in enumerate(rr):
+                f.write(('%s,' % name if named else '') + '%d,%.3f,%.5f,%s,%d\n' % (i, r[0], r[1], r[2], r[3]))
+    write_atomically(path, write)
 
 
 def summary_header(title, seed, extra=''):

@@ -24,7 +24,7 @@ def graph_args(args, profile):
 def run(session, args, out):
     rows, push = adapt_push.run(session, args)
     adapt_push.save_grasping_state(session, out)
-    adapt_push.write_csv(os.path.join(out, 'control_error.csv'), rows, run='connected duster')
+    common.write_control_errors(os.path.join(out, 'control_error.csv'), rows)
     plots.control_errors({'connected duster': rows}, os.path.join(out, 'control_error.png'),
                          adapt_push.phase_marks(rows))
     fig = adapt_push.figures(rows)

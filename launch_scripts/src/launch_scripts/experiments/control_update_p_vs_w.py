@@ -88,13 +88,7 @@ def aggregate(results, args, out):
     n_adapt = sum(1 for r in results['p']['rows'] if r[2] == 'adapt')
     plots.control_errors(runs, os.path.join(out, 'control_error.png'),
                          [(0, 'adapting'), (n_adapt, 'updaters stopped, other posture')])
-
-    def write(f):
-        f.write('run,index,t,error_m,phase,samples\n')
-        for k, v in results.items():
-            for i, r in enumerate(v['rows']):
-                f.write('%s,%d,%.3f,%.5f,%s,%d\n' % (k, i, r[0], r[1], r[2], r[3]))
-    common.write_atomically(os.path.join(out, 'control_error.csv'), write)
+    common.write_control_errors(os.path.join(out, 'control_error.csv'), {k: v['rows'] for k, v in results.items()})
     p, w = results['p'], results['W']
     ok_p = p['adapted_mm'] <= TARGET_P and p['other_mm'] <= TARGET_P
     ratio = w['other_mm'] / p['other_mm'] if p['other_mm'] > 0 else float('nan')

@@ -9,7 +9,6 @@ short grasps x phi 0/30/60, "neatly distributed" after fine-tuning) are measured
 """
 import os
 import re
-import subprocess
 
 import numpy as np
 
@@ -25,8 +24,8 @@ _ROW = re.compile(r'^\s+(l\d+_phi-?\d+)\s+p =\s+(.*?)\s+PCA \(\s*([-\d.e+]+),\s*
 
 
 def read_pb_table(model):
-    """[(label, p vector, (pca1, pca2))] of a model file, through `rosrun tbnpb_learning inspect`."""
-    text = subprocess.check_output(['rosrun', 'tbnpb_learning', 'inspect', model], text=True)
+    """[(label, p vector, (pca1, pca2))] of a model file, from common.inspect_model."""
+    text = common.inspect_model(model)
     rows = []
     for line in text.splitlines():
         m = _ROW.match(line)

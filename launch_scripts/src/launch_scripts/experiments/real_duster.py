@@ -36,7 +36,7 @@ def run_one(session, args, out, run):
 
 def aggregate(results, args, out):
     rows = {k: v['rows'] for k, v in results.items()}
-    adapt_push.write_csv(os.path.join(out, 'control_error.csv'), rows)
+    common.write_control_errors(os.path.join(out, 'control_error.csv'), rows)
     plots.control_errors({'%s model' % k: r for k, r in rows.items()}, os.path.join(out, 'control_error.png'),
                          adapt_push.phase_marks(rows['stage2']))
     s2, s1 = results['stage2']['figures'], results['stage1']['figures']
