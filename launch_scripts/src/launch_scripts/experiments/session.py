@@ -1,5 +1,4 @@
 """The ROS side of an experiment: recorders of the graph's topics and the calls that drive it."""
-import bisect
 import math
 import threading
 
@@ -8,7 +7,7 @@ import dynamic_reconfigure.client
 import rospy
 from geometry_msgs.msg import PointStamped
 
-from launch_scripts import grasps
+from launch_scripts import grasps, timeseries
 from launch_scripts.duster_motion import DusterTask, task_targets
 from tbnpb_msgs.msg import GraspingState
 from tbnpb_msgs.srv import SetGraspState, SetParametricBias
@@ -34,13 +33,8 @@ class TipHistory:
     def at(self, t, tolerance=0.05):
         """The point nearest to time t within tolerance [s], or None."""
         with self.lock:
-            i = bisect.bisect_left(self.t, t)
-            best = None
-            for j in (i - 1, i):
-                if 0 <= j < len(self.t) and abs(self.t[j] - t) <= tolerance:
-                    if best is None or abs(self.t[j] - t) < abs(self.t[best] - t):
-                        best = j
-            return self.x[best] if best is not None else None
+            i = timeseries.nearest(self.t, t, tolerance)
+            return self.x[i] if i is not None else None
 
     def latest(self):
         with self.lock:
