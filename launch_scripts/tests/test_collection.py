@@ -50,6 +50,17 @@ class PostureWalk(unittest.TestCase):
             collection.posture_walk([5.0] * 7, 0.1, LIMITS, 10, 1, 'l500_phi30')
 
 
+class ReferencePoints(unittest.TestCase):
+
+    def test_the_task_reference_first_then_seeded_points_within_the_spread(self):
+        a = collection.reference_points([0.8, 0.15, 1.6], 3, 0.1, seed=2)
+        self.assertEqual(len(a), 3)
+        self.assertEqual(a[0], [0.8, 0.15, 1.6])
+        self.assertTrue(all(abs(p - q) <= 0.1 for pt in a[1:] for p, q in zip(pt, a[0])))
+        self.assertEqual(a, collection.reference_points([0.8, 0.15, 1.6], 3, 0.1, seed=2))
+        self.assertNotEqual(a[1], collection.reference_points([0.8, 0.15, 1.6], 3, 0.1, seed=3)[1])
+
+
 class CsvLog(unittest.TestCase):
 
     def setUp(self):

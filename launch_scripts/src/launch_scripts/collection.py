@@ -47,6 +47,13 @@ def posture_walk(centre, spread, limits, n, seed, label, step=0.12):
     return out
 
 
+def reference_points(reference, n, spread, seed):
+    """n tip reference points for the duster motion: `reference` itself, then n - 1 drawn
+    uniformly (seeded) within +- spread [m] of it in each axis."""
+    rng = np.random.default_rng([int(seed), 0x7a5c])
+    return [list(reference)] + [list(np.add(reference, rng.uniform(-spread, spread, 3))) for _ in range(n - 1)]
+
+
 def _fields(label, u, tip):
     """The CSV fields of one sample."""
     return [label] + ['%.9g' % v for v in list(u) + list(tip)]
