@@ -59,11 +59,16 @@ class FastSim(unittest.TestCase):
                 time.sleep(0.5)  # the last messages of the call arrive
                 # publishing does not touch the physics: from the same start, the same tip (to 1 um)
                 tips[quiet] = (res.tip.point.x, res.tip.point.y, res.tip.point.z)
-                # joint states at 100 Hz on the way (1.6 s: 160), or only the end when quiet
+                # joint states at 100 Hz on the way (1.6 s: 160), or only the end when quiet. The
+                # simulator outruns the transport here and roscpp keeps the newest 10 of a burst
+                # (the publisher's queue), so how many of the 160 arrive varies: at least 10, and
+                # they are stamped along the way, not all at the end.
                 if quiet:
                     self.assertLessEqual(len(states), 1, 'a quiet call published %d joint states' % len(states))
                 else:
-                    self.assertGreater(len(states), 100)
+                    self.assertGreaterEqual(len(states), 10)
+                    stamps = sorted(m.header.stamp.to_sec() for m in states)
+                    self.assertGreaterEqual(sum(t < stamps[-1] - 0.005 for t in stamps), 9, stamps)
                 self.assertEqual(res.tip.header.frame_id, 'base_link')
                 self.assertLess(res.residual_motion, 0.01)  # settled: under 1 cm in its last 0.1 s
             self.assertLess(math.dist(tips[False], tips[True]), 1e-6, tips)
