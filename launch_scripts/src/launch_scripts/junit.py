@@ -3,7 +3,8 @@
 catkin_test_results adds a gtest file's <testsuites> totals to its <testsuite> totals, so it
 counts every gtest case twice; counting <testcase> elements gives the real numbers.
 
-    python3 -m launch_scripts.junit build/test_results   # prints "N passed, N failed, N skipped"
+    python3 -m launch_scripts.junit build/test_results             # "N passed, N failed, N skipped"
+    python3 -m launch_scripts.junit --failures build/test_results  # each failed case and its message
 """
 import os
 import sys
@@ -33,20 +34,58 @@ def count_file(path):
     return passed, failed, skipped
 
 
-def count_tree(directory):
-    total = [0, 0, 0]
+def failed_cases(path, max_lines=12):
+    """[(case, message)] of the failed or errored cases of one JUnit file (message cut to max_lines)."""
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError) as e:
+        return [('(the result file)', 'unreadable: %s' % e)]
+    out = []
+    for case in root.iter('testcase'):
+        for child in case:
+            if child.tag in ('failure', 'error'):
+                text = '\n'.join(t.strip() for t in (child.get('message'), child.text) if t and t.strip())
+                lines = text.splitlines() or ['(no message)']
+                if len(lines) > max_lines:
+                    lines = lines[:max_lines] + ['... (%d more lines)' % (len(lines) - max_lines)]
+                name = '.'.join(n for n in (case.get('classname'), case.get('name')) if n)
+                out.append((name, '\n'.join(lines)))
+                break
+    if not out and not list(root.iter('testcase')) and count_file(path)[1]:
+        out.append(('(no test cases)', 'the suite reports failures but has no cases (did the test run?)'))
+    return out
+
+
+def result_files(directory):
     for base, _, files in os.walk(directory):
         for name in sorted(files):
             if name.endswith('.xml'):
-                for i, n in enumerate(count_file(os.path.join(base, name))):
-                    total[i] += n
+                yield os.path.join(base, name)
+
+
+def count_tree(directory):
+    total = [0, 0, 0]
+    for path in result_files(directory):
+        for i, n in enumerate(count_file(path)):
+            total[i] += n
     return tuple(total)
 
 
 def main(argv):
+    show_failures = len(argv) == 3 and argv[1] == '--failures'
+    if show_failures:
+        argv = argv[:1] + argv[2:]
     if len(argv) != 2 or not os.path.isdir(argv[1]):
-        sys.stderr.write('usage: python3 -m launch_scripts.junit RESULTS_DIR\n')
+        sys.stderr.write('usage: python3 -m launch_scripts.junit [--failures] RESULTS_DIR\n')
         return 2
+    if show_failures:
+        n = 0
+        for path in result_files(argv[1]):
+            for case, message in failed_cases(path):
+                n += 1
+                print('FAILED %s: %s' % (os.path.relpath(path, argv[1]), case))
+                print('    ' + message.replace('\n', '\n    '))
+        return 1 if n else 0
     passed, failed, skipped = count_tree(argv[1])
     print('%d passed, %d failed, %d skipped' % (passed, failed, skipped))
     return 1 if failed or not passed else 0
