@@ -6,6 +6,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCM REQUIRED lcm)
 find_program(LCM_GEN lcm-gen REQUIRED)
 
+# src/tbnpb_msgs: goal_client, next to the generated msg and srv modules.
+catkin_python_setup()
+
 add_message_files(FILES GraspingState.msg GraspState.msg ToolTipSample.msg)
 add_service_files(FILES
   ApplyDisturbance.srv EstimateToolTip.srv GetModelInfo.srv JointToMuscle.srv

@@ -14,6 +14,9 @@
   <build_depend>lcm</build_depend>
   <build_export_depend>message_runtime</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
+  <!-- goal_client (Python) -->
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>actionlib</exec_depend>
 
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
@@ -21,6 +24,4 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>roscpp</test_depend>
-  <test_depend>rospy</test_depend>
-  <test_depend>actionlib</test_depend>
 </package>

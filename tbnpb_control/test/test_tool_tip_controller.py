@@ -9,6 +9,7 @@ import rostest
 from geometry_msgs.msg import Point, PointStamped
 from sensor_msgs.msg import JointState
 
+from tbnpb_msgs.goal_client import GoalClient
 from tbnpb_msgs.msg import ReachToolTipAction, ReachToolTipGoal, ReachToolTipResult
 from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo
 
@@ -23,8 +24,8 @@ class Controller(unittest.TestCase):
 
     @classmethod
     def setUpClass(cls):
-        cls.client = actionlib.SimpleActionClient('/tbnpb/controller/reach', ReachToolTipAction)
-        assert cls.client.wait_for_server(rospy.Duration(TIMEOUT)), 'no /tbnpb/controller/reach'
+        cls.client = GoalClient('/tbnpb/controller/reach', ReachToolTipAction)
+        assert cls.client.wait_for_server(TIMEOUT), 'no /tbnpb/controller/reach'
         rospy.wait_for_service('/tbnpb/learning/estimate', timeout=TIMEOUT)
         cls.estimate = rospy.ServiceProxy('/tbnpb/learning/estimate', EstimateToolTip)
         cls.info = rospy.ServiceProxy('/tbnpb/learning/get_model_info', GetModelInfo)()
@@ -40,10 +41,10 @@ class Controller(unittest.TestCase):
         g.target.header.frame_id = frame
         return g
 
-    def run_goal(self, g, timeout=60.0):
-        self.client.send_goal(g)
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(timeout)), 'no result')
-        return self.client.get_state(), self.client.get_result()
+    def run_goal(self, g, timeout=60.0, client=None):
+        goal = (client or self.client).call(g, timeout)
+        self.assertFalse(goal.timed_out, 'no result within %.0f s' % timeout)
+        return goal.status, goal.result, goal.text
 
     def reachable_target(self, offsets):
         u = [a + b for a, b in zip(self.current_u(), offsets)]
@@ -53,10 +54,10 @@ class Controller(unittest.TestCase):
 
     def test_1_reaches_and_executes(self):
         target = self.reachable_target([0.15, -0.1, 0.1, 0.15, 0.0, 0.1, 0.0])
-        state, res = self.run_goal(self.goal(target, execute=True, iterations=30))
-        self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message if res else '')
+        state, res, _ = self.run_goal(self.goal(target, execute=True, iterations=30))
+        self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message)
         self.assertEqual(res.error_code, ReachToolTipResult.SUCCESS)
-        self.assertLess(res.tip_error, 0.03)
+        self.assertLess(res.tip_error, 0.03, res.message)
         rospy.sleep(1.5)  # the cloth settles
         t = self.truth.point
         err = math.dist((t.x, t.y, t.z), (target.x, target.y, target.z))
@@ -66,22 +67,23 @@ class Controller(unittest.TestCase):
         target = self.reachable_target([-0.1, 0.05, -0.1, -0.1, 0.0, 0.0, 0.0])
         # the same point in base_footprint (base_link is 0.051 m above it)
         g = self.goal(Point(target.x, target.y, target.z + 0.051), frame='base_footprint', iterations=30)
-        state, res = self.run_goal(g)
+        state, res, _ = self.run_goal(g)
         self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message)
         self.assertEqual(res.estimated_tip.header.frame_id, 'base_link')
-        self.assertLess(math.dist((res.estimated_tip.point.x, res.estimated_tip.point.y, res.estimated_tip.point.z),
-                                  (target.x, target.y, target.z)), 0.03)
+        err = math.dist((res.estimated_tip.point.x, res.estimated_tip.point.y, res.estimated_tip.point.z),
+                        (target.x, target.y, target.z))
+        self.assertLess(err, 0.03, 'the estimated tip ended %.1f mm from the target' % (1e3 * err))
 
     def test_3_preemption(self):
         # cancelled while the arm moves (the trajectory takes at least 1 s here)
         target = self.reachable_target([0.3, 0.2, 0.2, 0.2, 0.0, 0.2, 0.0])
-        self.client.send_goal(self.goal(target, execute=True, iterations=30))
+        goal = self.client.send(self.goal(target, execute=True, iterations=30))
         rospy.sleep(0.5)
-        self.client.cancel_goal()
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(TIMEOUT)))
-        self.assertEqual(self.client.get_state(), actionlib.GoalStatus.PREEMPTED)
-        self.assertEqual(self.client.get_result().error_code, ReachToolTipResult.PREEMPTED)
-        self.assertIn('preempted', self.client.get_goal_status_text())
+        goal.cancel()
+        self.assertTrue(goal.wait(TIMEOUT), 'no result after the cancel')
+        self.assertEqual(goal.status, actionlib.GoalStatus.PREEMPTED, goal.text)
+        self.assertEqual(goal.result.error_code, ReachToolTipResult.PREEMPTED)
+        self.assertIn('preempted', goal.text)
 
     def test_4_bad_goals(self):
         p = Point(0.8, -0.1, 1.6)
@@ -94,12 +96,12 @@ class Controller(unittest.TestCase):
              'joint_weights'),
         ]
         for g, code, text in cases:
-            state, res = self.run_goal(g)
+            state, res, status_text = self.run_goal(g)
             self.assertEqual(state, actionlib.GoalStatus.ABORTED, text)
             self.assertEqual(res.error_code, code, res.message)
-            self.assertIn(text, self.client.get_goal_status_text())
+            self.assertIn(text, status_text)
         # far outside the workspace: best effort, never a command outside the joint limits
-        state, res = self.run_goal(self.goal(Point(5.0, 5.0, 5.0)))
+        state, res, _ = self.run_goal(self.goal(Point(5.0, 5.0, 5.0)))
         self.assertEqual(state, actionlib.GoalStatus.ABORTED)
         self.assertEqual(res.error_code, ReachToolTipResult.UNREACHABLE)
         self.assertGreater(res.tip_error, 1.0)
@@ -112,23 +114,22 @@ class Controller(unittest.TestCase):
                 self.assertLessEqual(q, limits[name][1] + 1e-9, name)
         # and the server still serves
         target = self.reachable_target([0.05, 0.0, 0.0, 0.05, 0.0, 0.0, 0.0])
-        state, res = self.run_goal(self.goal(target, iterations=30))
+        state, res, _ = self.run_goal(self.goal(target, iterations=30))
         self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message)
 
     def test_5_geometric_baseline(self):
-        client = actionlib.SimpleActionClient('/tbnpb/controller_geometric/reach', ReachToolTipAction)
-        self.assertTrue(client.wait_for_server(rospy.Duration(TIMEOUT)))
+        client = GoalClient('/tbnpb/controller_geometric/reach', ReachToolTipAction)
+        self.assertTrue(client.wait_for_server(TIMEOUT))
         target = self.reachable_target([-0.1, 0.1, 0.1, -0.1, 0.0, 0.1, 0.0])
-        client.send_goal(self.goal(target, execute=True))
-        self.assertTrue(client.wait_for_result(rospy.Duration(60.0)))
-        res = client.get_result()
-        self.assertEqual(client.get_state(), actionlib.GoalStatus.SUCCEEDED, res.message)
+        state, res, _ = self.run_goal(self.goal(target, execute=True), client=client)
+        self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message)
         self.assertIn('geometric', res.message)
         rospy.sleep(1.5)
         t = self.truth.point
         # the rigid tool is the simulator's duster at rest: the cloth's swing and the learned
         # model's ~2 mm (the target came from it) remain
-        self.assertLess(math.dist((t.x, t.y, t.z), (target.x, target.y, target.z)), TRUTH_TOLERANCE)
+        err = math.dist((t.x, t.y, t.z), (target.x, target.y, target.z))
+        self.assertLess(err, TRUTH_TOLERANCE, 'the geometric baseline ended %.1f mm from the target' % (1e3 * err))
 
     def test_6_streaming_target(self):
         # targets on ~target are tracked at ~stream_rate while no goal is active

@@ -14,6 +14,7 @@ from geometry_msgs.msg import PointStamped
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
+from tbnpb_msgs.goal_client import GoalClient
 from tbnpb_msgs.msg import GraspingState, ToolTipSample, TrainAction, TrainGoal
 from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, SetParametricBias, UpdateGraspingState
 
@@ -191,19 +192,19 @@ class LearningNode(unittest.TestCase):
         self.assertIn('small.tbnpb', text)
 
     def test_8_train_action(self):
-        client = actionlib.SimpleActionClient(NS + 'train', TrainAction)
-        self.assertTrue(client.wait_for_server(rospy.Duration(TIMEOUT)))
+        client = GoalClient(NS + 'train', TrainAction)
+        self.assertTrue(client.wait_for_server(TIMEOUT))
         out = os.path.join(self.data, 'retrained.tbnpb')
         feedback = []
         goal = TrainGoal(dataset_paths=[os.path.join(self.data, 'kinematic.bag')], output_path=out, epochs=4,
                          batch_size=100, learning_rate=1e-3, seed=2,
                          fine_tune_from=os.path.join(self.data, 'small.tbnpb'))
-        client.send_goal(goal, feedback_cb=feedback.append)
+        g = client.send(goal, feedback_cb=feedback.append)
         # estimates keep being answered while training runs
         self.assertTrue(self.estimate(u=self.samples[0][1], p=[]).success)
-        self.assertTrue(client.wait_for_result(rospy.Duration(60.0)), 'training did not finish')
-        res = client.get_result()
-        self.assertEqual(client.get_state(), actionlib.GoalStatus.SUCCEEDED, client.get_goal_status_text())
+        self.assertTrue(g.wait(60.0), 'training did not finish')
+        res = g.result
+        self.assertEqual(g.status, actionlib.GoalStatus.SUCCEEDED, g.text)
         self.assertTrue(res.success, res.message)
         self.assertTrue(os.path.exists(out))
         self.assertEqual(len(res.labels), 9)
@@ -211,13 +212,13 @@ class LearningNode(unittest.TestCase):
         self.assertGreater(len(feedback), 0)
         self.assertEqual(feedback[-1].epochs, 4)
         # bad goals abort with a reason
-        client.send_goal(TrainGoal(dataset_paths=['/nonexistent.csv'], output_path=out))
-        self.assertTrue(client.wait_for_result(rospy.Duration(TIMEOUT)))
-        self.assertEqual(client.get_state(), actionlib.GoalStatus.ABORTED)
-        self.assertIn('nonexistent', client.get_goal_status_text())
-        client.send_goal(TrainGoal(dataset_paths=[], output_path=out))
-        self.assertTrue(client.wait_for_result(rospy.Duration(TIMEOUT)))
-        self.assertEqual(client.get_state(), actionlib.GoalStatus.ABORTED)
+        g = client.call(TrainGoal(dataset_paths=['/nonexistent.csv'], output_path=out), TIMEOUT)
+        self.assertFalse(g.timed_out)
+        self.assertEqual(g.status, actionlib.GoalStatus.ABORTED)
+        self.assertIn('nonexistent', g.text)
+        g = client.call(TrainGoal(dataset_paths=[], output_path=out), TIMEOUT)
+        self.assertFalse(g.timed_out)
+        self.assertEqual(g.status, actionlib.GoalStatus.ABORTED)
         # the node is still serving
         self.assertTrue(self.estimate(u=self.samples[0][1], p=[]).success)
 

@@ -169,7 +169,8 @@ int main(int argc, char** argv) {
         fb.iteration = goal->iterations;
         fb.loss = goal->alpha;
         fb.estimated_tip = goal->target;
-        for (int i = 0; i < 10; ++i) {
+        // iterations 0: answered on arrival, without feedback (a goal the server finishes at once)
+        for (int i = 0; i < (goal->iterations == 0 ? 0 : 10); ++i) {
           reach->publishFeedback(fb);
           ros::Duration(0.02).sleep();
         }

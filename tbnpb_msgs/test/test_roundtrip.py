@@ -8,6 +8,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import Point, PointStamped, Vector3
 
+from tbnpb_msgs.goal_client import GoalClient
 from tbnpb_msgs.msg import (GraspingState, GraspState, ReachToolTipAction, ReachToolTipGoal,
                             ReachToolTipResult, ToolTipSample, TrainAction, TrainGoal)
 from tbnpb_msgs.srv import (ApplyDisturbance, EstimateToolTip, GetModelInfo, JointToMuscle,
@@ -25,6 +26,15 @@ def make_sample(i):
     s.tip = Point(0.8, -0.1 * i, 1.6)
     s.grasp_label = 'l500_phi%d' % (30 * i)
     return s
+
+
+def arrives(items, timeout=TIMEOUT):
+    """True once `items` is not empty: feedback is published before the result, but actionlib
+    does not order the two topics."""
+    deadline = rospy.Time.now() + rospy.Duration(timeout)
+    while not items and rospy.Time.now() < deadline:
+        rospy.sleep(0.05)
+    return bool(items)
 
 
 class RoundTrip(unittest.TestCase):
@@ -138,30 +148,26 @@ class RoundTrip(unittest.TestCase):
         self.assertEqual(len(bad.muscle_names), 0)
 
     def test_train_action(self):
-        client = actionlib.SimpleActionClient('echo/train', TrainAction)
-        self.assertTrue(client.wait_for_server(rospy.Duration(TIMEOUT)), 'no echo/train server')
+        client = GoalClient('echo/train', TrainAction)
+        self.assertTrue(client.wait_for_server(TIMEOUT), 'no echo/train server')
         feedback = []
         goal = TrainGoal(dataset_paths=['a.csv', 'b.bag'], output_path='/tmp/m.tbnpb', epochs=600, batch_size=300,
                          learning_rate=1e-3, seed=7, fine_tune_from='sim.tbnpb')
-        client.send_goal(goal, feedback_cb=feedback.append)
-        self.assertTrue(client.wait_for_result(rospy.Duration(TIMEOUT)), 'no train result')
-        res = client.get_result()
-        self.assertEqual(client.get_state(), actionlib.GoalStatus.SUCCEEDED)
+        g = client.call(goal, TIMEOUT, feedback_cb=feedback.append)
+        self.assertFalse(g.timed_out, 'no train result')
+        res = g.result
+        self.assertEqual(g.status, actionlib.GoalStatus.SUCCEEDED)
         self.assertTrue(res.success)
         self.assertEqual(res.message, 'sim.tbnpb')
         self.assertEqual(list(res.labels), ['a.csv', 'b.bag'])
         self.assertEqual(list(res.pb_table), [1e-3, -1e-3])
         self.assertEqual((res.dim_p, res.model_path, res.final_loss), (2, '/tmp/m.tbnpb', 1e-3))
-        # Feedback is published before the result, but actionlib does not order the two topics.
-        deadline = rospy.Time.now() + rospy.Duration(TIMEOUT)
-        while not feedback and rospy.Time.now() < deadline:
-            rospy.sleep(0.05)
-        self.assertTrue(feedback, 'no train feedback')
+        self.assertTrue(arrives(feedback), 'no train feedback')
         self.assertEqual((feedback[0].epoch, feedback[0].epochs, feedback[0].loss, feedback[0].eta), (1, 600, 1e-3, 7))
 
     def test_reach_action(self):
-        client = actionlib.SimpleActionClient('echo/reach', ReachToolTipAction)
-        self.assertTrue(client.wait_for_server(rospy.Duration(TIMEOUT)), 'no echo/reach server')
+        client = GoalClient('echo/reach', ReachToolTipAction)
+        self.assertTrue(client.wait_for_server(TIMEOUT), 'no echo/reach server')
         target = PointStamped()
         target.header.frame_id = 'base_footprint'
         target.point = Point(0.8, -0.1, 1.6)
@@ -169,9 +175,9 @@ class RoundTrip(unittest.TestCase):
                                 reference_command=[0.1] * 7, alpha=0.3, joint_weights=[2.0] + [1.0] * 6,
                                 execute=True, gamma_max=0.5, line_search_size=30, iterations=10)
         feedback = []
-        client.send_goal(goal, feedback_cb=feedback.append)
-        self.assertTrue(client.wait_for_result(rospy.Duration(TIMEOUT)), 'no reach result')
-        res = client.get_result()
+        g = client.call(goal, TIMEOUT, feedback_cb=feedback.append)
+        self.assertFalse(g.timed_out, 'no reach result')
+        res = g.result
         self.assertTrue(res.success)
         self.assertEqual(res.error_code, ReachToolTipResult.SUCCESS)
         self.assertEqual(res.message, 'near_reference')
@@ -179,16 +185,29 @@ class RoundTrip(unittest.TestCase):
         self.assertEqual(res.estimated_tip.header.frame_id, 'base_footprint')
         self.assertEqual(res.estimated_tip.point, target.point)
         self.assertEqual((res.final_loss, res.tip_error, res.iterations), (0.5, 2.0, 30))
-        self.assertTrue(feedback, 'no reach feedback')
+        self.assertTrue(arrives(feedback), 'no reach feedback')
         self.assertEqual((feedback[0].iteration, feedback[0].loss), (10, 0.3))
         self.assertEqual(feedback[0].estimated_tip.point, target.point)
 
         goal.constraint = 'bad'
-        client.send_goal(goal)
-        self.assertTrue(client.wait_for_result(rospy.Duration(TIMEOUT)), 'no reach result for a bad goal')
-        self.assertEqual(client.get_state(), actionlib.GoalStatus.ABORTED)
-        self.assertEqual(client.get_result().error_code, ReachToolTipResult.INVALID_GOAL)
-        self.assertIn('bad', client.get_goal_status_text())
+        g = client.call(goal, TIMEOUT)
+        self.assertFalse(g.timed_out, 'no reach result for a bad goal')
+        self.assertEqual(g.status, actionlib.GoalStatus.ABORTED)
+        self.assertEqual(g.result.error_code, ReachToolTipResult.INVALID_GOAL)
+        self.assertIn('bad', g.text)
+
+    def test_goals_answered_at_once_are_never_lost(self):
+        # the echo server answers on arrival: the case where SimpleActionClient can drop a
+        # result that arrives before its send_goal returns (tbnpb_msgs.goal_client)
+        client = GoalClient('echo/reach', ReachToolTipAction)
+        self.assertTrue(client.wait_for_server(TIMEOUT), 'no echo/reach server')
+        for k in range(100):
+            goal = ReachToolTipGoal(constraint=ReachToolTipGoal.CONSTRAINT_NONE, iterations=0, line_search_size=k)
+            goal.target.header.frame_id = 'base_link'
+            g = client.call(goal, 5.0)
+            self.assertFalse(g.timed_out, 'goal %d was not answered within 5 s' % k)
+            self.assertEqual(g.status, actionlib.GoalStatus.SUCCEEDED, g.text)
+            self.assertEqual(g.result.iterations, k)
 
 
 if __name__ == '__main__':

@@ -101,9 +101,10 @@ class WholeGraph(unittest.TestCase):
             goal = ReachToolTipGoal(target=PointStamped(), execute=True, **extra)
             goal.target.header.frame_id = frame
             goal.target.point.x, goal.target.point.y, goal.target.point.z = target
-            state, res = self.s.task.client.call(goal, 30.0)
+            g = self.s.task.client.call(goal, 30.0)
+            res = g.result
             self.assertIsNotNone(res, 'no result for a bad goal')
-            self.assertEqual(state, actionlib.GoalStatus.ABORTED)
+            self.assertEqual(g.status, actionlib.GoalStatus.ABORTED)
             self.assertEqual(res.error_code, code, res.message)
         bad = rospy.ServiceProxy('/tbnpb/learning/estimate', EstimateToolTip)(u=[0.1, 0.2])
         self.assertFalse(bad.success)
@@ -112,12 +113,12 @@ class WholeGraph(unittest.TestCase):
 
     def test_4b_plans_in_quick_succession_are_all_answered(self):
         # goals the server finishes at once (no execution), back to back, as collect_data sends
-        # them: every one answered (the SimpleActionClient packaged here could lose such a result)
+        # them: every one answered (tbnpb_msgs.goal_client; SimpleActionClient could lose them)
         for k in range(60):
             goal = ReachToolTipGoal(target=PointStamped(), execute=False, iterations=2)
             goal.target.header.frame_id = 'base_link'
             goal.target.point.x, goal.target.point.y, goal.target.point.z = self.targets[k % len(self.targets)]
-            state, res = self.s.task.client.call(goal, 5.0)
+            res = self.s.task.client.call(goal, 5.0).result
             self.assertIsNotNone(res, 'plan %d was not answered within 5 s' % k)
             self.assertEqual(len(res.command), 7)
 

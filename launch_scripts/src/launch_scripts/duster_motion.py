@@ -3,14 +3,10 @@
 From a reference point r in the base frame the tip alternately moves `dy` in y, then `dxz` in
 (x, z) and back; after `y_span` in y the y direction reverses. One cycle goes out and back in y.
 """
-import threading
-import time
-
-import actionlib
-import rospy
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Point, PointStamped
 
+from tbnpb_msgs.goal_client import GoalClient
 from tbnpb_msgs.msg import ReachToolTipAction, ReachToolTipGoal
 
 
@@ -58,47 +54,12 @@ def duster_targets(reference, dy=0.1, dxz=(0.2, -0.2), y_span=0.5, cycles=1, y_d
     return out
 
 
-class ReachClient:
-    """ReachToolTip goals one at a time, waited for in wall time.
-
-    Built on actionlib.ActionClient rather than SimpleActionClient: the latter, as packaged
-    here, drops the transitions of a goal that arrive before its send_goal returns (it logs
-    "Got a transition callback on a goal handle that we're not tracking"), so a goal that the
-    server finishes at once (a plan without execution) can be left waiting for a result it
-    already got. Here the goal handle's own state is read, so no transition is lost.
-    """
-
-    def __init__(self, action='/tbnpb/controller/reach'):
-        self.client = actionlib.ActionClient(action, ReachToolTipAction)
-        self.changed = threading.Condition()
-
-    def wait_for_server(self, timeout=60.0):
-        return self.client.wait_for_server(rospy.Duration(timeout))
-
-    def _notify(self, _gh):
-        with self.changed:
-            self.changed.notify_all()
-
-    def call(self, goal, timeout=30.0):
-        """(GoalStatus of the goal, ReachToolTipResult or None); cancelled and ABORTED after `timeout` s."""
-        gh = self.client.send_goal(goal, transition_cb=self._notify)
-        deadline = time.monotonic() + timeout
-        with self.changed:
-            while gh.get_comm_state() != actionlib.CommState.DONE and not rospy.is_shutdown():
-                left = deadline - time.monotonic()
-                if left <= 0:
-                    gh.cancel()
-                    return GoalStatus.ABORTED, None
-                self.changed.wait(min(left, 0.1))
-        return gh.get_goal_status(), gh.get_result()
-
-
 class DusterTask:
     """Sends targets to the ReachToolTip action (/tbnpb/controller/reach by default) one by one."""
 
     def __init__(self, action='/tbnpb/controller/reach', frame='base_link', reference_posture=None, alpha=0.3,
                  constraint=None, timeout=30.0):
-        self.client = ReachClient(action)
+        self.client = GoalClient(action, ReachToolTipAction)
         self.action, self.frame, self.timeout = action, frame, timeout
         self.reference_posture = list(reference_posture or [])
         self.alpha = alpha
@@ -117,4 +78,5 @@ class DusterTask:
         goal = ReachToolTipGoal(target=PointStamped(point=Point(*target)), constraint=self.constraint,
                                 reference_command=self.reference_posture, alpha=self.alpha, execute=execute)
         goal.target.header.frame_id = self.frame
-        return self.client.call(goal, self.timeout)
+        g = self.client.call(goal, self.timeout)
+        return (GoalStatus.ABORTED, None) if g.timed_out else (g.status, g.result)

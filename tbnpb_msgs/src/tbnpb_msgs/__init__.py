@@ -1,0 +1,2 @@
+"""tbnpb's messages, services and actions (generated into the msg, srv subpackages), and
+goal_client, a client for the actions that never loses a result."""
