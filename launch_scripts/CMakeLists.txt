@@ -9,15 +9,15 @@ catkin_install_python(PROGRAMS scripts/arm_motion scripts/collect_data scripts/d
                       scripts/experiment scripts/merge_samples scripts/rviz_screenshot scripts/state_display
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch rviz config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(PROGRAMS setup demo test lint bench env.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(FILES debian-packages.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(PROGRAMS setup demo test lint bench train_models experiments_all env.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES debian-packages.txt recipe.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch)
 
   # Python unit tests (pytest, JUnit results counted by catkin_test_results).
-  foreach(t test_package_list test_robot_model test_junit test_collection test_timeseries)
+  foreach(t test_package_list test_robot_model test_junit test_collection test_timeseries test_recipe)
     catkin_run_tests_target("pytest" ${t} "pytest-${t}.xml"
       COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/${t}.py \
 --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-${t}.xml")

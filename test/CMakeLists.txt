@@ -15,6 +15,7 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${CMAKE_COMMAND} -E env TBNPB_DATA=${TM} TBNPB_MODELS=${TM} ${CMAKE_SOURCE_DIR}/launch_scripts/train_models
             --small --force
     DEPENDS pr2_sim train tbnpb_msgs_generate_messages_py ${CMAKE_SOURCE_DIR}/launch_scripts/train_models
+            ${CMAKE_SOURCE_DIR}/launch_scripts/recipe.sh
             ${CMAKE_SOURCE_DIR}/launch_scripts/scripts/collect_data
     COMMENT "whole-graph test model: collecting on the simulator and training (about two minutes)")
   add_custom_target(tbnpb_test_graph_model DEPENDS ${TM}/stage1.tbnpb)
