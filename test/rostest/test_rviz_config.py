@@ -13,7 +13,6 @@ import re
 import shutil
 import subprocess
 import tempfile
-import threading
 import time
 import unittest
 
@@ -24,7 +23,9 @@ import rospy
 import rostest
 from tbnpb_msgs.msg import GraspingState
 from tbnpb_msgs.srv import GetModelInfo, SetParametricBias
-from visualization_msgs.msg import Marker, MarkerArray
+from visualization_msgs.msg import Marker
+
+from state_markers import StateMarkers, find, text_of  # test/rostest/state_markers.py
 
 matplotlib.use('Agg')
 import matplotlib.image  # noqa: E402 (after the backend)
@@ -36,50 +37,21 @@ BACKGROUND = np.array([48, 48, 48]) / 255.0  # demo.rviz's Background Color
 ANSI = re.compile(r'\x1b\[[0-9;]*[A-Za-z]')
 
 
-def find(arr, ns, mid):
-    for m in arr.markers:
-        if m.ns == ns and m.id == mid:
-            return m
-    return None
-
-
 def colour_mask(img, lo, hi):
     """Pixels with every channel within [lo, hi] (rgb, 0..1)."""
     return np.all((img >= np.array(lo)) & (img <= np.array(hi)), axis=-1)
 
 
 class RvizConfig(unittest.TestCase):
-    markers = None
-    count = 0
-    lock = threading.Lock()
 
     @classmethod
     def setUpClass(cls):
         rospy.init_node('test_rviz_config')
-        rospy.Subscriber('/tbnpb/state_markers', MarkerArray, cls.on_markers, queue_size=5)
-
-    @classmethod
-    def on_markers(cls, msg):
-        with cls.lock:
-            cls.markers = msg
-            cls.count += 1
+        cls.markers = StateMarkers()
 
     def wait_markers(self, what, cond):
         """The first MarkerArray after now that satisfies cond; fails after WAIT."""
-        with self.lock:
-            start = self.count
-        deadline = time.time() + WAIT
-        last = None
-        while time.time() < deadline:
-            with self.lock:
-                arr, n = self.markers, self.count
-            if arr is not None and n > start:
-                last = arr
-                if cond(arr):
-                    return arr
-            time.sleep(0.05)
-        self.fail('no /tbnpb/state_markers with %s within %.0f s (last text: %r)' % (
-            what, WAIT, find(last, 'pb_status', 0).text if last and find(last, 'pb_status', 0) else None))
+        return self.markers.wait(what, cond, WAIT)
 
     def model_info(self):
         path = rospy.get_param('~model_path')
@@ -126,7 +98,7 @@ class RvizConfig(unittest.TestCase):
         cur = find(arr, 'pb_panel', 6)
         self.assertEqual(cur.action, Marker.ADD)
         # the nearest trained state: the learning node's label, drawn orange in the panel
-        text = find(arr, 'pb_status', 0).text
+        text = text_of(arr)
         self.assertIn('nearest l500_phi30  (distance 0.000)', text)
         self.assertIn('p = [%.3f, %.3f]' % table['l500_phi30'], text)
         self.assertIn('mode p', text)
@@ -138,14 +110,14 @@ class RvizConfig(unittest.TestCase):
         self.assertLess(label[0].color.b, 0.1)
         # the estimated tip against the simulator's ground truth: both are near the gripper, so
         # the error is finite and under 0.5 m (wrong frames or units would give metres or nothing)
-        arr = self.wait_markers('a tip error', lambda a: 'vs ground truth' in find(a, 'pb_status', 0).text)
-        err = float(re.search(r'tip error ([0-9.]+) mm vs ground truth', find(arr, 'pb_status', 0).text).group(1))
+        arr = self.wait_markers('a tip error', lambda a: 'vs ground truth' in text_of(a))
+        err = float(re.search(r'tip error ([0-9.]+) mm vs ground truth', text_of(arr)).group(1))
         self.assertLess(err, 500.0)
 
     def test_2_bad_grasping_states_are_skipped(self):
         self.model_info()
         p0 = self.set_p(label='l500_phi30')
-        before = self.wait_markers('p at l500_phi30', lambda a: 'p = [%.3f, %.3f]' % p0 in find(a, 'pb_status', 0).text)
+        before = self.wait_markers('p at l500_phi30', lambda a: 'p = [%.3f, %.3f]' % p0 in text_of(a))
         n_before = len(find(before, 'pb_panel', 5).points)
         pub = rospy.Publisher('/tbnpb/grasping_state', GraspingState, queue_size=5)
         deadline = time.time() + WAIT
@@ -158,7 +130,7 @@ class RvizConfig(unittest.TestCase):
         # still publishing, nothing of the bad states shown
         arr = self.wait_markers('markers after the bad states', lambda a: True)
         self.assertEqual(len(find(arr, 'pb_panel', 5).points), n_before)
-        text = find(arr, 'pb_status', 0).text
+        text = text_of(arr)
         self.assertIn('p = [%.3f, %.3f]' % p0, text)
         self.assertNotIn('bad', text)
 

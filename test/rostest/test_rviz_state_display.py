@@ -2,7 +2,6 @@
 """state_display without a learning node: a 3-D p is plotted by its first two components and
 the text says so; the trajectory is bounded; bad states and tips are skipped; the tip error
 is |estimated - ground truth| for tips of one frame and close stamps, in mm."""
-import threading
 import time
 import unittest
 
@@ -11,42 +10,23 @@ import rostest
 from geometry_msgs.msg import Point, PointStamped
 from std_msgs.msg import Header
 from tbnpb_msgs.msg import GraspingState
-from visualization_msgs.msg import Marker, MarkerArray
+from visualization_msgs.msg import Marker
+
+from state_markers import StateMarkers, find, text_of  # test/rostest/state_markers.py
 
 WAIT = 15.0  # [s] for each marker update (published at 5 Hz)
 
 
-def find(arr, ns, mid):
-    for m in arr.markers:
-        if m.ns == ns and m.id == mid:
-            return m
-    return None
-
-
-def text_of(arr):
-    m = find(arr, 'pb_status', 0)
-    return m.text if m else ''
-
-
 class StateDisplayAlone(unittest.TestCase):
-    markers = None
-    count = 0
-    lock = threading.Lock()
 
     @classmethod
     def setUpClass(cls):
         rospy.init_node('test_rviz_state_display')
-        rospy.Subscriber('/tbnpb/state_markers', MarkerArray, cls.on_markers, queue_size=5)
+        cls.markers = StateMarkers()
         cls.state_pub = rospy.Publisher('/tbnpb/grasping_state', GraspingState, queue_size=10)
         cls.tip_pubs = {name: rospy.Publisher(topic, PointStamped, queue_size=10) for name, topic in (
             ('estimated', '/tbnpb/estimated_tool_tip'), ('measured', '/tool_tip/measured'),
             ('gt', '/tbnpb_sim/ground_truth/tool_tip'), ('target', '/test/target'))}
-
-    @classmethod
-    def on_markers(cls, msg):
-        with cls.lock:
-            cls.markers = msg
-            cls.count += 1
 
     def wait_connected(self, pub):
         deadline = time.time() + WAIT
@@ -55,20 +35,8 @@ class StateDisplayAlone(unittest.TestCase):
         self.assertGreater(pub.get_num_connections(), 0, 'state_display does not subscribe %s' % pub.name)
 
     def wait_markers(self, what, cond):
-        with self.lock:
-            start = self.count
-        deadline = time.time() + WAIT
-        last = None
-        while time.time() < deadline:
-            with self.lock:
-                arr, n = self.markers, self.count
-            if arr is not None and n > start:
-                last = arr
-                if cond(arr):
-                    return arr
-            time.sleep(0.05)
-        self.fail('no /tbnpb/state_markers with %s within %.0f s (last text: %r)' % (
-            what, WAIT, text_of(last) if last else None))
+        """The first MarkerArray after now that satisfies cond; fails after WAIT."""
+        return self.markers.wait(what, cond, WAIT)
 
     def state(self, p, label='s1'):
         return GraspingState(p=p, nearest_label=label, nearest_distance=0.25, buffered_samples=3,
