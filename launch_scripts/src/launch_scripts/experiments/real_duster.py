@@ -14,6 +14,9 @@ within a few cm), so the gain of fine-tuning is small here.
 """
 import os
 
+import rospkg
+import yaml
+
 from . import adapt_push, common, plots
 
 TITLE = 'real_duster: the real profile with the fine-tuned model'
@@ -32,6 +35,12 @@ def run_one(session, args, out, run):
     rows, push = adapt_push.run(session, args)
     adapt_push.save_grasping_state(session, out)
     return dict(rows=rows, push=push, figures=adapt_push.figures(rows), samples=session.collected)
+
+
+def real_profile():
+    """tbnpb_sim's real profile (config/real_profile.yaml): the cloth, backlash and joint offsets."""
+    with open(os.path.join(rospkg.RosPack().get_path('tbnpb_sim'), 'config', 'real_profile.yaml')) as f:
+        return yaml.safe_load(f)
 
 
 def aggregate(results, args, out):
@@ -54,11 +63,13 @@ def aggregate(results, args, out):
     text += ('\nThe push: stage 2: %s; stage 1: %s.\n' %
              (results['stage2']['push'] or 'not applied', results['stage1']['push'] or 'not applied'))
     if not (ok_s2 and ok_vs):
+        real = real_profile()
         text += ('\nWhy a target was missed: stage 1, never trained on the real profile, starts at %.1f mm and '
                  'adapts to %.1f mm here, so our real profile is near the simulator (calibration offsets of at '
-                 'most 0.012 rad, a 0.004 rad dead band, a 0.24 m cloth) and fine-tuning has little to '
+                 'most %.3f rad, a %.3f rad dead band, a %.2f m cloth) and fine-tuning has little to '
                  'correct. Stage 2 is fitted to the tips perception measured (not the true tip the control '
                  'error is scored on) over the duster motion\'s region only; that is the likely cost it pays.\n'
-                 % (s1['initial'], s1['adapted']))
+                 % (s1['initial'], s1['adapted'], max(abs(v) for v in real['joint_offsets'].values()),
+                    real['backlash'], real['cloth_length']))
     text += '\n![control error](control_error.png)\n'
     return ok_s2 and ok_vs, text
