@@ -60,7 +60,7 @@ class DusterTask:
     def __init__(self, action='/tbnpb/controller/reach', frame='base_link', reference_posture=None, alpha=0.3,
                  constraint=None, timeout=30.0):
         self.client = GoalClient(action, ReachToolTipAction)
-        self.action, self.frame, self.timeout = action, frame, timeout
+        self.frame, self.timeout = frame, timeout
         self.reference_posture = list(reference_posture or [])
         self.alpha = alpha
         self.constraint = constraint or (ReachToolTipGoal.CONSTRAINT_NEAR_REFERENCE if self.reference_posture
@@ -68,7 +68,7 @@ class DusterTask:
 
     def wait(self, timeout=60.0):
         if not self.client.wait_for_server(timeout):
-            raise RuntimeError('no ReachToolTip action server on %s' % self.action)
+            raise RuntimeError('no ReachToolTip action server on %s' % self.client.name)
 
     def reach(self, target, execute=True):
         """Send one target and wait for the result: (GoalStatus, ReachToolTipResult or None).

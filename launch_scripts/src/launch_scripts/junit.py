@@ -28,10 +28,14 @@ def count_file(path):
         else:
             passed += 1
     if not cases:
-        # A suite without cases but with failures (catkin's "missing result" file) is a failure.
-        suites = [root] if root.tag == 'testsuite' else list(root.iter('testsuite'))
-        failed += sum(int(s.get('failures', 0)) + int(s.get('errors', 0)) for s in suites)
+        failed += _caseless_failures(root)
     return passed, failed, skipped
+
+
+def _caseless_failures(root):
+    """The failures a suite without cases reports (catkin's "missing result" file is one)."""
+    suites = [root] if root.tag == 'testsuite' else list(root.iter('testsuite'))
+    return sum(int(s.get('failures', 0)) + int(s.get('errors', 0)) for s in suites)
 
 
 def failed_cases(path, max_lines=12):
@@ -41,7 +45,8 @@ def failed_cases(path, max_lines=12):
     except (ET.ParseError, OSError) as e:
         return [('(the result file)', 'unreadable: %s' % e)]
     out = []
-    for case in root.iter('testcase'):
+    cases = list(root.iter('testcase'))
+    for case in cases:
         for child in case:
             if child.tag in ('failure', 'error'):
                 text = '\n'.join(t.strip() for t in (child.get('message'), child.text) if t and t.strip())
@@ -51,7 +56,7 @@ def failed_cases(path, max_lines=12):
                 name = '.'.join(n for n in (case.get('classname'), case.get('name')) if n)
                 out.append((name, '\n'.join(lines)))
                 break
-    if not out and not list(root.iter('testcase')) and count_file(path)[1]:
+    if not cases and _caseless_failures(root):
         out.append(('(no test cases)', 'the suite reports failures but has no cases (did the test run?)'))
     return out
 
