@@ -5,13 +5,16 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 set(ROS_DEPS roscpp rosgraph_msgs sensor_msgs trajectory_msgs geometry_msgs std_msgs std_srvs visualization_msgs
-             tbnpb_msgs)
+             diagnostic_updater tbnpb_msgs)
 find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
 find_package(Eigen3 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED ode)
 pkg_check_modules(URDFDOM REQUIRED urdfdom)
+pkg_check_modules(LCM REQUIRED lcm)
+find_package(orocos_kdl REQUIRED)
+find_package(kdl_parser REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -19,11 +22,16 @@ catkin_package(
   CATKIN_DEPENDS ${ROS_DEPS}
   DEPENDS EIGEN3)
 
-# libtbnpb_sim_core: robot model (urdfdom), ODE duster, ray-cast depth camera, the simulator. No ROS.
-add_library(tbnpb_sim_core src/robot_model.cpp src/duster.cpp src/camera.cpp src/pr2_sim.cpp)
+# libtbnpb_sim_core: robot model (urdfdom), KDL tree kinematics, ODE duster, ray-cast depth camera,
+# the PR2 simulator, and the MusashiLarm (muscles, joint-muscle mapping, ODE arm). No ROS (kdl_parser
+# itself links rosconsole, not roscpp).
+add_library(tbnpb_sim_core src/robot_model.cpp src/duster.cpp src/camera.cpp src/pr2_sim.cpp
+                           src/tree_kinematics.cpp src/musashi_muscles.cpp src/musashi_sim.cpp)
 target_include_directories(tbnpb_sim_core PUBLIC include)
-target_include_directories(tbnpb_sim_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS})
-target_link_libraries(tbnpb_sim_core PUBLIC ${ODE_LIBRARIES} ${URDFDOM_LIBRARIES} OpenMP::OpenMP_CXX)
+target_include_directories(tbnpb_sim_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS}
+                           ${orocos_kdl_INCLUDE_DIRS} ${kdl_parser_INCLUDE_DIRS})
+target_link_libraries(tbnpb_sim_core PUBLIC ${ODE_LIBRARIES} ${URDFDOM_LIBRARIES} ${orocos_kdl_LIBRARIES}
+                      ${kdl_parser_LIBRARIES} OpenMP::OpenMP_CXX)
 target_compile_options(tbnpb_sim_core PRIVATE -Wall -Wextra)
 
 add_executable(pr2_sim src/pr2_sim_node.cpp)
@@ -32,12 +40,23 @@ target_link_libraries(pr2_sim tbnpb_sim_core ${catkin_LIBRARIES})
 target_compile_options(pr2_sim PRIVATE -Wall -Wextra)
 add_dependencies(pr2_sim ${catkin_EXPORTED_TARGETS})
 
+# musashi_sim: the MusashiLarm simulator; its muscles speak LCM only, as the real robot's boards do.
+add_executable(musashi_sim src/musashi_sim_node.cpp)
+target_include_directories(musashi_sim SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${LCM_INCLUDE_DIRS})
+target_link_libraries(musashi_sim tbnpb_sim_core ${catkin_LIBRARIES} ${LCM_LIBRARIES})
+target_compile_options(musashi_sim PRIVATE -Wall -Wextra)
+add_dependencies(musashi_sim ${catkin_EXPORTED_TARGETS})
+
+# musashi_muscle_conversion and musashi_bridge (the ROS side of the MusashiLarm's low level).
+include(cmake/musashi_nodes.cmake)
+
 add_executable(bench bench/bench_sim.cpp)
 target_link_libraries(bench tbnpb_sim_core)
 target_compile_options(bench PRIVATE -Wall -Wextra)
-target_compile_definitions(bench PRIVATE TBNPB_SIM_URDF="${PROJECT_SOURCE_DIR}/urdf/pr2_arm.urdf")
+target_compile_definitions(bench PRIVATE TBNPB_SIM_URDF="${PROJECT_SOURCE_DIR}/urdf/pr2_arm.urdf"
+                                         TBNPB_MUSASHI_URDF="${PROJECT_SOURCE_DIR}/urdf/musashi_larm.urdf")
 
-install(TARGETS tbnpb_sim_core pr2_sim bench
+install(TARGETS tbnpb_sim_core pr2_sim musashi_sim bench
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -49,6 +68,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(tbnpb_sim_test tbnpb_sim_core)
   target_compile_options(tbnpb_sim_test PRIVATE -Wall -Wextra)
   target_compile_definitions(tbnpb_sim_test PRIVATE TBNPB_SIM_URDF="${PROJECT_SOURCE_DIR}/urdf/pr2_arm.urdf")
+  catkin_add_gtest(tbnpb_sim_musashi_test test/musashi_test.cpp)
+  target_link_libraries(tbnpb_sim_musashi_test tbnpb_sim_core)
+  target_compile_options(tbnpb_sim_musashi_test PRIVATE -Wall -Wextra)
+  target_compile_definitions(tbnpb_sim_musashi_test PRIVATE
+                             TBNPB_MUSASHI_URDF="${PROJECT_SOURCE_DIR}/urdf/musashi_larm.urdf")
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch)

@@ -19,6 +19,10 @@
   <depend>eigen</depend>
   <depend>libode-dev</depend>
   <depend>liburdfdom-dev</depend>
+  <depend>kdl_parser</depend>
+  <depend>liborocos-kdl-dev</depend>
+  <depend>lcm</depend>
+  <depend>diagnostic_updater</depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>

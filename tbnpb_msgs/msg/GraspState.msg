@@ -15,4 +15,7 @@ string tool_type
 float64 l_tool    # length of stick from the hand [m]
 float64 phi_tool  # holding angle perpendicular to the parallel gripper [rad]
 float64 psi_tool  # holding angle about the second axis [rad] (0 on the PR2)
-string label      # e.g. "l500_phi30" (l_tool in mm, phi_tool in deg, rounded)
+# e.g. "l500_phi30" (l_tool in mm, phi_tool in deg, rounded; "_psi-30" added when psi_tool is
+# not 0), or the name of a MusashiLarm free grasp ("grasp1" .. "grasp4"), whose measured
+# l_tool, phi_tool and psi_tool are in the fields above.
+string label

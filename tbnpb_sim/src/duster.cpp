@@ -38,9 +38,12 @@ void setPose(dBodyID b, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
 }  // namespace
 
 std::string GraspState::label() const {
-  char b[64];
-  std::snprintf(b, sizeof(b), "l%d_phi%d", static_cast<int>(std::lround(l_tool * 1000)),
-                static_cast<int>(std::lround(phi_tool * 180 / M_PI)));
+  if (!name.empty()) return name;
+  char b[96];
+  const int psi = static_cast<int>(std::lround(psi_tool * 180 / M_PI));
+  int n = std::snprintf(b, sizeof(b), "l%d_phi%d", static_cast<int>(std::lround(l_tool * 1000)),
+                        static_cast<int>(std::lround(phi_tool * 180 / M_PI)));
+  if (psi != 0) std::snprintf(b + n, sizeof(b) - n, "_psi%d", psi);
   return b;
 }
 
@@ -55,9 +58,31 @@ DusterWorld::DusterWorld(const DusterParams& params) : params_(params) {
   dBodySetKinematic(hand_);
 }
 
+DusterWorld::DusterWorld(const DusterParams& params, dWorldID world, dBodyID hand,
+                         const Eigen::Isometry3d& tool_in_hand)
+    : params_(params), world_(world), own_world_(false), hand_(hand), tool_in_hand_(tool_in_hand) {
+  ensureOde();
+  if (!world || !hand) throw std::invalid_argument("DusterWorld: need a world and a hand body");
+  joints_ = dJointGroupCreate(0);
+  hand_pose_ = handPose();
+}
+
 DusterWorld::~DusterWorld() {
-  dJointGroupDestroy(joints_);
-  dWorldDestroy(world_);
+  if (own_world_) {
+    dJointGroupDestroy(joints_);
+    dWorldDestroy(world_);
+  } else {
+    destroyTool();
+    dJointGroupDestroy(joints_);
+  }
+}
+
+Eigen::Isometry3d DusterWorld::handPose() const {
+  if (own_world_) return hand_pose_;
+  Eigen::Isometry3d b = Eigen::Isometry3d::Identity();
+  b.linear() = quat(hand_).toRotationMatrix();
+  b.translation() = pos(hand_);
+  return b * tool_in_hand_;
 }
 
 void DusterWorld::destroyTool() {
@@ -71,6 +96,9 @@ void DusterWorld::destroyTool() {
 }
 
 std::string DusterWorld::validate(const GraspState& g) const {
+  if (params_.grip != "friction" && params_.grip != "compliant") {
+    return "unknown grip '" + params_.grip + "' (known: friction, compliant)";
+  }
   if (g.tool_type != "normal" && g.tool_type != "connected") {
     return "unknown tool type '" + g.tool_type + "' (known: normal, connected)";
   }
@@ -103,10 +131,12 @@ void DusterWorld::setGrasp(const GraspState& g, const Eigen::Isometry3d& hand) {
   if (!why.empty()) throw std::invalid_argument(why);
   destroyTool();
   grasp_ = g;
-  hand_pose_ = hand;
-  setPose(hand_, hand.translation(), Eigen::Quaterniond(hand.linear()));
-  dBodySetLinearVel(hand_, 0, 0, 0);
-  dBodySetAngularVel(hand_, 0, 0, 0);
+  if (own_world_) {
+    hand_pose_ = hand;
+    setPose(hand_, hand.translation(), Eigen::Quaterniond(hand.linear()));
+    dBodySetLinearVel(hand_, 0, 0, 0);
+    dBodySetAngularVel(hand_, 0, 0, 0);
+  }
 
   // Stick direction in the gripper frame: R_z(psi) R_y(phi) x.
   const Eigen::Vector3d d_hand = Eigen::AngleAxisd(g.psi_tool, Eigen::Vector3d::UnitZ()) *
@@ -116,23 +146,37 @@ void DusterWorld::setGrasp(const GraspState& g, const Eigen::Isometry3d& hand) {
   stick_length_ = g.l_tool + params_.butt;
   stick_ = makeStick(grasp_point - params_.butt * d, d, stick_length_);
 
-  // The grasp: a PR joint (slide along the stick, turn about the finger axis) held by friction.
-  grasp_joint_ = dJointCreatePR(world_, joints_);
-  dJointAttach(grasp_joint_, hand_, stick_);
-  dJointSetPRAnchor(grasp_joint_, grasp_point.x(), grasp_point.y(), grasp_point.z());
-  dJointSetPRAxis1(grasp_joint_, d.x(), d.y(), d.z());
-  const Eigen::Vector3d finger = hand.linear() * Eigen::Vector3d::UnitY();
-  dJointSetPRAxis2(grasp_joint_, finger.x(), finger.y(), finger.z());
-  dJointSetPRParam(grasp_joint_, dParamVel, 0);
-  dJointSetPRParam(grasp_joint_, dParamFMax, params_.grasp_force);
-  dJointSetPRParam(grasp_joint_, dParamVel2, 0);
-  dJointSetPRParam(grasp_joint_, dParamFMax2, params_.grasp_torque);
-  // Stops: the stick cannot slide out past its butt or in past l_min, nor turn beyond phi_max.
-  // (The PR position is the slide of the stick along d: l = l0 + position; its angle is phi - phi0.)
-  dJointSetPRParam(grasp_joint_, dParamLoStop, params_.l_min - g.l_tool);
-  dJointSetPRParam(grasp_joint_, dParamHiStop, std::min(params_.l_max - g.l_tool, params_.butt - 0.01));
-  dJointSetPRParam(grasp_joint_, dParamLoStop2, -params_.phi_max - g.phi_tool);
-  dJointSetPRParam(grasp_joint_, dParamHiStop2, params_.phi_max - g.phi_tool);
+  if (params_.grip == "compliant") {
+    // The hand of springs: a universal joint at the grip, about the hand's z (psi) and the
+    // turned y (phi), both sprung towards the angles it is created at (applyForces()).
+    grasp_joint_ = dJointCreateUniversal(world_, joints_);
+    dJointAttach(grasp_joint_, hand_, stick_);
+    dJointSetUniversalAnchor(grasp_joint_, grasp_point.x(), grasp_point.y(), grasp_point.z());
+    const Eigen::Vector3d z = hand.linear() * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d y =
+        hand.linear() * (Eigen::AngleAxisd(g.psi_tool, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitY());
+    dJointSetUniversalAxis1(grasp_joint_, z.x(), z.y(), z.z());
+    dJointSetUniversalAxis2(grasp_joint_, y.x(), y.y(), y.z());
+    grip_rest_[0] = grip_rest_[1] = 0;
+  } else {
+    // The grasp: a PR joint (slide along the stick, turn about the finger axis) held by friction.
+    grasp_joint_ = dJointCreatePR(world_, joints_);
+    dJointAttach(grasp_joint_, hand_, stick_);
+    dJointSetPRAnchor(grasp_joint_, grasp_point.x(), grasp_point.y(), grasp_point.z());
+    dJointSetPRAxis1(grasp_joint_, d.x(), d.y(), d.z());
+    const Eigen::Vector3d finger = hand.linear() * Eigen::Vector3d::UnitY();
+    dJointSetPRAxis2(grasp_joint_, finger.x(), finger.y(), finger.z());
+    dJointSetPRParam(grasp_joint_, dParamVel, 0);
+    dJointSetPRParam(grasp_joint_, dParamFMax, params_.grasp_force);
+    dJointSetPRParam(grasp_joint_, dParamVel2, 0);
+    dJointSetPRParam(grasp_joint_, dParamFMax2, params_.grasp_torque);
+    // Stops: the stick cannot slide out past its butt or in past l_min, nor turn beyond phi_max.
+    // (The PR position is the slide of the stick along d: l = l0 + position; its angle is phi - phi0.)
+    dJointSetPRParam(grasp_joint_, dParamLoStop, params_.l_min - g.l_tool);
+    dJointSetPRParam(grasp_joint_, dParamHiStop, std::min(params_.l_max - g.l_tool, params_.butt - 0.01));
+    dJointSetPRParam(grasp_joint_, dParamLoStop2, -params_.phi_max - g.phi_tool);
+    dJointSetPRParam(grasp_joint_, dParamHiStop2, params_.phi_max - g.phi_tool);
+  }
 
   Eigen::Vector3d end = grasp_point + g.l_tool * d;
   if (g.tool_type == "connected") {
@@ -179,6 +223,7 @@ void DusterWorld::push(const Eigen::Vector3d& force, double duration) {
 }
 
 void DusterWorld::step(const Eigen::Isometry3d& hand, double dt) {
+  if (!own_world_) throw std::logic_error("DusterWorld::step: the world's owner steps it");
   // Kinematic hand: velocities that carry it from the last pose to the new one in dt.
   const Eigen::Vector3d v = (hand.translation() - hand_pose_.translation()) / dt;
   const Eigen::AngleAxisd dr(hand.linear() * hand_pose_.linear().transpose());
@@ -187,7 +232,12 @@ void DusterWorld::step(const Eigen::Isometry3d& hand, double dt) {
   dBodySetLinearVel(hand_, v.x(), v.y(), v.z());
   dBodySetAngularVel(hand_, w.x(), w.y(), w.z());
   hand_pose_ = hand;
+  applyForces(dt);
+  dWorldStep(world_, dt);
+}
 
+void DusterWorld::applyForces(double dt) {
+  if (!own_world_) hand_pose_ = handPose();
   if (stick_ && push_left_ > 0) {
     const Eigen::Vector3d at = stickEnd();
     dBodyAddForceAtPos(stick2_ ? stick2_ : stick_, push_force_.x(), push_force_.y(), push_force_.z(), at.x(), at.y(),
@@ -209,14 +259,29 @@ void DusterWorld::step(const Eigen::Isometry3d& hand, double dt) {
     dBodyAddTorque(stick2_, t.x(), t.y(), t.z());
     dBodyAddTorque(stick_, -t.x(), -t.y(), -t.z());
   }
-  dWorldStep(world_, dt);
+  if (grasp_joint_ && params_.grip == "compliant") {
+    // Springs towards the rest angles; a spring torque beyond the slip torque drags the rest
+    // angle along (a friction element in series with the spring).
+    const double angle[2] = {dJointGetUniversalAngle1(grasp_joint_), dJointGetUniversalAngle2(grasp_joint_)};
+    const double rate[2] = {dJointGetUniversalAngle1Rate(grasp_joint_), dJointGetUniversalAngle2Rate(grasp_joint_)};
+    const double k[2] = {params_.grip_stiffness_psi, params_.grip_stiffness_phi};
+    double torque[2];
+    for (int i = 0; i < 2; ++i) {
+      const double spring = k[i] * (angle[i] - grip_rest_[i]);
+      if (std::abs(spring) > params_.grip_slip_torque) {
+        grip_rest_[i] = angle[i] - std::copysign(params_.grip_slip_torque / k[i], spring);
+      }
+      torque[i] = -k[i] * (angle[i] - grip_rest_[i]) - params_.grip_damping * rate[i];
+    }
+    dJointAddUniversalTorques(grasp_joint_, torque[0], torque[1]);
+  }
 }
 
 GraspState DusterWorld::grasp() const {
   GraspState g = grasp_;
   if (!stick_) return g;
   // The stick's axis and end in the gripper frame.
-  const Eigen::Isometry3d inv = hand_pose_.inverse();
+  const Eigen::Isometry3d inv = handPose().inverse();
   const Eigen::Vector3d d = inv.linear() * axisZ(stick_);
   const Eigen::Vector3d end = inv * (pos(stick_) + 0.5 * stick_length_ * axisZ(stick_));
   g.l_tool = end.dot(d);
@@ -229,7 +294,7 @@ GraspState DusterWorld::grasp() const {
 Eigen::Vector3d DusterWorld::stickEnd() const {
   if (stick2_) return pos(stick2_) + 0.5 * stick2_length_ * axisZ(stick2_);
   if (stick_) return pos(stick_) + 0.5 * stick_length_ * axisZ(stick_);
-  return hand_pose_.translation();
+  return handPose().translation();
 }
 
 Eigen::Vector3d DusterWorld::tip() const {

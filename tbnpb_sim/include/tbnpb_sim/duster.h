@@ -3,6 +3,11 @@
 // the stick and grasp_torque about the finger axis, so a hard push makes it slip); a chain of
 // small bodies at the stick end is the cloth, hanging and swinging under gravity and damping.
 // The "connected" tool has a second 0.25 m stick on a compliant spring-damper joint.
+// A "compliant" grip (the MusashiLarm's flexible hand of springs) holds the stick instead on a
+// universal joint about the hand's z (psi) and y (phi) axes, sprung towards its rest angles;
+// a torque beyond grip_slip_torque moves the rest angle (the grasp slips).
+// The tool lives in its own ODE world with a kinematic hand that follows the arm (the PR2), or in
+// the world of an ODE arm, held by that arm's hand body (the MusashiLarm: the tool loads the arm).
 #pragma once
 
 #include <ode/ode.h>
@@ -18,7 +23,9 @@ struct GraspState {
   double l_tool = 0.5;               // stick length from the hand [m]
   double phi_tool = 0.0;             // angle about the finger-closing axis (gripper y), + downwards [rad]
   double psi_tool = 0.0;             // angle about the gripper z [rad]
-  std::string label() const;         // l500_phi30
+  std::string name;                  // a named (free) grasp, e.g. "grasp1"; empty for a geometric one
+  // l500_phi30 ("_psi-30" appended when psi_tool rounds to a non-zero degree), or the name.
+  std::string label() const;
 };
 
 struct DusterParams {
@@ -38,6 +45,12 @@ struct DusterParams {
   double connected_damping = 0.05;   // [N m s / rad]
   double l_min = 0.1, l_max = 0.9;   // [m] valid l_tool
   double phi_max = 1.5;              // [rad] |phi_tool|, |psi_tool| limit
+  // The grip: "friction" (the PR2's parallel gripper) or "compliant" (a hand of springs).
+  std::string grip = "friction";
+  double grip_stiffness_phi = 4.0;  // [N m / rad] compliant grip about the hand's y axis
+  double grip_stiffness_psi = 4.0;  // [N m / rad] about the hand's z axis
+  double grip_damping = 0.08;       // [N m s / rad] about both
+  double grip_slip_torque = 1.2;    // [N m] beyond which a compliant grip's rest angle slips
 };
 
 // A capsule (or sphere when length is 0) for the camera: centre, axis, radius, colour.
@@ -50,6 +63,9 @@ struct Capsule {
 class DusterWorld {
  public:
   explicit DusterWorld(const DusterParams& params = {});
+  // The tool in another ODE world, held by `hand` (a dynamic body of that world) at the tool
+  // frame `tool_in_hand` of the body: the owner steps the world, calling applyForces() first.
+  DusterWorld(const DusterParams& params, dWorldID world, dBodyID hand, const Eigen::Isometry3d& tool_in_hand);
   ~DusterWorld();
   DusterWorld(const DusterWorld&) = delete;
   DusterWorld& operator=(const DusterWorld&) = delete;
@@ -61,7 +77,13 @@ class DusterWorld {
   std::string validate(const GraspState& grasp) const;  // empty when valid
 
   // Moves the hand (kinematic) to `hand` over the next step of dt seconds, then steps.
+  // (Own world only.)
   void step(const Eigen::Isometry3d& hand, double dt);
+  // The tool's own forces for the next step of dt seconds: the push, the foam joint's and the
+  // compliant grip's springs (step() calls it; an owner of the world calls it before stepping).
+  void applyForces(double dt);
+  // The hand's tool frame in the world.
+  Eigen::Isometry3d handPose() const;
 
   // A push: `force` [N, world] at the stick end for `duration` seconds of simulated time.
   void push(const Eigen::Vector3d& force, double duration);
@@ -85,9 +107,12 @@ class DusterWorld {
 
   DusterParams params_;
   dWorldID world_;
+  bool own_world_ = true;
   dJointGroupID joints_;
   dBodyID hand_;
-  Eigen::Isometry3d hand_pose_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d hand_pose_ = Eigen::Isometry3d::Identity();     // own world: the kinematic hand
+  Eigen::Isometry3d tool_in_hand_ = Eigen::Isometry3d::Identity();  // another world: in the hand body
+  double grip_rest_[2] = {0, 0};  // compliant grip: rest angles (psi, phi) of the universal joint
   dBodyID stick_ = nullptr, stick2_ = nullptr;
   double stick_length_ = 0, stick2_length_ = 0;
   std::vector<dBodyID> cloth_;
