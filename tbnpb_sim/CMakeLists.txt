@@ -34,16 +34,23 @@ target_link_libraries(tbnpb_sim_core PUBLIC ${ODE_LIBRARIES} ${URDFDOM_LIBRARIES
                       ${kdl_parser_LIBRARIES} OpenMP::OpenMP_CXX)
 target_compile_options(tbnpb_sim_core PRIVATE -Wall -Wextra)
 
+# libtbnpb_sim_ros: the conversions both simulator nodes share (grasp, cloud, tool markers).
+add_library(tbnpb_sim_ros src/sim_ros.cpp)
+target_include_directories(tbnpb_sim_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(tbnpb_sim_ros PUBLIC tbnpb_sim_core ${catkin_LIBRARIES})
+target_compile_options(tbnpb_sim_ros PRIVATE -Wall -Wextra)
+add_dependencies(tbnpb_sim_ros ${catkin_EXPORTED_TARGETS})
+
 add_executable(pr2_sim src/pr2_sim_node.cpp)
 target_include_directories(pr2_sim SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(pr2_sim tbnpb_sim_core ${catkin_LIBRARIES})
+target_link_libraries(pr2_sim tbnpb_sim_ros ${catkin_LIBRARIES})
 target_compile_options(pr2_sim PRIVATE -Wall -Wextra)
 add_dependencies(pr2_sim ${catkin_EXPORTED_TARGETS})
 
 # musashi_sim: the MusashiLarm simulator; its muscles speak LCM only, as the real robot's boards do.
 add_executable(musashi_sim src/musashi_sim_node.cpp)
 target_include_directories(musashi_sim SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${LCM_INCLUDE_DIRS})
-target_link_libraries(musashi_sim tbnpb_sim_core ${catkin_LIBRARIES} ${LCM_LIBRARIES})
+target_link_libraries(musashi_sim tbnpb_sim_ros ${catkin_LIBRARIES} ${LCM_LIBRARIES})
 target_compile_options(musashi_sim PRIVATE -Wall -Wextra)
 add_dependencies(musashi_sim ${catkin_EXPORTED_TARGETS})
 
@@ -56,7 +63,7 @@ target_compile_options(bench PRIVATE -Wall -Wextra)
 target_compile_definitions(bench PRIVATE TBNPB_SIM_URDF="${PROJECT_SOURCE_DIR}/urdf/pr2_arm.urdf"
                                          TBNPB_MUSASHI_URDF="${PROJECT_SOURCE_DIR}/urdf/musashi_larm.urdf")
 
-install(TARGETS tbnpb_sim_core pr2_sim musashi_sim bench
+install(TARGETS tbnpb_sim_core tbnpb_sim_ros pr2_sim musashi_sim bench
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

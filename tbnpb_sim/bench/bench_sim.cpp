@@ -1,16 +1,63 @@
 // Physics steps per second and real-time factor of the arm + duster (1 kHz), and camera frame
-// times at 640x480 and 320x240, with the real-time factor of physics + camera at 15 Hz.
-// Prints one JSON line.
+// times at 640x480 and 320x240, with the real-time factor of physics + camera at 15 Hz; the same
+// for the MusashiLarm (ODE arm, 15 muscles, duster in the hand, Astra S at 640x480).
+// Prints one JSON line each.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <vector>
 
+#include <fstream>
+#include <sstream>
+
+#include "tbnpb_sim/musashi_sim.h"
 #include "tbnpb_sim/pr2_sim.h"
 
 using namespace tbnpb_sim;
 using Clock = std::chrono::steady_clock;
+
+// The MusashiLarm: physics alone (median of 5 runs of 3000 steps while the arm moves between
+// postures) and physics + one 640x480 frame every 1/15 s.
+void benchMusashi() {
+  std::ifstream f(TBNPB_MUSASHI_URDF);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  MusashiParams p;
+  p.initial = musashiWorkingPosture();
+  MusashiSim sim(ss.str(), p);
+  const std::vector<std::string> joints = p.commanded_joints;
+  std::vector<double> step_us;
+  std::string why;
+  for (int run = 0; run < 5; ++run) {
+    std::vector<double> q;
+    for (const auto& j : joints) q.push_back(p.initial.at(j) + 0.2 * std::sin(1.3 * run + j.size()));
+    sim.commandJoints(joints, q, why);
+    const auto a = Clock::now();
+    for (int i = 0; i < 3000; ++i) sim.step();
+    step_us.push_back(1e6 * std::chrono::duration<double>(Clock::now() - a).count() / 3000);
+  }
+  std::sort(step_us.begin(), step_us.end());
+  const double us = step_us[step_us.size() / 2];
+  DepthCamera cam(astraSCamera());
+  DepthImage img;
+  std::vector<double> ms;
+  for (int i = 0; i < 15; ++i) {
+    for (int k = 0; k < 66; ++k) sim.step();
+    const auto a = Clock::now();
+    sim.render(cam, img);
+    ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - a).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  const double frame = ms[ms.size() / 2];
+  const double rtf = p.dt / (us * 1e-6);
+  const double rtf_cam = 1.0 / (1000 * us * 1e-6 + 15 * frame / 1e3);
+  std::printf(
+      "{\"bench\": \"tbnpb_sim_musashi\", \"muscles\": %zu, \"physics_step_us\": %.1f, "
+      "\"physics_real_time_factor\": %.1f, \"camera_640x480_ms\": %.2f, "
+      "\"real_time_factor_with_camera_15hz_640x480\": %.2f}\n",
+      sim.muscles().size(), us, rtf, frame, rtf_cam);
+}
 
 int main() {
   const RobotModel model = RobotModel::fromFile(TBNPB_SIM_URDF);
@@ -54,5 +101,7 @@ int main() {
       "\"camera_640x480_ms\": %.2f, \"camera_320x240_ms\": %.2f, \"real_time_factor_with_camera_15hz_640x480\": "
       "%.2f}\n",
       1.0 / step_s, rtf, vga, qvga, rtf_cam);
+  std::fflush(stdout);
+  benchMusashi();
   return 0;
 }

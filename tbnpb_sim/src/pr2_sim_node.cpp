@@ -22,12 +22,12 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <chrono>
-#include <cstring>
 #include <memory>
 #include <mutex>
 #include <thread>
 
 #include "tbnpb_sim/pr2_sim.h"
+#include "tbnpb_sim/sim_ros.h"
 
 namespace tbnpb_sim {
 
@@ -195,77 +195,14 @@ class Pr2SimNode {
     }
   }
 
-  static tbnpb_msgs::GraspState toMsg(const GraspState& g) {
-    tbnpb_msgs::GraspState m;
-    m.tool_type = g.tool_type;
-    m.l_tool = g.l_tool;
-    m.phi_tool = g.phi_tool;
-    m.psi_tool = g.psi_tool;
-    m.label = g.label();
-    return m;
-  }
-
-  // The tool for rviz (it is not part of the URDF): sticks as cylinders, the cloth as spheres.
   void publishToolMarkers(const ros::Time& now) {
-    visualization_msgs::MarkerArray arr;
-    int id = 0;
-    for (const Capsule& c : sim_->duster().shapes()) {
-      visualization_msgs::Marker m;
-      m.header.stamp = now;
-      m.header.frame_id = sim_->model().rootLink();
-      m.ns = "tbnpb_sim_tool";
-      m.id = id++;
-      m.type = c.length > 0 ? visualization_msgs::Marker::CYLINDER : visualization_msgs::Marker::SPHERE;
-      m.pose.position.x = c.center.x();
-      m.pose.position.y = c.center.y();
-      m.pose.position.z = c.center.z();
-      const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), c.axis);
-      m.pose.orientation.w = q.w();
-      m.pose.orientation.x = q.x();
-      m.pose.orientation.y = q.y();
-      m.pose.orientation.z = q.z();
-      m.scale.x = m.scale.y = 2 * c.radius;
-      m.scale.z = c.length > 0 ? c.length : 2 * c.radius;
-      m.color.r = c.color.x();
-      m.color.g = c.color.y();
-      m.color.b = c.color.z();
-      m.color.a = 1.0f;
-      m.lifetime = ros::Duration(0.5);
-      arr.markers.push_back(m);
-    }
-    marker_pub_.publish(arr);
+    marker_pub_.publish(toolMarkers(sim_->duster().shapes(), sim_->model().rootLink(), now));
   }
 
   void publishCloud(const ros::Time& now) {
     sim_->render(*camera_, image_, camera_noise_);
     sensor_msgs::PointCloud2 c;
-    c.header.stamp = now;
-    c.header.frame_id = sim_->params().camera_frame;
-    c.height = static_cast<uint32_t>(image_.height);
-    c.width = static_cast<uint32_t>(image_.width);
-    c.is_dense = false;
-    c.is_bigendian = false;
-    const char* names[4] = {"x", "y", "z", "rgb"};
-    for (uint32_t i = 0; i < 4; ++i) {
-      sensor_msgs::PointField f;
-      f.name = names[i];
-      f.offset = 4 * i;
-      f.datatype = sensor_msgs::PointField::FLOAT32;
-      f.count = 1;
-      c.fields.push_back(f);
-    }
-    c.point_step = 16;
-    c.row_step = c.point_step * c.width;
-    c.data.resize(static_cast<size_t>(c.row_step) * c.height);
-    const size_t n = static_cast<size_t>(image_.width) * static_cast<size_t>(image_.height);
-    for (size_t k = 0; k < n; ++k) {
-      uint8_t* p = &c.data[16 * k];
-      std::memcpy(p, &image_.xyz[3 * k], 12);
-      // PCL's packed rgb: 0x00RRGGBB in a float's bytes
-      const uint32_t rgb = (uint32_t(image_.rgb[3 * k]) << 16) | (uint32_t(image_.rgb[3 * k + 1]) << 8) |
-                           uint32_t(image_.rgb[3 * k + 2]);
-      std::memcpy(p + 12, &rgb, 4);
-    }
+    toCloud(image_, sim_->params().camera_frame, now, c);
     cloud_pub_.publish(c);
   }
 

@@ -307,6 +307,32 @@ TEST(MusashiSim, TheFlexibleHandSagsAndAPushSlipsIt) {
   EXPECT_FALSE(sim.push(Eigen::Vector3d(0, std::nan(""), 0), 0.2, why));
 }
 
+TEST(MusashiSim, TheHeadCameraSeesTheCloth) {
+  MusashiParams p;
+  p.initial = musashiWorkingPosture();
+  MusashiSim sim(urdf(), p);
+  for (int i = 0; i < 1000; ++i) sim.step();
+  DepthCamera cam(astraSCamera());
+  DepthImage img;
+  sim.render(cam, img, false);
+  // The cloth's pink (r high, g low) in view, within the Astra's 0.4-2 m, near the true tip.
+  const Eigen::Isometry3d camera = sim.linkPose(p.camera_frame);
+  const Eigen::Vector3d tip = camera.inverse() * sim.linkPose(p.model_frame) * sim.tipInModelFrame();
+  int pink = 0;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int k = 0; k < img.width * img.height; ++k) {
+    if (img.rgb[3 * k] > 200 && img.rgb[3 * k + 1] < 60 && std::isfinite(img.xyz[3 * k + 2])) {
+      ++pink;
+      sum += Eigen::Vector3d(img.xyz[3 * k], img.xyz[3 * k + 1], img.xyz[3 * k + 2]);
+    }
+  }
+  ASSERT_GT(pink, 100) << "the cloth should fill more than 100 pixels at the working posture";
+  EXPECT_GT(tip.z(), 0.4);
+  EXPECT_LT(tip.z(), 2.0);
+  // The visible surface's centre lies within a cloth ball's radius or two of the centroid.
+  EXPECT_LT((sum / pink - tip).norm(), 0.06);
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();

@@ -23,11 +23,7 @@
       <geometry><box size="0.2 0.34 0.5"/></geometry>
       <material name="body"/>
     </visual>
-    <inertial>
-      <origin xyz="0 0 0.1"/>
-      <mass value="12.0"/>
-      <inertia ixx="0.37" ixy="0" ixz="0" iyy="0.29" iyz="0" izz="0.16"/>
-    </inertial>
+    <!-- fixed in the world: no inertial (KDL takes none on a root link) -->
   </link>
 
   <link name="head_link">

@@ -1,0 +1,465 @@
+// musashi_sim: the MusashiLarm simulator as a ROS node (a thin shell over tbnpb_sim::MusashiSim).
+//
+// Its muscles speak LCM only, as the real robot's boards do:
+//   subscribes ~command_channel (tbnpb_lcm.muscle_command_t: target muscle lengths by name),
+//   publishes  ~state_channel   (tbnpb_lcm.muscle_state_t: wire lengths and tensions in the
+//              model's muscle order, the joint modules' measured angles) at ~state_rate.
+//   A malformed or inconsistent command (undecodable bytes, unknown names, NaN, lengths <= 0) is
+//   dropped and counted, never applied.
+// Through ROS it publishes what a real robot's other sensors and a test bench give:
+//   /clock (with use_sim_time), head_camera/depth_registered/points (organised XYZRGB, lazily),
+//   tbnpb_sim/ground_truth/tool_tip (PointStamped, base_link), tbnpb_sim/ground_truth/grasp_state,
+//   tbnpb_sim/tool_markers, tbnpb_sim/muscle_markers (lines coloured by tension)
+// Services ~set_grasp_state (geometric or a free grasp grasp1..grasp4), ~apply_disturbance,
+//   ~reset, ~pause (std_srvs/SetBool), ~step, ~move_and_settle (joint targets through the mapping).
+#include <geometry_msgs/PointStamped.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
+#include <tbnpb_msgs/ApplyDisturbance.h>
+#include <tbnpb_msgs/MoveAndSettle.h>
+#include <tbnpb_msgs/SetGraspState.h>
+#include <visualization_msgs/MarkerArray.h>
+#include <lcm/lcm-cpp.hpp>
+#include <tbnpb_lcm/muscle_command_t.hpp>
+#include <tbnpb_lcm/muscle_state_t.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "tbnpb_sim/musashi_sim.h"
+#include "tbnpb_sim/sim_ros.h"
+
+namespace tbnpb_sim {
+
+class MusashiSimNode {
+ public:
+  MusashiSimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+    std::string urdf;
+    if (!pnh_.getParam("robot_description", urdf) && !nh_.getParam("robot_description", urdf)) {
+      throw std::runtime_error("need the URDF on 'robot_description' (or '~robot_description')");
+    }
+    MusashiParams mp;
+    pnh_.param("dt", mp.dt, mp.dt);
+    pnh_.param("scene_objects", mp.scene_objects, true);
+    int free_seed = 1, seed = 1;
+    pnh_.param("free_grasp_seed", free_seed, 1);
+    mp.free_grasp_seed = static_cast<uint64_t>(free_seed);
+    std::map<std::string, double> m;
+    mp.initial = pnh_.getParam("initial_positions", m) ? m : musashiWorkingPosture();
+    pnh_.param("muscle_stiffness", mp.muscle.stiffness, mp.muscle.stiffness);
+    pnh_.param("muscle_margin", mp.muscle.margin, mp.muscle.margin);
+    pnh_.param("wrist_stiffness", mp.spring_stiffness, mp.spring_stiffness);
+    GraspState g;
+    pnh_.param("l_tool", g.l_tool, 0.5);
+    pnh_.param("phi_tool", g.phi_tool, 0.5236);
+    pnh_.param("psi_tool", g.psi_tool, 0.0);
+    std::string grasp_name;
+    pnh_.param<std::string>("grasp_name", grasp_name, "");
+    pnh_.param("real_time_factor", rtf_, 1.0);
+    nh_.param("/use_sim_time", sim_time_, false);
+    if (rtf_ < 0) throw std::runtime_error("'~real_time_factor' must be >= 0 (0 = as fast as possible)");
+    if (rtf_ == 0 && !sim_time_) {
+      ROS_WARN("musashi_sim: ~real_time_factor 0 needs /use_sim_time; running in real time");
+      rtf_ = 1.0;
+    }
+    double clock_rate = 1000, state_rate = 200, cam_rate = 15, gt_rate = 50;
+    pnh_.param("clock_rate", clock_rate, 1000.0);
+    pnh_.param("state_rate", state_rate, 200.0);
+    pnh_.param("camera_rate", cam_rate, 15.0);
+    pnh_.param("ground_truth_rate", gt_rate, 50.0);
+    if (!(clock_rate > 0 && state_rate > 0 && cam_rate > 0 && gt_rate > 0))
+      throw std::runtime_error("publish rates must be > 0");
+    clock_period_ = 1.0 / clock_rate;
+    state_period_ = 1.0 / state_rate;
+    cam_period_ = 1.0 / cam_rate;
+    gt_period_ = 1.0 / gt_rate;
+    pnh_.param("camera_noise", camera_noise_, true);
+    pnh_.param("seed", seed, 1);
+    int w = 640, h = 480;
+    pnh_.param("camera_width", w, 640);
+    pnh_.param("camera_height", h, 480);
+    if (!((w == 640 && h == 480) || (w == 320 && h == 240))) throw std::runtime_error("camera: 640x480 or 320x240");
+    CameraParams cp = astraSCamera().scaled(w, h);
+    cp.seed = static_cast<uint64_t>(seed);
+    camera_ = std::make_unique<DepthCamera>(cp);
+    try {
+      sim_ = std::make_unique<MusashiSim>(urdf, mp, musashiDusterParams(), g);
+      std::string why;
+      if (!grasp_name.empty() && !sim_->setFreeGrasp(grasp_name, why)) throw std::invalid_argument(why);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string("cannot build the simulation: ") + e.what());
+    }
+    initial_grasp_name_ = grasp_name;
+
+    std::string url;
+    pnh_.param<std::string>("lcm_url", url, "udpm://239.255.76.67:7667?ttl=0");
+    pnh_.param<std::string>("command_channel", command_channel_, "MUSASHI_MUSCLE_COMMAND");
+    pnh_.param<std::string>("state_channel", state_channel_, "MUSASHI_MUSCLE_STATE");
+    lcm_ = std::make_unique<lcm::LCM>(url);
+    if (!lcm_->good()) throw std::runtime_error("cannot open LCM at '" + url + "'");
+    lcm_->subscribe(command_channel_, &MusashiSimNode::onCommand, this);
+
+    cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("head_camera/depth_registered/points", 2);
+    tip_pub_ = nh_.advertise<geometry_msgs::PointStamped>("tbnpb_sim/ground_truth/tool_tip", 10);
+    grasp_pub_ = nh_.advertise<tbnpb_msgs::GraspState>("tbnpb_sim/ground_truth/grasp_state", 10, true);
+    marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("tbnpb_sim/tool_markers", 2);
+    muscle_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("tbnpb_sim/muscle_markers", 2);
+    if (sim_time_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    srvs_.push_back(pnh_.advertiseService("set_grasp_state", &MusashiSimNode::setGrasp, this));
+    srvs_.push_back(pnh_.advertiseService("apply_disturbance", &MusashiSimNode::disturb, this));
+    srvs_.push_back(pnh_.advertiseService("reset", &MusashiSimNode::reset, this));
+    srvs_.push_back(pnh_.advertiseService("pause", &MusashiSimNode::pause, this));
+    srvs_.push_back(pnh_.advertiseService("step", &MusashiSimNode::step, this));
+    srvs_.push_back(pnh_.advertiseService("move_and_settle", &MusashiSimNode::moveAndSettle, this));
+    pnh_.param("step_duration", step_duration_, 0.1);
+    ROS_INFO(
+        "musashi_sim: %zu muscles over LCM %s (command %s, state %s at %.0f Hz), grasp %s, camera %dx%d at %.0f Hz, %s",
+        sim_->muscles().size(), url.c_str(), command_channel_.c_str(), state_channel_.c_str(), state_rate,
+        sim_->grasp().label().c_str(), w, h, cam_rate, sim_time_ ? "simulated time" : "wall time");
+  }
+
+  ~MusashiSimNode() {
+    running_ = false;
+    if (lcm_thread_.joinable()) lcm_thread_.join();
+  }
+
+  void run() {
+    lcm_thread_ = std::thread([this] {
+      while (running_ && ros::ok()) lcm_->handleTimeout(50);
+    });
+    pace_wall0_ = PaceClock::now();
+    pace_sim0_ = sim_->time();
+    publishAll(true);
+    while (ros::ok()) {
+      bool paused;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        paused = paused_ && pending_steps_ == 0;
+        if (!paused) {
+          sim_->step();
+          if (pending_steps_ > 0) --pending_steps_;
+          publishAll(false);
+        }
+      }
+      if (paused) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        continue;
+      }
+      if (rtf_ > 0) {
+        double ahead;
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          ahead = (sim_->time() - pace_sim0_) / rtf_ -
+                  std::chrono::duration<double>(PaceClock::now() - pace_wall0_).count();
+        }
+        if (ahead > 0.002) std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
+      }
+    }
+    running_ = false;
+  }
+
+ private:
+  ros::Time stamp() const { return sim_time_ ? ros::Time(1.0 + sim_->time()) : ros::Time::now(); }
+
+  // LCM thread: a muscle command. Decoded here, so that bytes LCM cannot decode are counted too.
+  void onCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    tbnpb_lcm::muscle_command_t cmd;
+    if (cmd.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) {
+      ++dropped_commands_;
+      ROS_WARN_THROTTLE(2.0, "musashi_sim: dropped an undecodable message on %s (%d bytes; %lu dropped so far)",
+                        channel.c_str(), static_cast<int>(rbuf->data_size), dropped_commands_.load());
+      return;
+    }
+    std::string why;
+    bool ok;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ok = cmd.n >= 0 && static_cast<size_t>(cmd.n) == cmd.names.size() &&
+           sim_->setMuscleTargets(cmd.names, cmd.lengths, why);
+    }
+    if (!ok) {
+      ++dropped_commands_;
+      ROS_WARN_THROTTLE(2.0, "musashi_sim: dropped a muscle command on %s: %s (%lu dropped so far)", channel.c_str(),
+                        why.empty() ? "counts disagree" : why.c_str(), dropped_commands_.load());
+    }
+  }
+
+  void publishState(const ros::Time& now) {
+    tbnpb_lcm::muscle_state_t s;
+    s.utime = static_cast<int64_t>(now.toNSec() / 1000);
+    const Eigen::VectorXd& l = sim_->wireLengths();
+    const Eigen::VectorXd& f = sim_->tensions();
+    s.n = static_cast<int32_t>(l.size());
+    s.lengths.assign(l.data(), l.data() + l.size());
+    s.tensions.assign(f.data(), f.data() + f.size());
+    const Eigen::VectorXd q = sim_->jointAngles();
+    for (size_t j = 0; j < sim_->kinematics().joints().size(); ++j) {
+      s.joint_names.push_back(sim_->kinematics().joints()[j].name);
+      s.joint_angles.push_back(q[static_cast<Eigen::Index>(j)]);
+    }
+    s.n_joints = static_cast<int32_t>(s.joint_names.size());
+    lcm_->publish(state_channel_, &s);
+  }
+
+  void publishAll(bool force, bool camera = true) {
+    const double t = sim_->time();
+    const ros::Time now = stamp();
+    if (sim_time_ && (force || t >= next_clock_ - 1e-9)) {
+      next_clock_ = t + clock_period_;
+      rosgraph_msgs::Clock c;
+      c.clock = now;
+      clock_pub_.publish(c);
+    }
+    if (force || t >= next_state_ - 1e-9) {
+      next_state_ = t + state_period_;
+      publishState(now);
+    }
+    if (force || t >= next_gt_) {
+      next_gt_ = t + gt_period_;
+      geometry_msgs::PointStamped tip;
+      tip.header.stamp = now;
+      tip.header.frame_id = sim_->params().model_frame;
+      const Eigen::Vector3d x = sim_->tipInModelFrame();
+      tip.point.x = x.x();
+      tip.point.y = x.y();
+      tip.point.z = x.z();
+      tip_pub_.publish(tip);
+      tbnpb_msgs::GraspState gs = toMsg(sim_->grasp());
+      gs.header.stamp = now;
+      grasp_pub_.publish(gs);
+    }
+    if (force || t >= next_marker_) {
+      next_marker_ = t + 1.0 / 30;
+      if (marker_pub_.getNumSubscribers() > 0 && sim_->duster())
+        marker_pub_.publish(toolMarkers(sim_->duster()->shapes(), sim_->kinematics().rootLink(), now));
+      if (muscle_pub_.getNumSubscribers() > 0) publishMuscles(now);
+    }
+    if (camera && (force || t >= next_cam_) && cloud_pub_.getNumSubscribers() > 0) {
+      next_cam_ = t + cam_period_;
+      sim_->render(*camera_, image_, camera_noise_);
+      sensor_msgs::PointCloud2 c;
+      toCloud(image_, sim_->params().camera_frame, now, c);
+      cloud_pub_.publish(c);
+    }
+  }
+
+  // Each muscle a line strip through its via points, blue when slack to red at max tension.
+  void publishMuscles(const ros::Time& now) {
+    visualization_msgs::MarkerArray arr;
+    const auto paths = sim_->musclePaths();
+    const double fmax = sim_->params().muscle.max_tension;
+    for (size_t m = 0; m < paths.size(); ++m) {
+      visualization_msgs::Marker mk;
+      mk.header.stamp = now;
+      mk.header.frame_id = sim_->kinematics().rootLink();
+      mk.ns = "tbnpb_sim_muscles";
+      mk.id = static_cast<int>(m);
+      mk.type = visualization_msgs::Marker::LINE_STRIP;
+      mk.pose.orientation.w = 1.0;
+      mk.scale.x = 0.006;
+      const double a = std::min(1.0, sim_->tensions()[static_cast<Eigen::Index>(m)] / (0.5 * fmax));
+      mk.color.r = static_cast<float>(a);
+      mk.color.g = static_cast<float>(0.2 * (1 - a));
+      mk.color.b = static_cast<float>(1 - a);
+      mk.color.a = 1.0f;
+      mk.lifetime = ros::Duration(0.5);
+      for (const Eigen::Vector3d& p : paths[m]) {
+        geometry_msgs::Point g;
+        g.x = p.x();
+        g.y = p.y();
+        g.z = p.z();
+        mk.points.push_back(g);
+      }
+      arr.markers.push_back(mk);
+    }
+    muscle_pub_.publish(arr);
+  }
+
+  bool setGrasp(tbnpb_msgs::SetGraspState::Request& req, tbnpb_msgs::SetGraspState::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string why;
+    if (!req.grasp_name.empty()) {
+      res.success = sim_->setFreeGrasp(req.grasp_name, why);
+    } else {
+      if (!req.tool_type.empty() && req.tool_type != "normal") {
+        res.success = false;
+        res.message = "the MusashiLarm holds the normal duster only, not '" + req.tool_type + "'";
+        return true;
+      }
+      GraspState g;
+      g.l_tool = req.l_tool;
+      g.phi_tool = req.phi_tool;
+      g.psi_tool = req.psi_tool;
+      res.success = sim_->setGrasp(g, why);
+    }
+    res.message = res.success ? "grasp set to " + sim_->grasp().label() : why;
+    return true;
+  }
+
+  bool disturb(tbnpb_msgs::ApplyDisturbance::Request& req, tbnpb_msgs::ApplyDisturbance::Response& res) {
+    std::string why;
+    const GraspState before = [&] {
+      std::lock_guard<std::mutex> lock(mutex_);
+      return sim_->grasp();
+    }();
+    if (req.slip_to_target) {
+      GraspState g;
+      g.l_tool = req.target_l_tool;
+      g.phi_tool = req.target_phi_tool;
+      g.psi_tool = req.target_psi_tool;
+      std::lock_guard<std::mutex> lock(mutex_);
+      res.success = sim_->setGrasp(g, why);
+    } else {
+      const std::string frame = req.frame_id.empty() ? sim_->params().model_frame : req.frame_id;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (sim_->kinematics().linkIndex(frame) < 0) {
+          res.success = false;
+          res.message = "unknown frame '" + frame + "' (give the force in a link of the robot, e.g. base_link)";
+          return true;
+        }
+        const Eigen::Vector3d f =
+            sim_->linkPose(frame).linear() * Eigen::Vector3d(req.force.x, req.force.y, req.force.z);
+        res.success = sim_->push(f, req.duration, why);
+      }
+      // Answer once the push is over, with the grasp it left.
+      const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(req.duration / std::max(rtf_, 0.1) + 5.0);
+      while (res.success && ros::ok() && ros::WallTime::now() < deadline) {
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (!sim_->duster()->pushing() && !paused_) break;
+        }
+        ros::WallDuration(0.01).sleep();
+      }
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    const GraspState after = sim_->grasp();
+    res.slipped = std::abs(after.l_tool - before.l_tool) > 0.005 || std::abs(after.phi_tool - before.phi_tool) > 0.02 ||
+                  std::abs(after.psi_tool - before.psi_tool) > 0.02;
+    res.grasp_after = toMsg(after);
+    res.grasp_after.header.stamp = stamp();
+    res.message = res.success ? (res.slipped ? "the grasp moved to " + after.label() : "the grasp held") : why;
+    return true;
+  }
+
+  bool reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sim_->reset();
+    std::string why;
+    if (!initial_grasp_name_.empty()) sim_->setFreeGrasp(initial_grasp_name_, why);
+    next_state_ = next_cam_ = next_gt_ = next_clock_ = next_marker_ = 0;
+    pace_wall0_ = PaceClock::now();
+    pace_sim0_ = sim_->time();
+    res.success = true;
+    res.message = "simulation reset";
+    return true;
+  }
+
+  bool pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    paused_ = req.data;
+    res.success = true;
+    res.message = paused_ ? "paused" : "running";
+    return true;
+  }
+
+  bool step(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!paused_) {
+      res.success = false;
+      res.message = "not paused: pause first (~pause true)";
+      return true;
+    }
+    pending_steps_ += static_cast<int>(std::lround(step_duration_ / sim_->params().dt));
+    res.success = true;
+    res.message = "stepping " + std::to_string(step_duration_) + " s";
+    return true;
+  }
+
+  // Commands the joints through the mapping (as the bridge would, at once) and steps the
+  // simulation synchronously for move_time + settle_time (the muscles' motors set the pace of
+  // the move: at most motor_speed), then reports where the tip came to rest.
+  bool moveAndSettle(tbnpb_msgs::MoveAndSettle::Request& req, tbnpb_msgs::MoveAndSettle::Response& res) {
+    if (!(req.move_time > 0 && req.settle_time >= 0 && req.move_time + req.settle_time <= 30.0)) {
+      res.success = false;
+      res.message = "need move_time > 0, settle_time >= 0 and move_time + settle_time <= 30 s";
+      return true;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string why;
+    if (!sim_->commandJoints(req.joint_names, req.positions, why)) {
+      res.success = false;
+      res.message = "cannot move: " + why;
+      return true;
+    }
+    const double dt = sim_->params().dt;
+    const long steps = std::lround((req.move_time + req.settle_time) / dt);
+    const long last = std::max(0L, steps - std::lround(0.1 / dt));
+    Eigen::Vector3d before = sim_->tipInModelFrame();
+    for (long k = 0; k < steps && ros::ok(); ++k) {
+      if (k == last) before = sim_->tipInModelFrame();
+      sim_->step();
+      if (!req.quiet) publishAll(false, /*camera=*/false);
+    }
+    publishAll(/*force=*/true, /*camera=*/false);
+    pace_wall0_ = PaceClock::now();
+    pace_sim0_ = sim_->time();
+    const Eigen::Vector3d x = sim_->tipInModelFrame();
+    res.tip.header.stamp = stamp();
+    res.tip.header.frame_id = sim_->params().model_frame;
+    res.tip.point.x = x.x();
+    res.tip.point.y = x.y();
+    res.tip.point.z = x.z();
+    res.residual_motion = (x - before).norm();
+    res.grasp = toMsg(sim_->grasp());
+    res.grasp.header.stamp = res.tip.header.stamp;
+    res.clamped = false;  // out-of-limit targets are refused by the mapping, not clamped
+    res.success = true;
+    res.message = "settled after " + std::to_string(req.move_time + req.settle_time) + " s";
+    return true;
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  std::unique_ptr<MusashiSim> sim_;
+  std::unique_ptr<DepthCamera> camera_;
+  std::unique_ptr<lcm::LCM> lcm_;
+  std::thread lcm_thread_;
+  std::atomic<bool> running_{true};
+  std::atomic<unsigned long> dropped_commands_{0};
+  std::string command_channel_, state_channel_, initial_grasp_name_;
+  DepthImage image_;
+  std::mutex mutex_;
+  bool sim_time_ = false, paused_ = false, camera_noise_ = true;
+  int pending_steps_ = 0;
+  double rtf_ = 1.0, state_period_ = 0.005, cam_period_ = 1.0 / 15, gt_period_ = 0.02, step_duration_ = 0.1;
+  double clock_period_ = 0.001, next_clock_ = 0, next_state_ = 0;
+  using PaceClock = std::chrono::steady_clock;
+  PaceClock::time_point pace_wall0_;
+  double pace_sim0_ = 0;
+  double next_cam_ = 0, next_gt_ = 0, next_marker_ = 0;
+  ros::Publisher cloud_pub_, tip_pub_, grasp_pub_, clock_pub_, marker_pub_, muscle_pub_;
+  std::vector<ros::ServiceServer> srvs_;
+};
+
+}  // namespace tbnpb_sim
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "musashi_sim");
+  try {
+    tbnpb_sim::MusashiSimNode node(ros::NodeHandle(), ros::NodeHandle("~"));
+    ros::AsyncSpinner spinner(2);
+    spinner.start();
+    node.run();
+  } catch (const std::exception& e) {
+    ROS_FATAL("musashi_sim: %s", e.what());
+    std::fprintf(stderr, "musashi_sim: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

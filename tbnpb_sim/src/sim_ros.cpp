@@ -1,0 +1,80 @@
+#include "tbnpb_sim/sim_ros.h"
+
+#include <Eigen/Geometry>
+#include <cstring>
+
+namespace tbnpb_sim {
+
+tbnpb_msgs::GraspState toMsg(const GraspState& g) {
+  tbnpb_msgs::GraspState m;
+  m.tool_type = g.tool_type;
+  m.l_tool = g.l_tool;
+  m.phi_tool = g.phi_tool;
+  m.psi_tool = g.psi_tool;
+  m.label = g.label();
+  return m;
+}
+
+void toCloud(const DepthImage& image, const std::string& frame, const ros::Time& stamp, sensor_msgs::PointCloud2& c) {
+  c.header.stamp = stamp;
+  c.header.frame_id = frame;
+  c.height = static_cast<uint32_t>(image.height);
+  c.width = static_cast<uint32_t>(image.width);
+  c.is_dense = false;
+  c.is_bigendian = false;
+  c.fields.clear();
+  const char* names[4] = {"x", "y", "z", "rgb"};
+  for (uint32_t i = 0; i < 4; ++i) {
+    sensor_msgs::PointField f;
+    f.name = names[i];
+    f.offset = 4 * i;
+    f.datatype = sensor_msgs::PointField::FLOAT32;
+    f.count = 1;
+    c.fields.push_back(f);
+  }
+  c.point_step = 16;
+  c.row_step = c.point_step * c.width;
+  c.data.resize(static_cast<size_t>(c.row_step) * c.height);
+  const size_t n = static_cast<size_t>(image.width) * static_cast<size_t>(image.height);
+  for (size_t k = 0; k < n; ++k) {
+    uint8_t* p = &c.data[16 * k];
+    std::memcpy(p, &image.xyz[3 * k], 12);
+    // PCL's packed rgb: 0x00RRGGBB in a float's bytes
+    const uint32_t rgb =
+        (uint32_t(image.rgb[3 * k]) << 16) | (uint32_t(image.rgb[3 * k + 1]) << 8) | uint32_t(image.rgb[3 * k + 2]);
+    std::memcpy(p + 12, &rgb, 4);
+  }
+}
+
+visualization_msgs::MarkerArray toolMarkers(const std::vector<Capsule>& shapes, const std::string& frame,
+                                            const ros::Time& stamp) {
+  visualization_msgs::MarkerArray arr;
+  int id = 0;
+  for (const Capsule& c : shapes) {
+    visualization_msgs::Marker m;
+    m.header.stamp = stamp;
+    m.header.frame_id = frame;
+    m.ns = "tbnpb_sim_tool";
+    m.id = id++;
+    m.type = c.length > 0 ? visualization_msgs::Marker::CYLINDER : visualization_msgs::Marker::SPHERE;
+    m.pose.position.x = c.center.x();
+    m.pose.position.y = c.center.y();
+    m.pose.position.z = c.center.z();
+    const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), c.axis);
+    m.pose.orientation.w = q.w();
+    m.pose.orientation.x = q.x();
+    m.pose.orientation.y = q.y();
+    m.pose.orientation.z = q.z();
+    m.scale.x = m.scale.y = 2 * c.radius;
+    m.scale.z = c.length > 0 ? c.length : 2 * c.radius;
+    m.color.r = c.color.x();
+    m.color.g = c.color.y();
+    m.color.b = c.color.z();
+    m.color.a = 1.0f;
+    m.lifetime = ros::Duration(0.5);
+    arr.markers.push_back(m);
+  }
+  return arr;
+}
+
+}  // namespace tbnpb_sim
