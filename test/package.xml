@@ -18,6 +18,7 @@
   <test_depend>rosnode</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>sensor_msgs</test_depend>
+  <test_depend>trajectory_msgs</test_depend>
   <test_depend>tf2_ros</test_depend>
   <test_depend>robot_state_publisher</test_depend>
 </package>

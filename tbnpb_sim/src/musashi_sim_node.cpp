@@ -9,7 +9,7 @@
 // Through ROS it publishes what a real robot's other sensors and a test bench give:
 //   /clock (with use_sim_time), head_camera/depth_registered/points (organised XYZRGB, lazily),
 //   tbnpb_sim/ground_truth/tool_tip (PointStamped, base_link), tbnpb_sim/ground_truth/grasp_state,
-//   tbnpb_sim/tool_markers, tbnpb_sim/muscle_markers (lines coloured by tension)
+//   tbnpb_sim/tool_markers, tbnpb_sim/muscle_markers (lines from yellow to red with tension)
 // Services ~set_grasp_state (geometric or a free grasp grasp1..grasp4), ~apply_disturbance,
 //   ~reset, ~pause (std_srvs/SetBool), ~step, ~move_and_settle (joint targets through the mapping).
 #include <geometry_msgs/PointStamped.h>
@@ -249,7 +249,8 @@ class MusashiSimNode {
     }
   }
 
-  // Each muscle a line strip through its via points, blue when slack to red at max tension.
+  // Each muscle a line strip through its via points, yellow when slack to red at half the
+  // maximum tension (colours nothing else in the scene has).
   void publishMuscles(const ros::Time& now) {
     visualization_msgs::MarkerArray arr;
     const auto paths = sim_->musclePaths();
@@ -262,11 +263,11 @@ class MusashiSimNode {
       mk.id = static_cast<int>(m);
       mk.type = visualization_msgs::Marker::LINE_STRIP;
       mk.pose.orientation.w = 1.0;
-      mk.scale.x = 0.006;
+      mk.scale.x = 0.008;
       const double a = std::min(1.0, sim_->tensions()[static_cast<Eigen::Index>(m)] / (0.5 * fmax));
-      mk.color.r = static_cast<float>(a);
-      mk.color.g = static_cast<float>(0.2 * (1 - a));
-      mk.color.b = static_cast<float>(1 - a);
+      mk.color.r = 1.0f;
+      mk.color.g = static_cast<float>(1 - a);
+      mk.color.b = 0.0f;
       mk.color.a = 1.0f;
       mk.lifetime = ros::Duration(0.5);
       for (const Eigen::Vector3d& p : paths[m]) {
