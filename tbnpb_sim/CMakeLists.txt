@@ -50,7 +50,7 @@ add_dependencies(pr2_sim ${catkin_EXPORTED_TARGETS})
 # musashi_sim: the MusashiLarm simulator; its muscles speak LCM only, as the real robot's boards do.
 add_executable(musashi_sim src/musashi_sim_node.cpp)
 target_include_directories(musashi_sim SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${LCM_INCLUDE_DIRS})
-target_link_libraries(musashi_sim tbnpb_sim_ros ${catkin_LIBRARIES} ${LCM_LIBRARIES})
+target_link_libraries(musashi_sim tbnpb_sim_ros tbnpb_sim_musashi_lcm ${catkin_LIBRARIES} ${LCM_LIBRARIES})
 target_compile_options(musashi_sim PRIVATE -Wall -Wextra)
 add_dependencies(musashi_sim ${catkin_EXPORTED_TARGETS})
 

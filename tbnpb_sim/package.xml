@@ -27,4 +27,6 @@
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>tf2_ros</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
 </package>

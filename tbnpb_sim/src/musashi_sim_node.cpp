@@ -32,6 +32,7 @@
 #include <mutex>
 #include <thread>
 
+#include "tbnpb_sim/musashi_lcm.h"
 #include "tbnpb_sim/musashi_sim.h"
 #include "tbnpb_sim/sim_ros.h"
 
@@ -167,16 +168,17 @@ class MusashiSimNode {
  private:
   ros::Time stamp() const { return sim_time_ ? ros::Time(1.0 + sim_->time()) : ros::Time::now(); }
 
-  // LCM thread: a muscle command. Decoded here, so that bytes LCM cannot decode are counted too.
+  // LCM thread: a muscle command, decoded from the raw bytes without trusting their counts (the
+  // generated decode() would allocate whatever count the bytes claim, or throw on a negative one).
   void onCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     tbnpb_lcm::muscle_command_t cmd;
-    if (cmd.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) {
+    std::string why;
+    if (!decodeMuscleCommand(rbuf->data, rbuf->data_size, cmd, why)) {
       ++dropped_commands_;
-      ROS_WARN_THROTTLE(2.0, "musashi_sim: dropped an undecodable message on %s (%d bytes; %lu dropped so far)",
-                        channel.c_str(), static_cast<int>(rbuf->data_size), dropped_commands_.load());
+      ROS_WARN_THROTTLE(2.0, "musashi_sim: dropped an undecodable message on %s (%d bytes: %s; %lu dropped so far)",
+                        channel.c_str(), static_cast<int>(rbuf->data_size), why.c_str(), dropped_commands_.load());
       return;
     }
-    std::string why;
     bool ok;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -365,6 +367,9 @@ class MusashiSimNode {
   bool pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     paused_ = req.data;
+    // pace from here on: the paused wall time is not simulated time to catch up
+    pace_wall0_ = PaceClock::now();
+    pace_sim0_ = sim_->time();
     res.success = true;
     res.message = paused_ ? "paused" : "running";
     return true;

@@ -309,6 +309,9 @@ class Pr2SimNode {
   bool pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     paused_ = req.data;
+    // pace from here on: the paused wall time is not simulated time to catch up
+    pace_wall0_ = PaceClock::now();
+    pace_sim0_ = sim_->time();
     res.success = true;
     res.message = paused_ ? "paused" : "running";
     return true;

@@ -1,0 +1,28 @@
+<launch>
+  <!-- The MusashiLarm on its simulator: the model and tf (musashi_model.launch), musashi_sim (its
+       muscles on LCM), the joint-muscle conversion service and the bridge between LCM and ROS.
+       Command the arm with a trajectory_msgs/JointTrajectory on /musashi/command; read
+       /musashi/joint_states, /musashi/muscle_states and the bridge's /diagnostics.
+       (launch_scripts/launch/musashi_sim.launch adds rviz.) -->
+  <arg name="use_sim_time" default="false" doc="publish /clock and run on simulated time"/>
+  <arg name="real_time_factor" default="1.0" doc="0 = as fast as possible (needs use_sim_time)"/>
+  <arg name="camera_rate" default="15.0" doc="[Hz] of the head camera's cloud"/>
+  <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0" doc="the simulator's and the bridge's LCM"/>
+  <arg name="respawn" default="false" doc="restart the simulator when it dies (tests of the bridge)"/>
+  <arg name="output" default="log"/>
+
+  <include file="$(find tbnpb_sim)/launch/musashi_model.launch"/>
+  <include file="$(find tbnpb_sim)/launch/musashi_sim_node.launch">
+    <arg name="use_sim_time" value="$(arg use_sim_time)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="camera_rate" value="$(arg camera_rate)"/>
+    <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <node pkg="tbnpb_sim" type="musashi_muscle_conversion" name="musashi_muscle_conversion" output="$(arg output)"
+        required="true"/>
+  <node pkg="tbnpb_sim" type="musashi_bridge" name="musashi_bridge" output="$(arg output)" required="true">
+    <param name="lcm_url" value="$(arg lcm_url)"/>
+  </node>
+</launch>
