@@ -8,7 +8,7 @@ catkin_package()
 catkin_install_python(PROGRAMS scripts/arm_motion scripts/collect_data scripts/demo_recorder scripts/duster_task
                       scripts/experiment scripts/merge_samples scripts/rviz_screenshot scripts/state_display
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(PROGRAMS scripts/musashi_conversion_bench DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/musashi_bench DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch rviz config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(PROGRAMS setup demo test lint bench train_models experiments_all env.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES debian-packages.txt recipe.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

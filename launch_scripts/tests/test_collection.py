@@ -142,6 +142,15 @@ class Grasps(unittest.TestCase):
         self.assertAlmostEqual(l_tool, 0.7)
         self.assertAlmostEqual(phi, math.radians(-30))
         self.assertEqual(len(grasps.PAPER_STATES), 9)
+        # the MusashiLarm's psi_tool, as tbnpb_sim's GraspState::label() writes it (musashi_test.cpp
+        # checks the same labels)
+        self.assertEqual(grasps.label(0.5, math.radians(30), math.radians(-30)), 'l500_phi30_psi-30')
+        self.assertEqual(grasps.label(0.5, math.radians(60), math.radians(0.4)), 'l500_phi60')
+        l_tool, phi, psi = grasps.parse_label('l500_phi0_psi30', with_psi=True)
+        self.assertAlmostEqual(psi, math.radians(30))
+        self.assertEqual(grasps.parse_label('l500_phi30', with_psi=True)[2], 0.0)
+        with self.assertRaises(ValueError):
+            grasps.parse_label('l500_phi0_psi30')  # a psi would be lost
         self.assertEqual(grasps.parse_states('paper'), list(grasps.PAPER_STATES))
         self.assertEqual(grasps.parse_states('l300_phi0, l700_phi60'), ['l300_phi0', 'l700_phi60'])
         for bad in ('l500', 'x', 'l300_phi0,l300_phi0', ''):

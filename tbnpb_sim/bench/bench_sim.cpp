@@ -1,7 +1,8 @@
 // Physics steps per second and real-time factor of the arm + duster (1 kHz), and camera frame
 // times at 640x480 and 320x240, with the real-time factor of physics + camera at 15 Hz; the same
-// for the MusashiLarm (ODE arm, 15 muscles, duster in the hand, Astra S at 640x480).
-// Prints one JSON line each.
+// for the MusashiLarm (ODE arm, 15 muscles, duster in the hand, Astra S at 640x480) with
+// --musashi (launch_scripts/scripts/musashi_bench merges it with the conversion's figures).
+// Prints one JSON line.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -59,7 +60,11 @@ void benchMusashi() {
       sim.muscles().size(), us, rtf, frame, rtf_cam);
 }
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--musashi") {
+    benchMusashi();
+    return 0;
+  }
   const RobotModel model = RobotModel::fromFile(TBNPB_SIM_URDF);
   SimParams sp;
   sp.initial = {{"torso_lift_joint", 0.3}, {"head_tilt_joint", 0.5}};
@@ -101,7 +106,5 @@ int main() {
       "\"camera_640x480_ms\": %.2f, \"camera_320x240_ms\": %.2f, \"real_time_factor_with_camera_15hz_640x480\": "
       "%.2f}\n",
       1.0 / step_s, rtf, vga, qvga, rtf_cam);
-  std::fflush(stdout);
-  benchMusashi();
   return 0;
 }

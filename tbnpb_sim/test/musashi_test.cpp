@@ -102,6 +102,20 @@ TEST(MusashiKinematics, TreeFromUrdf) {
   EXPECT_THROW(TreeKinematics("<robot name='x'><link name='a'/>"), std::runtime_error);
 }
 
+TEST(MusashiGrasp, LabelsWithPsi) {
+  // the same labels as launch_scripts.grasps.label (test_collection.py checks these too)
+  GraspState g;
+  g.l_tool = 0.5;
+  g.phi_tool = 30 * kDeg;
+  g.psi_tool = -30 * kDeg;
+  EXPECT_EQ(g.label(), "l500_phi30_psi-30");
+  g.phi_tool = 60 * kDeg;
+  g.psi_tool = 0.4 * kDeg;  // rounds to 0: no psi
+  EXPECT_EQ(g.label(), "l500_phi60");
+  g.name = "grasp2";
+  EXPECT_EQ(g.label(), "grasp2");
+}
+
 TEST(MusashiMuscles, MomentArmsAreTheFiniteDifferenceOfPathLengths) {
   TreeKinematics kin(urdf());
   MuscleGeometry g(kin, musashiMuscleRoutes());

@@ -1,24 +1,39 @@
-"""Grasping states of the PR2 duster: labels like l500_phi30 and the paper's default set."""
+"""Grasping states of the duster: labels like l500_phi30 (l500_phi30_psi-30 on the MusashiLarm), the paper's set.
+
+The same labels as tbnpb_sim's GraspState::label() (C++): l_tool in mm, phi_tool and psi_tool in
+degrees, rounded; "_psi<deg>" only when psi_tool rounds to a non-zero degree.
+"""
 import math
 import re
 
 # The paper's nine states of the PR2 simulation: l_tool {300, 500, 700} mm x phi_tool {0, 30, 60} deg.
 PAPER_STATES = tuple('l%d_phi%d' % (mm, deg) for mm in (300, 500, 700) for deg in (0, 30, 60))
 
-_LABEL = re.compile(r'^l(\d+)_phi(-?\d+)$')
+_LABEL = re.compile(r'^l(\d+)_phi(-?\d+)(?:_psi(-?\d+))?$')
 
 
-def label(l_tool, phi_tool):
-    """The label of a grasp (l_tool [m], phi_tool [rad]), as the simulator writes it."""
-    return 'l%d_phi%d' % (round(l_tool * 1000), round(math.degrees(phi_tool)))
+def label(l_tool, phi_tool, psi_tool=0.0):
+    """The label of a grasp (l_tool [m], phi_tool, psi_tool [rad]), as the simulators write it."""
+    text = 'l%d_phi%d' % (round(l_tool * 1000), round(math.degrees(phi_tool)))
+    psi = round(math.degrees(psi_tool))
+    return text + ('_psi%d' % psi if psi != 0 else '')
 
 
-def parse_label(text):
-    """(l_tool [m], phi_tool [rad]) of a label like l500_phi30; ValueError with a sentence otherwise."""
+def parse_label(text, with_psi=False):
+    """(l_tool [m], phi_tool [rad]) of a label like l500_phi30, and psi_tool [rad] with with_psi
+    (0 when the label has none); ValueError with a sentence otherwise, and for a label with a psi
+    when with_psi is False (the PR2's states have none: losing it silently would merge states)."""
     m = _LABEL.match(text.strip())
     if not m:
-        raise ValueError("'%s' is not a grasp label like l500_phi30 (l_tool in mm, phi_tool in deg)" % text)
-    return int(m.group(1)) / 1000.0, math.radians(int(m.group(2)))
+        raise ValueError("'%s' is not a grasp label like l500_phi30 or l500_phi30_psi-30 "
+                         "(l_tool in mm, phi_tool and psi_tool in deg)" % text)
+    l_tool, phi = int(m.group(1)) / 1000.0, math.radians(int(m.group(2)))
+    psi = math.radians(int(m.group(3))) if m.group(3) else 0.0
+    if with_psi:
+        return l_tool, phi, psi
+    if m.group(3):
+        raise ValueError("'%s' has a psi_tool: read it with parse_label(text, with_psi=True)" % text)
+    return l_tool, phi
 
 
 def parse_states(value):
