@@ -26,7 +26,7 @@ catkin_package(
 # the PR2 simulator, and the MusashiLarm (muscles, joint-muscle mapping, ODE arm). No ROS (kdl_parser
 # itself links rosconsole, not roscpp).
 add_library(tbnpb_sim_core src/robot_model.cpp src/duster.cpp src/camera.cpp src/pr2_sim.cpp
-                           src/tree_kinematics.cpp src/musashi_muscles.cpp src/musashi_sim.cpp)
+                           src/tree_kinematics.cpp src/kinematic_tool.cpp src/musashi_muscles.cpp src/musashi_sim.cpp)
 target_include_directories(tbnpb_sim_core PUBLIC include)
 target_include_directories(tbnpb_sim_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS}
                            ${orocos_kdl_INCLUDE_DIRS} ${kdl_parser_INCLUDE_DIRS})
@@ -54,6 +54,13 @@ target_link_libraries(musashi_sim tbnpb_sim_ros tbnpb_sim_musashi_lcm ${catkin_L
 target_compile_options(musashi_sim PRIVATE -Wall -Wextra)
 add_dependencies(musashi_sim ${catkin_EXPORTED_TARGETS})
 
+# musashi_geometric_sim: the MusashiLarm's geometric simulator (stage 1 of the method): KDL and a rigid stick.
+add_executable(musashi_geometric_sim src/musashi_geometric_sim_node.cpp)
+target_include_directories(musashi_geometric_sim SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(musashi_geometric_sim tbnpb_sim_ros ${catkin_LIBRARIES})
+target_compile_options(musashi_geometric_sim PRIVATE -Wall -Wextra)
+add_dependencies(musashi_geometric_sim ${catkin_EXPORTED_TARGETS})
+
 # musashi_muscle_conversion and musashi_bridge (the ROS side of the MusashiLarm's low level).
 include(cmake/musashi_nodes.cmake)
 
@@ -63,7 +70,7 @@ target_compile_options(bench PRIVATE -Wall -Wextra)
 target_compile_definitions(bench PRIVATE TBNPB_SIM_URDF="${PROJECT_SOURCE_DIR}/urdf/pr2_arm.urdf"
                                          TBNPB_MUSASHI_URDF="${PROJECT_SOURCE_DIR}/urdf/musashi_larm.urdf")
 
-install(TARGETS tbnpb_sim_core tbnpb_sim_ros pr2_sim musashi_sim bench
+install(TARGETS tbnpb_sim_core tbnpb_sim_ros pr2_sim musashi_sim musashi_geometric_sim bench
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -27,6 +27,17 @@ class RobotModel(unittest.TestCase):
         for name in ARM_JOINTS:
             self.assertLess(limits[name][0], limits[name][1], name)
 
+    def test_musashi_limits(self):
+        with open(os.path.join(HERE, '..', '..', 'tbnpb_sim', 'urdf', 'musashi_larm.urdf')) as f:
+            xml = f.read()
+        joints = ['l_shoulder_p_joint', 'l_shoulder_r_joint', 'l_shoulder_y_joint', 'l_elbow_p_joint',
+                  'l_elbow_y_joint']
+        limits = joint_limits(xml, joints)
+        self.assertEqual(limits['l_elbow_p_joint'], (-2.3, 0.0))
+        self.assertEqual(len(limits), 7)  # the wrist too, though not in u
+        with self.assertRaisesRegex(ValueError, 'lacks the arm joints r_shoulder_pan_joint'):
+            joint_limits(xml)  # the PR2's joints by default
+
     def test_bad_descriptions_are_refused(self):
         with self.assertRaisesRegex(ValueError, 'not valid XML'):
             joint_limits('<robot')

@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "tbnpb_sim/kinematic_tool.h"
 #include "tbnpb_sim/musashi_sim.h"
 
 using namespace tbnpb_sim;
@@ -114,6 +115,35 @@ TEST(MusashiGrasp, LabelsWithPsi) {
   EXPECT_EQ(g.label(), "l500_phi60");
   g.name = "grasp2";
   EXPECT_EQ(g.label(), "grasp2");
+}
+
+TEST(MusashiKinematics, GeometricSimulatorTip) {
+  TreeKinematics kin(urdf());
+  KinematicTool tool(kin, "l_hand_tool_frame", "base_link");
+  EXPECT_THROW(KinematicTool(kin, "no_frame", "base_link"), std::invalid_argument);
+  // The arm hanging: the tool frame 0.61 m below the shoulder (0, 0.22, 0.25), its x pointing
+  // down and its z forward. A straight stick continues down; phi 90 deg turns it to -z (back),
+  // psi 90 deg to +y; the tip 0.1 m below the stick's end.
+  // The URDF writes pi/2 to 8 digits (1.5707963): 2.7e-8 rad, 1.3e-8 m at 0.5 m.
+  const double kTol = 1e-7;
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(7);
+  const Eigen::Vector3d hand(0, 0.22, -0.36);
+  GraspState g;
+  g.l_tool = 0.5;
+  EXPECT_LT((tool.tip(q0, g) - (hand + Eigen::Vector3d(0, 0, -0.6))).norm(), kTol);
+  g.phi_tool = M_PI / 2;
+  EXPECT_LT((tool.tip(q0, g) - (hand + Eigen::Vector3d(-0.5, 0, -0.1))).norm(), kTol);
+  g.phi_tool = 0;
+  g.psi_tool = M_PI / 2;
+  EXPECT_LT((tool.tip(q0, g) - (hand + Eigen::Vector3d(0, 0.5, -0.1))).norm(), kTol);
+  // Elbow at -90 deg: the forearm and the stick point forward (+x), phi 30 deg tilts it down.
+  Eigen::VectorXd q = q0;
+  q[kin.jointIndex("l_elbow_p_joint")] = -M_PI / 2;
+  g.psi_tool = 0;
+  g.phi_tool = M_PI / 6;
+  const Eigen::Vector3d elbow(0, 0.22, 0.25 - 0.28);
+  const Eigen::Vector3d expect = elbow + Eigen::Vector3d(0.33 + 0.5 * std::cos(M_PI / 6), 0, -0.5 * 0.5 - 0.1);
+  EXPECT_LT((tool.tip(q, g) - expect).norm(), kTol);
 }
 
 TEST(MusashiMuscles, MomentArmsAreTheFiniteDifferenceOfPathLengths) {

@@ -8,6 +8,13 @@ import re
 
 # The paper's nine states of the PR2 simulation: l_tool {300, 500, 700} mm x phi_tool {0, 30, 60} deg.
 PAPER_STATES = tuple('l%d_phi%d' % (mm, deg) for mm in (300, 500, 700) for deg in (0, 30, 60))
+# The paper's nine of the MusashiLarm's geometric simulator: l_tool 500 mm, phi_tool {0, 30, 60} deg x
+# psi_tool {-30, 0, 30} deg (labels as label() writes them: no _psi for psi 0).
+MUSASHI_STATES = tuple('l500_phi%d%s' % (phi, '_psi%d' % psi if psi else '') for phi in (0, 30, 60)
+                       for psi in (-30, 0, 30))
+# The MusashiLarm's four free grasps (tbnpb_sim's musashi_sim: seeded, not on the grid).
+FREE_GRASPS = ('grasp1', 'grasp2', 'grasp3', 'grasp4')
+_FREE = re.compile(r'^grasp\d+$')
 
 _LABEL = re.compile(r'^l(\d+)_phi(-?\d+)(?:_psi(-?\d+))?$')
 
@@ -36,15 +43,26 @@ def parse_label(text, with_psi=False):
     return l_tool, phi
 
 
+def is_free(text):
+    """Whether a label names a free grasp (grasp1 ..), set by name rather than by its geometry."""
+    return bool(_FREE.match(text.strip()))
+
+
 def parse_states(value):
-    """A list of labels from a list or a comma/space separated string; 'paper' = the nine of the paper."""
+    """A list of labels from a list or a comma/space separated string.
+
+    'paper' = the PR2's nine of the paper, 'musashi' = the MusashiLarm's nine (phi x psi), 'free' =
+    its four free grasps. Each label is geometric (l500_phi30, l500_phi30_psi-30) or a free grasp.
+    """
     if isinstance(value, str):
-        if value.strip() == 'paper':
-            return list(PAPER_STATES)
+        named = {'paper': PAPER_STATES, 'musashi': MUSASHI_STATES, 'free': FREE_GRASPS}
+        if value.strip() in named:
+            return list(named[value.strip()])
         value = [v for v in re.split(r'[,\s]+', value) if v]
     states = [str(v) for v in value]
     for s in states:
-        parse_label(s)
+        if not is_free(s):
+            parse_label(s, with_psi=True)
     if not states:
         raise ValueError('the list of grasping states is empty')
     if len(set(states)) != len(states):

@@ -1,4 +1,4 @@
-"""Facts about the PR2 model that scripts need, read from the URDF rather than repeated."""
+"""Facts about the robot models that scripts need, read from the URDF rather than repeated."""
 import math
 import xml.etree.ElementTree as ET
 
@@ -10,10 +10,11 @@ ARM_JOINTS = ('r_shoulder_pan_joint', 'r_shoulder_lift_joint', 'r_upper_arm_roll
 CONTINUOUS_RANGE = (-math.pi, math.pi)
 
 
-def joint_limits(urdf_xml):
+def joint_limits(urdf_xml, joints=ARM_JOINTS):
     """Map joint name -> (lower, upper) for every movable joint of a URDF string.
 
-    Raises ValueError with a sentence when the XML is not a URDF or a limit is missing.
+    Raises ValueError with a sentence when the XML is not a URDF, a limit is missing, or one of
+    `joints` (the joints of u: the PR2's arm unless told) is not a movable joint of it.
     """
     try:
         root = ET.fromstring(urdf_xml)
@@ -31,7 +32,7 @@ def joint_limits(urdf_xml):
             if lim is None or lim.get('lower') is None or lim.get('upper') is None:
                 raise ValueError('joint %s has no <limit lower= upper=>' % name)
             limits[name] = (float(lim.get('lower')), float(lim.get('upper')))
-    missing = [n for n in ARM_JOINTS if n not in limits]
+    missing = [n for n in joints if n not in limits]
     if missing:
         raise ValueError('robot_description lacks the arm joints %s' % ', '.join(missing))
     return limits

@@ -1,0 +1,223 @@
+// musashi_geometric_sim: the MusashiLarm's geometric simulator, stage 1 of the method (a thin
+// shell over tbnpb_sim::KinematicTool): the kinematic arm from the URDF through KDL, a rigid stick
+// at (l_tool, phi_tool, psi_tool) in l_hand_tool_frame, the tip 0.1 m below its end. It has the
+// services of the physical simulators that collect_data uses, so that the same collection runs
+// on it; moves are instantaneous and exact (no muscles, no sag, no time).
+//
+// Publishes   joint_states (sensor_msgs/JointState, every movable joint; remap to
+//             /musashi/joint_states) and tbnpb_sim/ground_truth/tool_tip at ~publish_rate, and
+//             tbnpb_sim/ground_truth/grasp_state (latched)
+// Services    ~set_grasp_state (geometric grasps; free ones belong to the musculoskeletal
+//             simulator), ~move_and_settle (joint targets within the limits), ~reset, ~pause
+//             (accepted: there is no time to stop)
+// Parameters  robot_description (or ~robot_description), ~initial_positions, ~l_tool, ~phi_tool,
+//             ~psi_tool, ~tool_frame (l_hand_tool_frame), ~model_frame (base_link), ~hang (0.1 m),
+//             ~publish_rate (10 Hz)
+#include <geometry_msgs/PointStamped.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
+#include <tbnpb_msgs/MoveAndSettle.h>
+#include <tbnpb_msgs/SetGraspState.h>
+
+#include <cmath>
+#include <memory>
+#include <mutex>
+
+#include "tbnpb_sim/kinematic_tool.h"
+#include "tbnpb_sim/sim_ros.h"
+
+namespace tbnpb_sim {
+
+class GeometricSimNode {
+ public:
+  GeometricSimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+    std::string urdf;
+    if (!pnh_.getParam("robot_description", urdf) && !nh_.getParam("robot_description", urdf)) {
+      throw std::runtime_error("need the URDF on 'robot_description' (or '~robot_description')");
+    }
+    kin_ = std::make_unique<TreeKinematics>(urdf);
+    std::string tool_frame, model_frame;
+    double hang = 0.1, rate = 10.0;
+    pnh_.param<std::string>("tool_frame", tool_frame, "l_hand_tool_frame");
+    pnh_.param<std::string>("model_frame", model_frame_, "base_link");
+    pnh_.param("hang", hang, 0.1);
+    pnh_.param("publish_rate", rate, 10.0);
+    if (!(rate > 0)) throw std::runtime_error("'~publish_rate' must be > 0");
+    tool_ = std::make_unique<KinematicTool>(*kin_, tool_frame, model_frame_, hang);
+    initial_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(kin_->joints().size()));
+    std::map<std::string, double> init;
+    pnh_.getParam("initial_positions", init);
+    for (const auto& kv : init) {
+      const int j = kin_->jointIndex(kv.first);
+      if (j < 0) throw std::runtime_error("~initial_positions: unknown joint " + kv.first);
+      initial_[j] = kv.second;
+    }
+    pnh_.param("l_tool", initial_grasp_.l_tool, 0.5);
+    pnh_.param("phi_tool", initial_grasp_.phi_tool, 0.5236);
+    pnh_.param("psi_tool", initial_grasp_.psi_tool, 0.0);
+    const std::string why = DusterWorld().validate(initial_grasp_);
+    if (!why.empty()) throw std::runtime_error("the initial grasp: " + why);
+    q_ = initial_;
+    grasp_ = initial_grasp_;
+
+    js_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+    tip_pub_ = nh_.advertise<geometry_msgs::PointStamped>("tbnpb_sim/ground_truth/tool_tip", 10);
+    grasp_pub_ = nh_.advertise<tbnpb_msgs::GraspState>("tbnpb_sim/ground_truth/grasp_state", 1, true);
+    srvs_.push_back(pnh_.advertiseService("set_grasp_state", &GeometricSimNode::setGrasp, this));
+    srvs_.push_back(pnh_.advertiseService("move_and_settle", &GeometricSimNode::moveAndSettle, this));
+    srvs_.push_back(pnh_.advertiseService("reset", &GeometricSimNode::reset, this));
+    srvs_.push_back(pnh_.advertiseService("pause", &GeometricSimNode::pause, this));
+    timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / rate), [this](const ros::WallTimerEvent&) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      publish();
+    });
+    std::lock_guard<std::mutex> lock(mutex_);
+    publish();
+    ROS_INFO("musashi_geometric_sim: %zu joints, a rigid stick in %s, grasp %s", kin_->joints().size(),
+             tool_frame.c_str(), grasp_.label().c_str());
+  }
+
+ private:
+  Eigen::Vector3d tip() const { return tool_->tip(q_, grasp_); }
+
+  void publish() {
+    const ros::Time now = ros::Time::now();
+    sensor_msgs::JointState js;
+    js.header.stamp = now;
+    for (size_t j = 0; j < kin_->joints().size(); ++j) {
+      js.name.push_back(kin_->joints()[j].name);
+      js.position.push_back(q_[static_cast<Eigen::Index>(j)]);
+    }
+    js_pub_.publish(js);
+    geometry_msgs::PointStamped p;
+    p.header.stamp = now;
+    p.header.frame_id = model_frame_;
+    const Eigen::Vector3d x = tip();
+    p.point.x = x.x();
+    p.point.y = x.y();
+    p.point.z = x.z();
+    tip_pub_.publish(p);
+    tbnpb_msgs::GraspState g = toMsg(grasp_);
+    g.header.stamp = now;
+    grasp_pub_.publish(g);
+  }
+
+  bool setGrasp(tbnpb_msgs::SetGraspState::Request& req, tbnpb_msgs::SetGraspState::Response& res) {
+    if (!req.grasp_name.empty()) {
+      res.success = false;
+      res.message = "the geometric simulator holds a rigid stick at (l_tool, phi_tool, psi_tool); free grasps like '" +
+                    req.grasp_name + "' are the musculoskeletal simulator's";
+      return true;
+    }
+    if (!req.tool_type.empty() && req.tool_type != "normal") {
+      res.success = false;
+      res.message = "the geometric simulator's tool is a rigid stick (normal), not '" + req.tool_type + "'";
+      return true;
+    }
+    GraspState g;
+    g.l_tool = req.l_tool;
+    g.phi_tool = req.phi_tool;
+    g.psi_tool = req.psi_tool;
+    res.message = DusterWorld().validate(g);
+    res.success = res.message.empty();
+    if (res.success) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      grasp_ = g;
+      publish();
+      res.message = "grasp set to " + g.label();
+    }
+    return true;
+  }
+
+  bool moveAndSettle(tbnpb_msgs::MoveAndSettle::Request& req, tbnpb_msgs::MoveAndSettle::Response& res) {
+    std::string why;
+    if (req.joint_names.empty() || req.joint_names.size() != req.positions.size()) {
+      why = "need as many positions as joint names (and at least one)";
+    } else if (!(std::isfinite(req.move_time) && std::isfinite(req.settle_time) && req.move_time > 0 &&
+                 req.settle_time >= 0)) {
+      why = "need move_time > 0 and settle_time >= 0";
+    }
+    Eigen::VectorXd q;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      q = q_;
+    }
+    for (size_t i = 0; why.empty() && i < req.joint_names.size(); ++i) {
+      const int j = kin_->jointIndex(req.joint_names[i]);
+      if (j < 0) {
+        why = "unknown joint '" + req.joint_names[i] + "'";
+      } else if (!std::isfinite(req.positions[i]) || !kin_->joints()[j].contains(req.positions[i])) {
+        why = req.joint_names[i] + ": " + std::to_string(req.positions[i]) + " rad is NaN or beyond its limits";
+      } else {
+        q[j] = req.positions[i];
+      }
+    }
+    if (!why.empty()) {
+      res.success = false;
+      res.message = "cannot move: " + why;
+      return true;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    q_ = q;
+    publish();
+    const Eigen::Vector3d x = tip();
+    res.tip.header.stamp = ros::Time::now();
+    res.tip.header.frame_id = model_frame_;
+    res.tip.point.x = x.x();
+    res.tip.point.y = x.y();
+    res.tip.point.z = x.z();
+    res.residual_motion = 0.0;  // a rigid, kinematic tool is at rest at once
+    res.grasp = toMsg(grasp_);
+    res.grasp.header.stamp = res.tip.header.stamp;
+    res.clamped = false;
+    res.success = true;
+    res.message = "at the posture (geometric: no motion, no settling)";
+    return true;
+  }
+
+  bool reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    q_ = initial_;
+    grasp_ = initial_grasp_;
+    publish();
+    res.success = true;
+    res.message = "back to the initial posture and grasp";
+    return true;
+  }
+
+  bool pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+    res.success = true;
+    res.message = std::string(req.data ? "paused" : "running") + " (the geometric simulator has no time to stop)";
+    return true;
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  std::unique_ptr<TreeKinematics> kin_;
+  std::unique_ptr<KinematicTool> tool_;
+  std::string model_frame_;
+  Eigen::VectorXd initial_, q_;
+  GraspState initial_grasp_, grasp_;
+  std::mutex mutex_;
+  ros::Publisher js_pub_, tip_pub_, grasp_pub_;
+  ros::WallTimer timer_;
+  std::vector<ros::ServiceServer> srvs_;
+};
+
+}  // namespace tbnpb_sim
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "musashi_geometric_sim");
+  try {
+    tbnpb_sim::GeometricSimNode node(ros::NodeHandle(), ros::NodeHandle("~"));
+    ros::AsyncSpinner spinner(2);
+    spinner.start();
+    ros::waitForShutdown();
+  } catch (const std::exception& e) {
+    ROS_FATAL("musashi_geometric_sim: %s", e.what());
+    std::fprintf(stderr, "musashi_geometric_sim: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
