@@ -1,11 +1,13 @@
-"""pb_map: the PB tables of the trained models in 2-D (PCA), labelled by l_tool / phi_tool.
+"""pb_map: the PB tables of the trained models in 2-D (PCA), labelled by the grasp's parameters.
 
-Measured, not eyeballed: the Spearman rank correlation of l_tool and of phi_tool with each PCA
-axis (target: at least 0.9 in absolute value for both, each on its best axis), and whether the
-spread of the states over phi_tool grows with l_tool, as the paper found (the distance between
-the phi 0 and phi 60 states for each l_tool). The stage-1 model (the paper's simulation figure)
-and, when it has been trained, the stage-2 model (the paper's real-PR2 figure: the long and
-short grasps x phi 0/30/60, "neatly distributed" after fine-tuning) are measured alike.
+Measured, not eyeballed: the Spearman rank correlation of each parameter the trained states vary
+in (the PR2: l_tool and phi_tool; the MusashiLarm's geometric simulator: phi_tool and psi_tool)
+with each PCA axis (target: at least 0.9 in absolute value for each, on its best axis), and,
+where l_tool varies, whether the spread of the states over phi_tool grows with l_tool, as the
+paper found (the distance between the phi 0 and phi 60 states for each l_tool). The stage-1
+model (the paper's simulation figure) and, when it has been trained, the stage-2 model (the
+paper's real-PR2 figure: the long and short grasps x phi 0/30/60, "neatly distributed" after
+fine-tuning) are measured alike.
 """
 import os
 import re
@@ -20,7 +22,9 @@ TITLE = 'pb_map: the parametric bias of the trained models'
 NEEDS_GRAPH = False
 TARGET_RHO = 0.9
 
-_ROW = re.compile(r'^\s+(l\d+_phi-?\d+)\s+p =\s+(.*?)\s+PCA \(\s*([-\d.e+]+),\s*([-\d.e+]+)\)')
+_ROW = re.compile(r'^\s+(\S+)\s+p =\s+(.*?)\s+PCA \(\s*([-\d.e+]+),\s*([-\d.e+]+)\)')
+# A grasp's parameters as labels carry them: l_tool [mm], phi_tool and psi_tool [deg].
+FACTORS = ('l_tool', 'phi_tool', 'psi_tool')
 
 
 def read_pb_table(model):
@@ -60,13 +64,20 @@ def largest_rho(levels):
     return spearman(levels, np.argsort(np.argsort(levels, kind='stable'), kind='stable'))
 
 
+def parameters(labels):
+    """{factor: integer levels (mm or deg)} of geometric labels, for the factors that vary."""
+    values = np.array([grasps.parse_label(lab, with_psi=True) for lab in labels])
+    levels = {'l_tool': np.round(values[:, 0] * 1000), 'phi_tool': np.round(np.degrees(values[:, 1])),
+              'psi_tool': np.round(np.degrees(values[:, 2]))}
+    return {k: levels[k].astype(int) for k in FACTORS if len(set(levels[k])) > 1}, levels
+
+
 def analyse(rows):
     labels = [r[0] for r in rows]
     pca = np.array([r[2] for r in rows])
-    l_mm = np.array([round(grasps.parse_label(lab)[0] * 1000) for lab in labels])
-    phi = np.array([round(np.degrees(grasps.parse_label(lab)[1])) for lab in labels])
-    rho = {'l_tool': [spearman(l_mm, pca[:, k]) for k in range(2)],
-           'phi_tool': [spearman(phi, pca[:, k]) for k in range(2)]}
+    varying, levels = parameters(labels)
+    l_mm, phi = levels['l_tool'], levels['phi_tool']
+    rho = {k: [spearman(v, pca[:, a]) for a in range(2)] for k, v in varying.items()}
     spread = {}
     for length in sorted(set(l_mm)):
         pts = {p: pca[i] for i, p in enumerate(phi) if l_mm[i] == length}
@@ -74,34 +85,41 @@ def analyse(rows):
             spread[int(length)] = float(np.linalg.norm(pts[max(pts)] - pts[min(pts)]))
     lengths = sorted(spread)
     grows = all(spread[a] < spread[b] for a, b in zip(lengths, lengths[1:]))
-    return labels, pca, l_mm, phi, rho, spread, grows
+    return labels, pca, levels, varying, rho, spread, grows
 
 
 def measure(model, out, name):
     """(ok, markdown) for one model; writes NAME.png and NAME.csv."""
-    labels, pca, l_mm, phi, rho, spread, grows = analyse(read_pb_table(model))
-    plots.pb_map(pca, labels, l_mm, phi, os.path.join(out, name + '.png'))
+    labels, pca, levels, varying, rho, spread, grows = analyse(read_pb_table(model))
+    l_mm, phi, psi = levels['l_tool'], levels['phi_tool'], levels['psi_tool']
+    with_psi = 'psi_tool' in varying
+    # colour: l_tool, or psi_tool where l_tool is fixed (the MusashiLarm); marker size: phi_tool
+    colour = ('psi_tool', psi) if 'l_tool' not in varying and with_psi else ('l_tool', l_mm)
+    plots.pb_map(pca, labels, colour[1], phi, os.path.join(out, name + '.png'),
+                 colour_name='%s [%s]' % (colour[0], 'mm' if colour[0] == 'l_tool' else 'deg'))
 
     def write(f):
-        f.write('label,l_tool_mm,phi_tool_deg,pca1,pca2\n')
+        f.write('label,l_tool_mm,phi_tool_deg,%spca1,pca2\n' % ('psi_tool_deg,' if with_psi else ''))
         for i, lab in enumerate(labels):
-            f.write('%s,%d,%d,%.6f,%.6f\n' % (lab, l_mm[i], phi[i], pca[i, 0], pca[i, 1]))
+            f.write('%s,%d,%d,%s%.6f,%.6f\n' % (lab, l_mm[i], phi[i], '%d,' % psi[i] if with_psi else '', pca[i, 0],
+                                                pca[i, 1]))
     common.write_atomically(os.path.join(out, name + '.csv'), write)
     best = {k: max(abs(v[0]), abs(v[1])) for k, v in rho.items()}
     # with few levels (two lengths over six states) even a perfect order has a rank correlation
     # below 0.9: the target is then the perfect order's
-    target = {'l_tool': min(TARGET_RHO, largest_rho(l_mm)), 'phi_tool': min(TARGET_RHO, largest_rho(phi))}
+    target = {k: min(TARGET_RHO, largest_rho(v)) for k, v in varying.items()}
     ok = all(best[k] >= target[k] - 1e-9 for k in best)
     text = ('Model `%s` (%d states).\n\n| quantity | PCA 1 | PCA 2 | best abs | target | |\n'
             '|---|---|---|---|---|---|\n' % (os.path.basename(model), len(labels)))
-    for k in ('l_tool', 'phi_tool'):
+    for k in varying:
         text += '| rank correlation with %s | %.3f | %.3f | %.3f | >= %.3f%s | %s |\n' % (
             k, rho[k][0], rho[k][1], best[k], target[k], '' if target[k] == TARGET_RHO else ' (a perfect order)',
             common.verdict(best[k] >= target[k] - 1e-9))
-    text += ('\nSpread over phi_tool (distance between the phi 0 and phi 60 states in the PCA plane): %s; '
-             'it %s with l_tool (the paper: it grows).\n' % (
-                 ', '.join('l %d mm: %.3f' % (k, v) for k, v in sorted(spread.items())),
-                 'grows' if grows else 'does **not** grow'))
+    if 'l_tool' in varying and 'phi_tool' in varying:
+        text += ('\nSpread over phi_tool (distance between the phi 0 and phi 60 states in the PCA plane): %s; '
+                 'it %s with l_tool (the paper: it grows).\n' % (
+                     ', '.join('l %d mm: %.3f' % (k, v) for k, v in sorted(spread.items())),
+                     'grows' if grows else 'does **not** grow'))
     text += '\n![PB map](%s.png)\n' % name
     return ok, text
 

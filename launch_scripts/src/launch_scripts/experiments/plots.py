@@ -41,12 +41,14 @@ def online_update(results, states, path):
     save(fig, path)
 
 
-def pb_map(values, labels, l_mm, phi_deg, path):
+def pb_map(values, labels, colour, phi_deg, path, colour_name='l_tool [mm]'):
+    """The PB table in the PCA plane: colour by `colour` (l_tool, or psi_tool), marker size by phi_tool."""
     fig, a = plt.subplots(figsize=(6, 5))
-    sc = a.scatter(values[:, 0], values[:, 1], c=l_mm, cmap='viridis', s=40 + phi_deg * 2, edgecolors='k')
+    sc = a.scatter(values[:, 0], values[:, 1], c=colour, cmap='viridis', s=40 + np.asarray(phi_deg) * 2,
+                   edgecolors='k')
     for (x, y), lab in zip(values, labels):
         a.annotate(lab, (x, y), fontsize=7, xytext=(4, 4), textcoords='offset points')
-    fig.colorbar(sc, label='l_tool [mm] (marker size: phi_tool)')
+    fig.colorbar(sc, label='%s (marker size: phi_tool)' % colour_name)
     a.set_xlabel('PCA 1')
     a.set_ylabel('PCA 2')
     a.set_title('PB table of the trained model (PCA)')
