@@ -7,6 +7,9 @@ models:
   sim: stage1.tbnpb        # trained on the simulator profile (launch_scripts/train_models)
   real: stage2.tbnpb       # fine-tuned on the real profile
 frame: base_link
+simulator: /pr2_sim            # its services and initial_positions
+# adapt_push's push: 8 N down in the gripper frame for 0.1 s (the grasp slips)
+push: {force: [0.0, 0.0, -8.0], frame: r_gripper_tool_frame, duration: 0.1}
 joints: [r_shoulder_pan_joint, r_shoulder_lift_joint, r_upper_arm_roll_joint, r_elbow_flex_joint,
          r_forearm_roll_joint, r_wrist_flex_joint, r_wrist_roll_joint]
 # The duster task stays near the simulator's initial posture (alpha 0.3); the second phase of

@@ -2,8 +2,9 @@
 
 The duster task runs through the controller with the updater on p. The control error
 |true tip - target| is measured when the arm has arrived: at first, once adapted (>= 20
-samples), right after a push (8 N down in the gripper frame for 0.1 s, so the grasp slips),
-and once re-adapted (>= 20 samples after the push). connected_duster and real_duster use it.
+samples), right after a push (the profile's `push`; the PR2's: 8 N down in the gripper frame for
+0.1 s, so the grasp slips), and once re-adapted (>= 20 samples after the push).
+connected_duster, real_duster and musashi_duster use it.
 """
 import os
 
@@ -13,6 +14,8 @@ from geometry_msgs.msg import Vector3
 
 from tbnpb_msgs.srv import ApplyDisturbance
 
+# The PR2's push, when the profile names none.
+PUSH = {'force': [0.0, 0.0, -8.0], 'frame': 'r_gripper_tool_frame', 'duration': 0.1}
 PHASES = (('initial', 'initial control error'), ('adapted', 'adapted (mean, >= 20 samples)'),
           ('pushed', 'right after the push'), ('readapted', 're-adapted (mean, >= 20 samples)'))
 
@@ -27,8 +30,9 @@ def run(session, args):
     for phase in ('adapt', 'pushed'):
         n_phase = session.collected
         if phase == 'pushed':
-            res = rospy.ServiceProxy('/pr2_sim/apply_disturbance', ApplyDisturbance)(
-                force=Vector3(0, 0, -8.0), frame_id='r_gripper_tool_frame', duration=0.1)
+            p = dict(PUSH, **session.profile.get('push', {}))
+            res = rospy.ServiceProxy(session.sim + '/apply_disturbance', ApplyDisturbance)(
+                force=Vector3(*p['force']), frame_id=p['frame'], duration=p['duration'])
             push = res.message
         while (sum(1 for r in rows if r[2] == phase and r[3] >= 20) < after and k < 20 * len(targets)
                and not rospy.is_shutdown()):

@@ -46,6 +46,8 @@ class Session:
 
     def __init__(self, profile):
         self.profile = profile
+        # the simulator's services and parameters (the profile's; the PR2's by default)
+        self.sim = profile.get('simulator', '/pr2_sim').rstrip('/')
         self.truth = TipHistory('/tbnpb_sim/ground_truth/tool_tip')
         self.estimated = TipHistory('/tbnpb/estimated_tool_tip')
         self.state = None
@@ -69,9 +71,9 @@ class Session:
             self.estimation.add(t, math.dist(truth, (msg.point.x, msg.point.y, msg.point.z)))
 
     def wait_ready(self, timeout=90.0):
-        for srv in ('/pr2_sim/set_grasp_state', '/tbnpb/learning/set_parametric_bias'):
+        for srv in (self.sim + '/set_grasp_state', '/tbnpb/learning/set_parametric_bias'):
             rospy.wait_for_service(srv, timeout=timeout)
-        init = rospy.get_param('/pr2_sim/initial_positions')
+        init = rospy.get_param(self.sim + '/initial_positions')
         self.reference_posture = [float(init[j]) for j in self.profile['joints']]
         self.task = DusterTask(reference_posture=self.reference_posture, alpha=self.profile['task']['alpha'])
         self.task.wait(timeout)
@@ -81,9 +83,13 @@ class Session:
             rospy.sleep(0.1)
 
     def set_grasp(self, label, tool_type=''):
-        l_tool, phi = grasps.parse_label(label)
-        res = rospy.ServiceProxy('/pr2_sim/set_grasp_state', SetGraspState)(tool_type=tool_type, l_tool=l_tool,
-                                                                            phi_tool=phi, psi_tool=0.0)
+        """A geometric grasp (l500_phi30, l500_phi30_psi-30) or a free one (grasp1 ..) on the simulator."""
+        srv = rospy.ServiceProxy(self.sim + '/set_grasp_state', SetGraspState)
+        if grasps.is_free(label):
+            res = srv(grasp_name=label)
+        else:
+            l_tool, phi, psi = grasps.parse_label(label, with_psi=True)
+            res = srv(tool_type=tool_type, l_tool=l_tool, phi_tool=phi, psi_tool=psi)
         if not res.success:
             raise RuntimeError('set_grasp_state %s: %s' % (label, res.message))
 
