@@ -8,6 +8,7 @@
   <arg name="grasp_name" default="" doc="grasp1..grasp4, or empty for the geometric grasp below"/>
   <arg name="phi_tool" default="0.5236" doc="[rad]"/>
   <arg name="psi_tool" default="0.0" doc="[rad]"/>
+  <arg name="free_grasp_seed" default="1" doc="grasp1..grasp4 are drawn from it"/>
   <arg name="seed" default="1"/>
   <arg name="respawn" default="false" doc="restart the simulator when it dies (tests of the bridge)"/>
   <arg name="output" default="log"/>
@@ -20,6 +21,7 @@
     <param name="grasp_name" value="$(arg grasp_name)"/>
     <param name="phi_tool" value="$(arg phi_tool)"/>
     <param name="psi_tool" value="$(arg psi_tool)"/>
+    <param name="free_grasp_seed" value="$(arg free_grasp_seed)"/>
     <param name="seed" value="$(arg seed)"/>
   </node>
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>

@@ -21,7 +21,10 @@ PHASES = (('initial', 'initial control error'), ('adapted', 'adapted (mean, >= 2
 
 
 def run(session, args):
-    """Runs both phases; returns (rows [(t, error_m, phase, samples since the phase began)], push message)."""
+    """Runs both phases; returns (rows, push message).
+
+    rows: [(t, error_m, phase, samples since the phase began, error on the perceived tip [m] or None)].
+    """
     targets = session.targets(cycles=1)
     after = 5 if args.quick else 12  # targets measured once 20 samples were collected in a phase
     rows = []
@@ -39,20 +42,25 @@ def run(session, args):
             _, _, err = session.reach(targets[k % len(targets)])
             k += 1
             if err is not None:
-                rows.append((rospy.Time.now().to_sec(), err, phase, session.collected - n_phase))
+                rows.append((rospy.Time.now().to_sec(), err, phase, session.collected - n_phase,
+                             session.perceived_error))
     return rows, push
 
 
-def figures(rows):
-    """{initial, adapted, pushed, readapted} control errors [mm] of one run (NaN when not measured)."""
+def figures(rows, column=1):
+    """{initial, adapted, pushed, readapted} control errors [mm] of one run (NaN when not measured).
+
+    column 1: on the true tip; 4: on the perceived tip (rows where it was seen).
+    """
     def mean_mm(sel):
-        v = [r[1] for r in rows if sel(r)]
+        v = [r[column] for r in rows if sel(r) and r[column] is not None]
         return 1000 * float(np.mean(v)) if v else float('nan')
-    first_pushed = next((r for r in rows if r[2] == 'pushed'), None)
-    return dict(initial=1000 * rows[0][1] if rows else float('nan'),
-                adapted=mean_mm(lambda r: r[2] == 'adapt' and r[3] >= 20),
-                pushed=1000 * first_pushed[1] if first_pushed else float('nan'),
-                readapted=mean_mm(lambda r: r[2] == 'pushed' and r[3] >= 20))
+
+    def first_mm(phase):
+        r = next((r for r in rows if r[2] == phase and r[column] is not None), None)
+        return 1000 * r[column] if r else float('nan')
+    return dict(initial=first_mm('adapt'), adapted=mean_mm(lambda r: r[2] == 'adapt' and r[3] >= 20),
+                pushed=first_mm('pushed'), readapted=mean_mm(lambda r: r[2] == 'pushed' and r[3] >= 20))
 
 
 def phase_marks(rows):

@@ -9,7 +9,7 @@ from geometry_msgs.msg import PointStamped
 
 from launch_scripts import grasps, timeseries
 from launch_scripts.duster_motion import DusterTask, task_targets
-from tbnpb_msgs.msg import GraspingState
+from tbnpb_msgs.msg import GraspingState, GraspState
 from tbnpb_msgs.srv import SetGraspState, SetParametricBias
 
 from .common import Series
@@ -50,6 +50,11 @@ class Session:
         self.sim = profile.get('simulator', '/pr2_sim').rstrip('/')
         self.truth = TipHistory('/tbnpb_sim/ground_truth/tool_tip')
         self.estimated = TipHistory('/tbnpb/estimated_tool_tip')
+        # what a real robot can score itself with: the tip perception measures
+        self.perceived = TipHistory('/tool_tip/measured')
+        self.perceived_error = None  # |perceived tip - target| [m] after the last reach(), None if unseen
+        self.grasp = None  # the simulator's ground-truth grasp (for the summaries)
+        rospy.Subscriber('/tbnpb_sim/ground_truth/grasp_state', GraspState, self.on_grasp, queue_size=5)
         self.state = None
         self.states = Series(['t', 'p0', 'p1', 'nearest', 'buffered', 'updates', 'mode'])
         self.collected = 0  # grasping-state messages seen: one per collected sample
@@ -63,6 +68,12 @@ class Session:
         p = list(msg.p) + [float('nan')] * 2
         self.states.add(msg.header.stamp.to_sec(), p[0], p[1], msg.nearest_label, msg.buffered_samples,
                         msg.update_count, msg.update_mode)
+
+    def on_grasp(self, msg):
+        self.grasp = msg
+
+    def grasp_label(self):
+        return self.grasp.label if self.grasp else '?'
 
     def on_estimate(self, msg):
         t = msg.header.stamp.to_sec()
@@ -109,9 +120,13 @@ class Session:
     def reach(self, target, settle=0.3):
         """Send one target and wait; then (actionlib state, result, |true tip - target| [m] or None)."""
         state, res = self.task.reach(target)
+        t_arrived = rospy.Time.now().to_sec()
         rospy.sleep(settle)
         latest = self.truth.latest()
         err = math.dist(latest[1], target) if latest else None
+        seen = self.perceived.latest()
+        # a tip measured once the arm had arrived, or none
+        self.perceived_error = math.dist(seen[1], target) if seen and seen[0] >= t_arrived else None
         return state, res, err
 
     def succeeded(self, state):
