@@ -385,7 +385,11 @@ class MusashiBridge {
         ms.commanded_length = commanded_lengths_;
       }
     }
-    js.header.stamp = now;
+    // the time of the measurement, as the muscle states: several states can arrive between two
+    // /clock messages of a fast simulation, and tf would drop all but the first at one stamp
+    const ros::Time measured =
+        s.utime > 0 && s.utime < 4000000000000000LL ? ros::Time().fromNSec(s.utime * 1000ULL) : now;
+    js.header.stamp = measured;
     js.name = s.joint_names;
     js.position = s.joint_angles;
     js_pub_.publish(js);
@@ -393,8 +397,7 @@ class MusashiBridge {
       ROS_INFO_THROTTLE(5.0, "musashi_bridge: no muscle_states until the conversion service has named the muscles");
       return;
     }
-    // the time of the measurement (MuscleStates.msg); ros::Time holds up to 2^32 s
-    ms.header.stamp = s.utime > 0 && s.utime < 4000000000000000LL ? ros::Time().fromNSec(s.utime * 1000ULL) : now;
+    ms.header.stamp = measured;  // MuscleStates.msg: the time of the measurement (ros::Time holds up to 2^32 s)
     ms.length = s.lengths;
     ms.tension = s.tensions;
     ms_pub_.publish(ms);
