@@ -260,16 +260,16 @@ void DusterWorld::applyForces(double dt) {
     dBodyAddTorque(stick_, -t.x(), -t.y(), -t.z());
   }
   if (grasp_joint_ && params_.grip == "compliant") {
-    // Springs towards the rest angles; a spring torque beyond the slip torque drags the rest
-    // angle along (a friction element in series with the spring).
+    // Springs towards the rest angles; a deflection beyond the slip angle drags the rest angle
+    // along (a friction element in series with the spring).
     const double angle[2] = {dJointGetUniversalAngle1(grasp_joint_), dJointGetUniversalAngle2(grasp_joint_)};
     const double rate[2] = {dJointGetUniversalAngle1Rate(grasp_joint_), dJointGetUniversalAngle2Rate(grasp_joint_)};
     const double k[2] = {params_.grip_stiffness_psi, params_.grip_stiffness_phi};
     double torque[2];
     for (int i = 0; i < 2; ++i) {
-      const double spring = k[i] * (angle[i] - grip_rest_[i]);
-      if (std::abs(spring) > params_.grip_slip_torque) {
-        grip_rest_[i] = angle[i] - std::copysign(params_.grip_slip_torque / k[i], spring);
+      const double deflection = angle[i] - grip_rest_[i];
+      if (std::abs(deflection) > params_.grip_slip_angle) {
+        grip_rest_[i] = angle[i] - std::copysign(params_.grip_slip_angle, deflection);
       }
       torque[i] = -k[i] * (angle[i] - grip_rest_[i]) - params_.grip_damping * rate[i];
     }

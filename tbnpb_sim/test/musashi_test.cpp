@@ -344,11 +344,33 @@ TEST(MusashiSim, TheFlexibleHandSagsAndAPushSlipsIt) {
   EXPECT_GT(sag.phi_tool, 2 * kDeg) << "the stick should sag in the hand of springs";
   EXPECT_LT(sag.phi_tool, 15 * kDeg);
   std::string why;
-  ASSERT_TRUE(sim.push(Eigen::Vector3d(0, 0, -15), 0.2, why)) << why;
+  ASSERT_TRUE(sim.push(Eigen::Vector3d(0, 0, -15), 0.2, why)) << why;  // deflects the grip beyond its 26 deg
   for (int i = 0; i < 3000; ++i) sim.step();
   const GraspState after = sim.grasp();
   EXPECT_GT(after.phi_tool - sag.phi_tool, 5 * kDeg) << "a hard push down should leave the stick further down";
   EXPECT_FALSE(sim.push(Eigen::Vector3d(0, std::nan(""), 0), 0.2, why));
+}
+
+TEST(MusashiSim, TheGraspHoldsThroughOrdinaryMoves) {
+  // Moves between postures of the task's range (the motors' full speed): the hand of springs
+  // swings but its rest angles stay (a grip that slipped here made the stage-2 data of a free
+  // grasp drift 30 deg over 30 moves). Less than 2 deg over 20 moves.
+  MusashiParams p;
+  p.initial = musashiWorkingPosture();
+  MusashiSim sim(urdf(), p);
+  std::string why;
+  ASSERT_TRUE(sim.setFreeGrasp("grasp3", why)) << why;
+  for (int i = 0; i < 1500; ++i) sim.step();
+  const GraspState g0 = sim.grasp();
+  for (int k = 0; k < 20; ++k) {
+    const std::vector<double> q = {-0.6 + 0.3 * (k % 3 - 1), 0.15 + 0.2 * (k % 2), 0.1 * (k % 4 - 1.5),
+                                   -0.9 - 0.3 * (k % 5) / 4.0, 0.2 * (k % 3 - 1)};
+    ASSERT_TRUE(sim.commandJoints(p.commanded_joints, q, why)) << why;
+    for (int i = 0; i < 1900; ++i) sim.step();
+  }
+  const GraspState g = sim.grasp();
+  EXPECT_LT(std::abs(g.phi_tool - g0.phi_tool), 2 * kDeg) << "phi drifted " << (g.phi_tool - g0.phi_tool) / kDeg;
+  EXPECT_LT(std::abs(g.psi_tool - g0.psi_tool), 2 * kDeg) << "psi drifted " << (g.psi_tool - g0.psi_tool) / kDeg;
 }
 
 TEST(MusashiSim, TheHeadCameraSeesTheCloth) {

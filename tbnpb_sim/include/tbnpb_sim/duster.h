@@ -5,7 +5,7 @@
 // The "connected" tool has a second 0.25 m stick on a compliant spring-damper joint.
 // A "compliant" grip (the MusashiLarm's flexible hand of springs) holds the stick instead on a
 // universal joint about the hand's z (psi) and y (phi) axes, sprung towards its rest angles;
-// a torque beyond grip_slip_torque moves the rest angle (the grasp slips).
+// a deflection beyond grip_slip_angle moves the rest angle (the grasp slips).
 // The tool lives in its own ODE world with a kinematic hand that follows the arm (the PR2), or in
 // the world of an ODE arm, held by that arm's hand body (the MusashiLarm: the tool loads the arm).
 #pragma once
@@ -49,8 +49,10 @@ struct DusterParams {
   std::string grip = "friction";
   double grip_stiffness_phi = 4.0;  // [N m / rad] compliant grip about the hand's y axis
   double grip_stiffness_psi = 4.0;  // [N m / rad] about the hand's z axis
-  double grip_damping = 0.08;       // [N m s / rad] about both
-  double grip_slip_torque = 1.2;    // [N m] beyond which a compliant grip's rest angle slips
+  double grip_damping = 0.25;       // [N m s / rad] about both (about half of critical)
+  // [rad] a compliant grip deflected beyond this from its rest angle slips (the rest angle is
+  // dragged along): the tool's swing in ordinary moves stays inside it, a push goes beyond
+  double grip_slip_angle = 0.45;
 };
 
 // A capsule (or sphere when length is 0) for the camera: centre, axis, radius, colour.
