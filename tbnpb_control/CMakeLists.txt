@@ -49,11 +49,18 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(tbnpb_control_optimizer_test test/optimizer_test.cpp)
   target_link_libraries(tbnpb_control_optimizer_test tbnpb_control_core)
   target_compile_options(tbnpb_control_optimizer_test PRIVATE -Wall -Wextra)
+  # The geometric model's test checks the MusashiLarm against tbnpb_sim's KDL tree kinematics
+  # (tbnpb_sim is a test dependency: its URDFs and libtbnpb_sim_core).
+  find_package(tbnpb_sim REQUIRED)
+  find_package(orocos_kdl REQUIRED)
   catkin_add_gtest(tbnpb_control_geometric_test test/geometric_model_test.cpp)
-  target_link_libraries(tbnpb_control_geometric_test tbnpb_control_core)
+  target_include_directories(tbnpb_control_geometric_test SYSTEM PRIVATE ${tbnpb_sim_INCLUDE_DIRS}
+                             ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(tbnpb_control_geometric_test tbnpb_control_core ${tbnpb_sim_LIBRARIES})
   target_compile_options(tbnpb_control_geometric_test PRIVATE -Wall -Wextra)
   target_compile_definitions(tbnpb_control_geometric_test PRIVATE
-                             TBNPB_TEST_URDF="${PROJECT_SOURCE_DIR}/../tbnpb_sim/urdf/pr2_arm.urdf")
+                             TBNPB_TEST_URDF="${tbnpb_sim_SOURCE_PREFIX}/urdf/pr2_arm.urdf"
+                             TBNPB_MUSASHI_URDF="${tbnpb_sim_SOURCE_PREFIX}/urdf/musashi_larm.urdf")
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch)
 
@@ -69,7 +76,23 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${LEARN}/train --data ${TD}/controller_test.bag --out ${TD}/controller_test.tbnpb --epochs 300
             --hidden-units 64 --hidden-layers 3 --lr 3e-3 --batch 100 --quiet
     DEPENDS make_kinematic_dataset train)
-  add_custom_target(tbnpb_control_test_data DEPENDS ${TD}/controller_test.tbnpb)
+  # A model of the MusashiLarm with the duster (l 0.5 m, phi 0 and 30 deg, psi 0) on its geometric
+  # model (wrist at 0) within +-0.35 rad of the working posture, for tbnpb_test's
+  # musashi_perception.test: the learning node and the controller need a model file even where
+  # the test runs the geometric baseline.
+  add_executable(make_geometric_data test/make_geometric_data.cpp)
+  target_link_libraries(make_geometric_data tbnpb_control_core)
+  target_compile_options(make_geometric_data PRIVATE -Wall -Wextra)
+  set(MUSASHI_JOINTS l_shoulder_p_joint,l_shoulder_r_joint,l_shoulder_y_joint,l_elbow_p_joint,l_elbow_y_joint)
+  add_custom_command(
+    OUTPUT ${TD}/musashi_test.tbnpb
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${TD}
+    COMMAND make_geometric_data --urdf ${tbnpb_sim_SOURCE_PREFIX}/urdf/musashi_larm.urdf --joints ${MUSASHI_JOINTS}
+            --centre -0.6,0.15,0,-0.9,0 --spread 0.35 --phi 0,30 --per-state 1500 --seed 4 --out ${TD}/musashi_test.csv
+    COMMAND ${LEARN}/train --data ${TD}/musashi_test.csv --joint-names ${MUSASHI_JOINTS} --frame base_link
+            --out ${TD}/musashi_test.tbnpb --epochs 300 --hidden-units 64 --hidden-layers 3 --lr 3e-3 --batch 100 --quiet
+    DEPENDS make_geometric_data train ${tbnpb_sim_SOURCE_PREFIX}/urdf/musashi_larm.urdf)
+  add_custom_target(tbnpb_control_test_data DEPENDS ${TD}/controller_test.tbnpb ${TD}/musashi_test.tbnpb)
   add_dependencies(tests tbnpb_control_test_data)
   find_package(rostest REQUIRED)
   add_rostest(test/controller.test ARGS test_data:=${TD} DEPENDENCIES tbnpb_control_test_data)

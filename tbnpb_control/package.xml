@@ -21,5 +21,6 @@
   <exec_depend>rospy</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>tbnpb_sim</test_depend>
+  <test_depend>liborocos-kdl-dev</test_depend>
   <test_depend>actionlib</test_depend>
 </package>

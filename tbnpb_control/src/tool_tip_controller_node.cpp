@@ -6,8 +6,12 @@
 // Action      ~reach (tbnpb_msgs/ReachToolTip)
 // The model comes from ~model_path (the file the learning node uses) and is reloaded when the
 // file changes (checked every ~model_check_period s; point it at the learning node's
-// ~adapted_model_path to follow the weight updater). ~mode geometric solves with the geometric baseline instead (a
-// rigid tool of ~geometric_l_tool / ~geometric_phi_tool on the URDF's kinematics).
+// ~adapted_model_path to follow the weight updater). The robot is whatever the model names:
+// dim(u) and the joints come from the model file, the limits from robot_description.
+// ~mode geometric solves with the geometric baseline instead: a rigid tool of ~geometric_l_tool /
+// ~geometric_phi_tool / ~geometric_psi_tool in ~tool_frame (r_gripper_tool_frame) on the URDF's
+// chain from the model frame; joints of that chain that are not in u follow their measured
+// position (the PR2's torso) unless ~geometric_fixed_joints (name: position) holds them.
 #include <actionlib/server/simple_action_server.h>
 #include <geometry_msgs/PointStamped.h>
 #include <ros/ros.h>
@@ -24,6 +28,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <mutex>
 
@@ -51,6 +56,7 @@ class ToolTipController {
     pnh_.param("alpha", defaults_.alpha, 0.0);
     pnh_.param("refine", defaults_.refine, false);
     pnh_.param<std::string>("mode", mode_, "tbnpb");
+    pnh_.param<std::string>("tool_frame", tool_frame_, "r_gripper_tool_frame");
     pnh_.param("geometric_l_tool", tool_.l_tool, 0.5);
     pnh_.param("geometric_phi_tool", tool_.phi_tool, 0.0);
     pnh_.param("geometric_psi_tool", tool_.psi_tool, 0.0);
@@ -61,10 +67,14 @@ class ToolTipController {
           stream_rate > 0)) {
       throw std::runtime_error("durations, tolerances and ~stream_rate must be > 0");
     }
-    const std::string why = defaults_.validate(7);
-    if (!why.empty() && why.find("reference") == std::string::npos) throw std::runtime_error(why);
+    if (!pnh_.getParam("geometric_fixed_joints", fixed_joints_) && pnh_.hasParam("geometric_fixed_joints")) {
+      throw std::runtime_error("'~geometric_fixed_joints' must map joint names to positions [rad]");
+    }
     std::string error;
     if (!reloadModel(error)) throw std::runtime_error(error);
+    // The optimiser's settings against the model's dim(u); goals bring their own reference.
+    const std::string why = defaults_.validate(model_->dimU());
+    if (!why.empty() && why.find("reference") == std::string::npos) throw std::runtime_error(why);
     readLimits();
 
     command_pub_ = nh_.advertise<trajectory_msgs::JointTrajectory>("command", 1);
@@ -82,8 +92,9 @@ class ToolTipController {
     server_ = std::make_unique<actionlib::SimpleActionServer<tbnpb_msgs::ReachToolTipAction>>(
         pnh_, "reach", [this](const tbnpb_msgs::ReachToolTipGoalConstPtr& g) { execute(g); }, false);
     server_->start();
-    ROS_INFO("tool_tip_controller: model %s, %zu joints, frame %s", model_path_.c_str(), model_->joint_names.size(),
-             model_->frame_id.c_str());
+    ROS_INFO("tool_tip_controller: model %s, %zu joints, frame %s, mode %s%s", model_path_.c_str(),
+             model_->joint_names.size(), model_->frame_id.c_str(), mode_.c_str(),
+             geometric_ ? (", tool frame " + tool_frame_).c_str() : "");
   }
 
  private:
@@ -98,6 +109,15 @@ class ToolTipController {
     }
     if (mode_ == "geometric") {
       geometric_ = std::make_unique<GeometricModel>(xml, model_->frame_id, tool_frame_, model_->joint_names);
+      for (const auto& [name, position] : fixed_joints_) {
+        if (!std::isfinite(position) || !geometric_->setHeldJoint(name, position)) {
+          throw std::runtime_error("'~geometric_fixed_joints': " + name + " is not a joint of the chain " +
+                                   model_->frame_id + " -> " + tool_frame_ +
+                                   " outside u, or its position is not finite");
+        }
+      }
+    } else if (!fixed_joints_.empty()) {
+      ROS_WARN("tool_tip_controller: '~geometric_fixed_joints' is ignored outside the geometric mode");
     }
     const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
     if (!urdf) throw std::runtime_error("robot_description is not a valid URDF");
@@ -125,6 +145,12 @@ class ToolTipController {
       auto m = std::make_shared<const tbnpb::TbnpbModel>(tbnpb::loadModel(model_path_));
       if (m->joint_names.empty()) {
         error = "model " + model_path_ + " has no joint names";
+        return false;
+      }
+      // The limits, the geometric chain and the commands were set up for the first model's
+      // joints and frame: a model of another robot needs a restart.
+      if (model_ && (m->joint_names != model_->joint_names || m->frame_id != model_->frame_id)) {
+        error = "model " + model_path_ + " names other joints or another frame than the loaded one";
         return false;
       }
       std::lock_guard<std::mutex> lock(mutex_);
@@ -155,6 +181,7 @@ class ToolTipController {
     have_u_ = true;
     if (geometric_) {
       for (const auto& held : geometric_->heldJoints()) {
+        if (fixed_joints_.count(held)) continue;  // held where ~geometric_fixed_joints says
         const auto it = std::find(msg->name.begin(), msg->name.end(), held);
         if (it != msg->name.end())
           geometric_->setHeldJoint(held, msg->position[static_cast<size_t>(it - msg->name.begin())]);
@@ -391,6 +418,7 @@ class ToolTipController {
   geometry_msgs::PointStamped stream_target_;
   std::string mode_ = "tbnpb", tool_frame_ = "r_gripper_tool_frame";
   RigidTool tool_;
+  std::map<std::string, double> fixed_joints_;  // ~geometric_fixed_joints
   std::unique_ptr<GeometricModel> geometric_;
   ros::Publisher command_pub_;
   ros::Subscriber js_sub_, state_sub_, target_sub_;

@@ -8,6 +8,11 @@
   <arg name="real_time_factor" default="1.0" doc="0 = as fast as possible (needs use_sim_time)"/>
   <arg name="camera_rate" default="15.0" doc="[Hz] of the head camera's cloud"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0" doc="the simulator's and the bridge's LCM"/>
+  <arg name="grasp_name" default="" doc="grasp1..grasp4 (a free grasp), or empty for the geometric grasp below"/>
+  <arg name="phi_tool" default="0.5236" doc="[rad] of the geometric grasp"/>
+  <arg name="psi_tool" default="0.0" doc="[rad] of the geometric grasp"/>
+  <arg name="seed" default="1"/>
+  <arg name="free_grasp_seed" default="1" doc="grasp1..grasp4 are drawn from it"/>
   <arg name="respawn" default="false" doc="restart the simulator when it dies (tests of the bridge)"/>
   <arg name="output" default="log"/>
 
@@ -17,6 +22,11 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="camera_rate" value="$(arg camera_rate)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="grasp_name" value="$(arg grasp_name)"/>
+    <arg name="phi_tool" value="$(arg phi_tool)"/>
+    <arg name="psi_tool" value="$(arg psi_tool)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="free_grasp_seed" value="$(arg free_grasp_seed)"/>
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="output" value="$(arg output)"/>
   </include>

@@ -8,6 +8,7 @@ models:
   real: stage2.tbnpb       # fine-tuned on the real profile
 frame: base_link
 simulator: /pr2_sim            # its services and initial_positions
+command: /r_arm_controller/command   # the arm's trajectory command
 # adapt_push's push: 8 N down in the gripper frame for 0.1 s (the grasp slips)
 push: {force: [0.0, 0.0, -8.0], frame: r_gripper_tool_frame, duration: 0.1}
 joints: [r_shoulder_pan_joint, r_shoulder_lift_joint, r_upper_arm_roll_joint, r_elbow_flex_joint,

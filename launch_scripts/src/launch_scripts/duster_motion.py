@@ -3,9 +3,13 @@
 From a reference point r in the base frame the tip alternately moves `dy` in y, then `dxz` in
 (x, z) and back; after `y_span` in y the y direction reverses. One cycle goes out and back in y.
 """
+import math
+
+import rospy
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Point, PointStamped
 
+from launch_scripts.robot_model import ARM_JOINTS
 from tbnpb_msgs.goal_client import GoalClient
 from tbnpb_msgs.msg import ReachToolTipAction, ReachToolTipGoal
 
@@ -24,8 +28,22 @@ def task_parameters(task):
     t['dxz'] = [float(v) for v in t['dxz']]
     for k in ('dy', 'y_span', 'y_direction', 'alpha'):
         t[k] = float(t[k])
+    if t.get('reference_posture') is not None:
+        t['reference_posture'] = [float(v) for v in t['reference_posture']]
+        if not t['reference_posture'] or not all(math.isfinite(v) for v in t['reference_posture']):
+            raise ValueError('the duster task\'s reference_posture needs one finite angle [rad] per joint of u')
     task_targets(t)  # refuses bad steps
     return t
+
+
+def initial_posture(simulator='/pr2_sim', joints=ARM_JOINTS):
+    """The simulator's initial posture (`<simulator>/initial_positions`, a map joint -> angle) of
+    `joints`, in their order: the duster task's default reference posture. [] when the parameter
+    does not name every joint (the task then has no reference posture). Needs rospy.init_node."""
+    init = rospy.get_param(simulator.rstrip('/') + '/initial_positions', {})
+    if not isinstance(init, dict) or not all(j in init for j in joints):
+        return []
+    return [float(init[j]) for j in joints]
 
 
 def task_targets(task, reference=None, cycles=1):

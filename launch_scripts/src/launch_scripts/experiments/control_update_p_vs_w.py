@@ -40,8 +40,9 @@ def graph_args(args, profile, run):
     return a
 
 
-def move_arm(joints, posture, duration=3.0):
-    pub = rospy.Publisher('/r_arm_controller/command', JointTrajectory, queue_size=1, latch=True)
+def move_arm(joints, posture, duration=3.0, topic='/r_arm_controller/command'):
+    """Sends the arm to a posture on the robot's command topic (the profile's `command`) and waits."""
+    pub = rospy.Publisher(topic, JointTrajectory, queue_size=1, latch=True)
     msg = JointTrajectory(joint_names=list(joints))
     msg.points = [JointTrajectoryPoint(positions=list(posture), time_from_start=rospy.Duration(duration))]
     pub.publish(msg)
@@ -70,7 +71,7 @@ def run_one(session, args, out, run):
         k += 1
     session.configure(enabled=False)
     other = session.profile['other_posture']
-    move_arm(session.profile['joints'], other)
+    move_arm(session.profile['joints'], other, topic=session.profile.get('command', '/r_arm_controller/command'))
     session.task.reference_posture = list(other)
     for x in other_targets:
         reach(x, 'other')

@@ -1,0 +1,91 @@
+<launch>
+  <!-- The whole tbnpb graph on the simulated MusashiLarm: simulator -> perception -> learning -> control,
+       the nodes of tbnpb_graph.launch with the MusashiLarm's topics, frames and tool.
+         musashi.launch (tbnpb_sim)          musashi_sim (muscles over LCM), conversion, bridge:
+                                             /musashi/joint_states, tf, /head_camera/depth_registered/points
+         tool_tip_perception (nodelets)      /tool_tip/measured
+         /tbnpb/learning (tbnpb_learning)    p online from /musashi/command, /tbnpb/grasping_state, ...
+         /tbnpb/controller (tbnpb_control)   action /tbnpb/controller/reach -> /musashi/command
+       The experiments with the profile musashi (config/profiles/musashi.yaml) include this file. -->
+  <arg name="model_path" default="" doc="the TBNPB model (required; launch_scripts/train_models writes models/musashi_stage{1,2}.tbnpb)"/>
+  <arg name="controller_model_path" default="$(arg model_path)"
+       doc="the model file the controller follows (the learning node's adapted_model_path in mode W)"/>
+  <arg name="adapted_model_path" default=""/>
+  <arg name="model_check_period" default="1.0" doc="[s] the controller checks its model file this often"/>
+  <!-- as tbnpb_graph.launch: the refined line search with 30 iterations (refine:=false
+       iterations:=10 are the paper's settings) -->
+  <arg name="refine" default="true"/>
+  <arg name="iterations" default="30"/>
+  <arg name="state_path" default=""/>
+  <arg name="initial_label" default="" doc="the trained state p starts at (empty: the PB table's centre)"/>
+  <arg name="mode" default="p" doc="updater mode: p (the method) or W (the baseline)"/>
+  <arg name="controller_mode" default="tbnpb"
+       doc="tbnpb (the method), or geometric: the paper's geometric baseline (l 500 mm, phi 30 deg, psi 0)"/>
+  <arg name="grasp_name" default="" doc="grasp1..grasp4 (a free grasp of the flexible hand), or empty: phi_tool / psi_tool"/>
+  <arg name="phi_tool" default="0.5236" doc="[rad] of the geometric grasp (l_tool 0.5 m)"/>
+  <arg name="psi_tool" default="0.0" doc="[rad]"/>
+  <arg name="camera_rate" default="15.0" doc="[Hz] of the Astra S cloud"/>
+  <arg name="use_sim_time" default="false"/>
+  <arg name="real_time_factor" default="1.0"/>
+  <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0" doc="the simulator's and the bridge's LCM (a port per graph)"/>
+  <arg name="seed" default="1"/>
+  <arg name="free_grasp_seed" default="1" doc="grasp1..grasp4 are drawn from it (the stage-2 data: 1)"/>
+  <arg name="perception" default="true" doc="false: the learning node sees the simulator's ground truth instead"/>
+  <!-- the muscles hold the arm 0.2-0.5 deg off the command near the working posture and, at the
+       duster task's reference points (the elbow bent to about -2 rad), up to 3.6 deg off the elbow's
+       (measured, test/rostest/musashi_perception.test): the PR2's 0.01 rad would wait out
+       arrival_timeout on most moves -->
+  <arg name="arrival_tolerance" default="0.07" doc="[rad] the controller counts the arm arrived this close"/>
+  <arg name="output" default="log"/>
+
+  <include file="$(find tbnpb_sim)/launch/musashi.launch">
+    <arg name="use_sim_time" value="$(arg use_sim_time)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="camera_rate" value="$(arg camera_rate)"/>
+    <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="grasp_name" value="$(arg grasp_name)"/>
+    <arg name="phi_tool" value="$(arg phi_tool)"/>
+    <arg name="psi_tool" value="$(arg psi_tool)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="free_grasp_seed" value="$(arg free_grasp_seed)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <!-- the same cloth as the PR2's: the tip lies 2/3 of a cloth ball's radius (25 mm) behind the
+       surface the camera sees -->
+  <include if="$(arg perception)" file="$(find tbnpb_perception)/launch/tool_tip_perception.launch">
+    <arg name="input" value="/head_camera/depth_registered/points"/>
+    <arg name="surface_offset" value="0.0167"/>
+  </include>
+  <!-- u is the command (the muscles do not reach the commanded angles exactly; the model maps
+       commands, as the paper's theta_ref) -->
+  <include file="$(find tbnpb_learning)/launch/learning.launch">
+    <arg name="model_path" value="$(arg model_path)"/>
+    <arg name="adapted_model_path" value="$(arg adapted_model_path)"/>
+    <arg name="state_path" value="$(arg state_path)"/>
+    <arg name="initial_label" value="$(arg initial_label)"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="command_source" value="command"/>
+    <arg name="command" value="/musashi/command"/>
+    <arg name="joint_states" value="/musashi/joint_states"/>
+    <arg name="measured_tip" value="$(eval '/tool_tip/measured' if arg('perception') else '/tbnpb_sim/ground_truth/tool_tip')"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <include file="$(find tbnpb_control)/launch/tool_tip_controller.launch">
+    <arg name="model_path" value="$(arg controller_model_path)"/>
+    <arg name="command" value="/musashi/command"/>
+    <arg name="joint_states" value="/musashi/joint_states"/>
+    <arg name="model_check_period" value="$(arg model_check_period)"/>
+    <arg name="refine" value="$(arg refine)"/>
+    <arg name="iterations" value="$(arg iterations)"/>
+    <arg name="arrival_tolerance" value="$(arg arrival_tolerance)"/>
+    <arg name="mode" value="$(arg controller_mode)"/>
+    <arg name="tool_frame" value="l_hand_tool_frame"/>
+    <arg name="geometric_l_tool" value="0.5"/>
+    <arg name="geometric_phi_tool" value="0.5236"/>
+    <arg name="geometric_psi_tool" value="0.0"/>
+    <!-- the baseline knows u only, as TBNPB does: the springy wrist is taken straight -->
+    <arg name="geometric_fixed_joints"
+         value="$(eval '{l_wrist_r_joint: 0.0, l_wrist_p_joint: 0.0}' if controller_mode == 'geometric' else '{}')"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+</launch>

@@ -1,0 +1,233 @@
+#!/usr/bin/python3
+"""Perception, the controller and the learning node on the simulated MusashiLarm (musashi_perception.test).
+
+The graph is launch_scripts/launch/musashi_graph.launch on wall time: the musculoskeletal arm
+(muscles over LCM), the tip perception on the Astra S cloud, the learning node reading
+/musashi/command, the controller in the geometric mode (/tbnpb/controller) and, beside it, one in
+the TBNPB mode (/tbnpb/controller_tbnpb) with tbnpb_control's test model of the MusashiLarm.
+
+Bounds, from what was measured here (7 grasps x 3 postures, each the mean of ~10 frames):
+- perception, /tool_tip/measured against /tbnpb_sim/ground_truth/tool_tip: 4-12 mm in 20 of the 21
+  cases (median 7.7-7.8 mm over three runs), 30-31 mm in one (l500_phi60_psi30 at the other
+  posture: the centroid of what is seen sits 30 mm above the true one, the cloth's lower part is
+  not seen). Each case below PERCEPTION_BOUND (45 mm: the worst partly hidden cloth seen while
+  choosing the postures was 41 mm, grasp3 with the elbow at -1.9 rad), the median below
+  PERCEPTION_MEDIAN_BOUND (15 mm). At the duster task's corners 4-5 mm. The PR2's perception
+  alone: a few mm to ~2 cm.
+- the geometric baseline (a rigid stick at phi 30 deg on the URDF, the wrist straight) against the
+  simulated tip: 70-125 mm, mostly down: the flexible hand sags ~5 deg under the stick, the
+  springy wrist ~4 deg; below GEOMETRIC_BOUND (200 mm). A wrong tool frame or a flipped phi would
+  put it ~0.5 m off.
+"""
+import math
+import statistics
+import time
+import unittest
+
+import actionlib
+import rospy
+import rostest
+import yaml
+from geometry_msgs.msg import PointStamped
+from sensor_msgs.msg import JointState
+
+from launch_scripts import duster_motion
+from tbnpb_msgs.goal_client import GoalClient
+from tbnpb_msgs.msg import GraspingState, ReachToolTipAction, ReachToolTipGoal, ReachToolTipResult
+from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, MoveAndSettle, SetGraspState
+
+WAIT = 30.0  # [s] for the graph's start-up and every single wait below
+JOINTS = ['l_shoulder_p_joint', 'l_shoulder_r_joint', 'l_shoulder_y_joint', 'l_elbow_p_joint', 'l_elbow_y_joint']
+WORKING = [-0.6, 0.15, 0.0, -0.9, 0.0]  # tbnpb_sim/config/musashi_sim.yaml
+# The working posture, the arm stretched further out (the tip at (1.0, 0.25, -0.15) m with the
+# tool at phi 30) and the profile's other posture (launch_scripts/config/profiles/musashi.yaml):
+# the tip in view for every grasp below.
+POSTURES = {'working': WORKING, 'forward': [-0.84, 0.15, -0.22, -0.93, 0.05], 'other': [-0.2, 0.5, -0.4, -1.4, 0.5]}
+GRASPS = [dict(grasp_name=g) for g in ('grasp1', 'grasp2', 'grasp3', 'grasp4')] + [
+    dict(l_tool=0.5, phi_tool=math.radians(30), psi_tool=0.0),
+    dict(l_tool=0.5, phi_tool=math.radians(60), psi_tool=math.radians(30)),
+    dict(l_tool=0.5, phi_tool=0.0, psi_tool=math.radians(-30))]
+FRAMES = 5  # at least this many measured tips per case (5 Hz camera, COLLECT s)
+COLLECT = 2.0  # [s] of frames per case, after the cloth has settled
+PERCEPTION_BOUND = 0.045  # [m] see the docstring
+PERCEPTION_MEDIAN_BOUND = 0.015  # [m]
+GEOMETRIC_BOUND = 0.200  # [m]
+GOAL_TOLERANCE = 0.03  # [m] the controller's goal_tolerance (tbnpb_control/config/controller.yaml)
+IK_TOLERANCE = 0.005  # [m] the geometric IK on targets the arm reaches: 0.1 mm measured
+ARRIVAL = 0.07  # [rad] the controllers' arrival_tolerance in this graph
+
+
+def label(g):
+    if 'grasp_name' in g:
+        return g['grasp_name']
+    return 'l%d_phi%d_psi%d' % (round(1e3 * g['l_tool']), round(math.degrees(g['phi_tool'])),
+                                round(math.degrees(g['psi_tool'])))
+
+
+class MusashiPerception(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('test_musashi_perception')
+        cls.measured, cls.truth, cls.estimated, cls.states = [], [], [], []
+        rospy.Subscriber('/tool_tip/measured', PointStamped, cls.measured.append, queue_size=50)
+        rospy.Subscriber('/tbnpb_sim/ground_truth/tool_tip', PointStamped, cls.truth.append, queue_size=50)
+        rospy.Subscriber('/tbnpb/estimated_tool_tip', PointStamped, cls.estimated.append, queue_size=50)
+        rospy.Subscriber('/tbnpb/grasping_state', GraspingState, cls.states.append, queue_size=50)
+        for srv in ('/musashi_sim/move_and_settle', '/musashi_sim/set_grasp_state', '/tbnpb/learning/estimate'):
+            rospy.wait_for_service(srv, timeout=WAIT)
+        cls.move = rospy.ServiceProxy('/musashi_sim/move_and_settle', MoveAndSettle)
+        cls.set_grasp = rospy.ServiceProxy('/musashi_sim/set_grasp_state', SetGraspState)
+        cls.estimate = rospy.ServiceProxy('/tbnpb/learning/estimate', EstimateToolTip)
+        cls.geometric = GoalClient('/tbnpb/controller/reach', ReachToolTipAction)
+        cls.tbnpb = GoalClient('/tbnpb/controller_tbnpb/reach', ReachToolTipAction)
+        assert cls.geometric.wait_for_server(WAIT), 'no /tbnpb/controller/reach'
+        assert cls.tbnpb.wait_for_server(WAIT), 'no /tbnpb/controller_tbnpb/reach'
+        with open(rospy.get_param('~task')) as f:
+            cls.task = duster_motion.task_parameters(yaml.safe_load(f))
+
+    # helpers
+
+    def grasp(self, g):
+        r = self.set_grasp(**g)
+        self.assertTrue(r.success, '%s: %s' % (label(g), r.message))
+
+    def joints(self):
+        js = rospy.wait_for_message('/musashi/joint_states', JointState, timeout=WAIT)
+        q = dict(zip(js.name, js.position))
+        return [q[j] for j in JOINTS]
+
+    def latest_truth(self):
+        deadline = time.monotonic() + WAIT
+        while not self.truth and time.monotonic() < deadline:
+            rospy.sleep(0.05)
+        self.assertTrue(self.truth, 'no ground truth on /tbnpb_sim/ground_truth/tool_tip')
+        p = self.truth[-1].point
+        return (p.x, p.y, p.z)
+
+    def perceived_error(self):
+        """Mean |measured - true| [m] over COLLECT s of frames seen from now, and their count."""
+        start = rospy.Time.now()
+        rospy.sleep(COLLECT)
+        truth = self.latest_truth()
+        seen = [m.point for m in list(self.measured) if m.header.stamp > start]
+        errors = [math.dist((p.x, p.y, p.z), truth) for p in seen]
+        return (sum(errors) / len(errors) if errors else float('inf')), len(errors)
+
+    def reach(self, client, target, execute=True, timeout=60.0):
+        g = ReachToolTipGoal(execute=execute)
+        g.target.header.frame_id = 'base_link'
+        g.target.point.x, g.target.point.y, g.target.point.z = target
+        goal = client.call(g, timeout)
+        self.assertFalse(goal.timed_out, 'no result for %s within %.0f s' % (target, timeout))
+        return goal
+
+    # tests
+
+    def test_1_perception_against_ground_truth(self):
+        # move_and_settle before anything sends /musashi/command: once the bridge has a command,
+        # it re-sends it at 10 Hz and pulls the arm back from where move_and_settle put it
+        errors = {}
+        for g in GRASPS:
+            self.grasp(g)
+            for name, q in POSTURES.items():
+                r = self.move(joint_names=JOINTS, positions=q, move_time=1.5, settle_time=1.5)
+                self.assertTrue(r.success, r.message)
+                self.assertFalse(r.clamped, '%s is within the limits' % name)
+                rospy.sleep(0.3)  # the camera renders again after the call
+                e, n = self.perceived_error()
+                self.assertGreaterEqual(n, FRAMES, '%s at %s: %d measured tips in %.1f s (the tip out of view?)' % (
+                    label(g), name, n, COLLECT))
+                errors[(label(g), name)] = e
+        for (g, name), e in sorted(errors.items()):
+            rospy.loginfo('musashi_perception: %s at %s: %.1f mm', g, name, 1e3 * e)
+        worst = max(errors, key=errors.get)
+        median = statistics.median(errors.values())
+        rospy.loginfo('musashi_perception: %d cases, median %.1f mm, worst %.1f mm (%s at %s)', len(errors),
+                      1e3 * median, 1e3 * errors[worst], *worst)
+        self.assertLess(errors[worst], PERCEPTION_BOUND, 'perception: %.1f mm off at %s, %s' % (
+            1e3 * errors[worst], *worst))
+        self.assertLess(median, PERCEPTION_MEDIAN_BOUND, 'perception: median %.1f mm' % (1e3 * median))
+
+    def test_2_geometric_baseline_moves_the_arm(self):
+        self.grasp(dict(l_tool=0.5, phi_tool=math.radians(30), psi_tool=0.0))  # the baseline's own tool
+        before = self.joints()
+        target = (1.0, 0.25, -0.15)  # the arm stretched forward (POSTURES['forward'])
+        goal = self.reach(self.geometric, target)
+        res = goal.result
+        self.assertEqual(goal.status, actionlib.GoalStatus.SUCCEEDED, goal.text)
+        self.assertEqual(res.error_code, ReachToolTipResult.SUCCESS, res.message)
+        self.assertIn('geometric', res.message)
+        self.assertEqual(list(res.joint_names), JOINTS, 'the model names the 5 commanded joints')
+        self.assertLess(res.tip_error, IK_TOLERANCE, res.message)
+        rospy.sleep(1.5)  # the arm and the cloth settle
+        after = self.joints()
+        moved = max(abs(a - b) for a, b in zip(after, before))
+        self.assertGreater(moved, 0.1, 'the arm moved only %.3f rad' % moved)
+        off = max(abs(a - c) for a, c in zip(after, res.command))
+        self.assertLess(off, ARRIVAL, 'the arm is %.1f deg from the command' % math.degrees(off))
+        err = math.dist(self.latest_truth(), target)
+        rospy.loginfo('musashi_perception: geometric baseline at %s: the simulated tip %.1f mm off, the arm %.2f deg '
+                      'from the command', target, 1e3 * err, math.degrees(off))
+        self.assertLess(err, GEOMETRIC_BOUND, 'the geometric baseline ended %.1f mm from the target' % (1e3 * err))
+
+    def test_3_duster_task_reachable_and_in_view(self):
+        # every target of the task (launch_scripts/config/musashi_duster_task.yaml), planned by the
+        # geometric mode from the working posture's neighbourhood
+        worst_ik, worst_dev = 0.0, 0.0
+        for target in sorted(set(duster_motion.task_targets(self.task))):
+            goal = self.reach(self.geometric, target, execute=False)
+            res = goal.result
+            self.assertEqual(goal.status, actionlib.GoalStatus.SUCCEEDED, '%s: %s' % (target, goal.text))
+            worst_ik = max(worst_ik, res.tip_error)
+            worst_dev = max(worst_dev, max(abs(a - b) for a, b in zip(res.command, WORKING)))
+        rospy.loginfo('musashi_perception: the task\'s targets planned within %.2f mm, at most %.2f rad from the '
+                      'working posture', 1e3 * worst_ik, worst_dev)
+        self.assertLess(worst_ik, IK_TOLERANCE, 'a task target is %.1f mm out of reach' % (1e3 * worst_ik))
+        # executed at the extremes of the motion, the tip stays in the camera's view
+        x0, y0, z0 = self.task['reference']
+        dy = self.task['y_direction'] * self.task['y_span']
+        dx, dz = self.task['dxz']
+        for target in [(x0, y0, z0), (x0, y0 + dy, z0), (x0 + dx, y0 + dy, z0 + dz), (x0 + dx, y0, z0 + dz)]:
+            goal = self.reach(self.geometric, target)
+            self.assertEqual(goal.status, actionlib.GoalStatus.SUCCEEDED, '%s: %s' % (target, goal.text))
+            rospy.sleep(1.0)  # the cloth settles
+            e, n = self.perceived_error()
+            rospy.loginfo('musashi_perception: task target (%.2f, %.2f, %.2f) executed: perception %.1f mm off '
+                          '(%d frames)', *target, 1e3 * e, n)
+            where = '(%.2f, %.2f, %.2f)' % target
+            self.assertGreaterEqual(n, FRAMES, 'the tip at the task target %s out of view' % where)
+            self.assertLess(e, PERCEPTION_BOUND, 'perception %.1f mm off at the task target %s' % (1e3 * e, where))
+
+    def test_4_tbnpb_mode_and_the_learning_node(self):
+        info = rospy.ServiceProxy('/tbnpb/learning/get_model_info', GetModelInfo)()
+        self.assertTrue(info.success, info.message)
+        self.assertEqual(list(info.joint_names), JOINTS)
+        self.assertEqual(info.dim_u, 5)
+        # a target the model says the arm reaches near the working posture
+        r = self.estimate(u=[a + b for a, b in zip(WORKING, [-0.15, 0.1, -0.1, 0.1, 0.1])], p=[])
+        self.assertTrue(r.success, r.message)
+        target = (r.tip.x, r.tip.y, r.tip.z)
+        before = self.joints()
+        n_estimates = len(self.estimated)
+        goal = self.reach(self.tbnpb, target)
+        res = goal.result
+        self.assertEqual(goal.status, actionlib.GoalStatus.SUCCEEDED, goal.text)
+        self.assertLess(res.tip_error, GOAL_TOLERANCE, res.message)
+        moved = max(abs(a - b) for a, b in zip(self.joints(), before))
+        self.assertGreater(moved, 0.05, 'the TBNPB mode moved the arm only %.3f rad' % moved)
+        # the learning node took the controller's command as u: estimates of it in the model frame
+        deadline = time.monotonic() + WAIT
+        while len(self.estimated) == n_estimates and time.monotonic() < deadline:
+            rospy.sleep(0.1)
+        self.assertGreater(len(self.estimated), n_estimates, 'no /tbnpb/estimated_tool_tip after a command')
+        est = self.estimated[-1]
+        self.assertEqual(est.header.frame_id, 'base_link')
+        d = math.dist((est.point.x, est.point.y, est.point.z), (res.estimated_tip.point.x, res.estimated_tip.point.y,
+                                                                res.estimated_tip.point.z))
+        # the learning node's p (the same initial state) and the controller's: the same estimate
+        self.assertLess(d, 1e-3, 'the learning node estimates %.1f mm from the controller' % (1e3 * d))
+
+
+if __name__ == '__main__':
+    rostest.rosrun('tbnpb_test', 'musashi_perception', MusashiPerception)
