@@ -21,6 +21,8 @@
   <arg name="reference_spread" default="0.1" doc="[m] musculoskeletal: the other reference points lie within this of the task's"/>
   <arg name="settle" default="1.5" doc="[s] musculoskeletal: simulated time after each move (the muscles' motors pace it)"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
+  <arg name="task" default="$(find launch_scripts)/config/musashi_duster_task.yaml"
+       doc="musculoskeletal: the duster task's geometry (train_models passes it, so its recipe notices a change)"/>
   <arg name="geometric" value="$(eval simulator == 'geometric')"/>
 
   <group if="$(arg geometric)">
@@ -65,7 +67,7 @@
     <rosparam param="joints">[l_shoulder_p_joint, l_shoulder_r_joint, l_shoulder_y_joint, l_elbow_p_joint, l_elbow_y_joint]</rosparam>
     <param name="postures" value="$(eval 'walk' if simulator == 'geometric' else 'task')"/>
     <param name="source" value="$(eval 'ground_truth' if simulator == 'geometric' else 'perception')"/>
-    <rosparam unless="$(arg geometric)" ns="task" file="$(find launch_scripts)/config/musashi_duster_task.yaml" command="load"/>
+    <rosparam unless="$(arg geometric)" ns="task" file="$(arg task)" command="load"/>
     <param name="references" value="$(arg references)"/>
     <param name="reference_spread" value="$(arg reference_spread)"/>
     <param name="out_csv" value="$(arg out_csv)"/>
