@@ -26,7 +26,7 @@ catkin_package(
 # the PR2 simulator, and the MusashiLarm (muscles, joint-muscle mapping, ODE arm). No ROS (kdl_parser
 # itself links rosconsole, not roscpp).
 add_library(tbnpb_sim_core src/robot_model.cpp src/duster.cpp src/camera.cpp src/pr2_sim.cpp
-                           src/tree_kinematics.cpp src/kinematic_tool.cpp src/musashi_muscles.cpp src/musashi_sim.cpp)
+                           src/scene.cpp src/tree_kinematics.cpp src/kinematic_tool.cpp src/musashi_muscles.cpp src/musashi_sim.cpp)
 target_include_directories(tbnpb_sim_core PUBLIC include)
 target_include_directories(tbnpb_sim_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS}
                            ${orocos_kdl_INCLUDE_DIRS} ${kdl_parser_INCLUDE_DIRS})

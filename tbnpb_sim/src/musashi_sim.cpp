@@ -1,5 +1,7 @@
 #include "tbnpb_sim/musashi_sim.h"
 
+#include "tbnpb_sim/scene.h"
+
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
@@ -509,29 +511,9 @@ std::vector<Primitive> MusashiSim::scene() const {
   std::vector<Primitive> s = static_scene_;
   for (const auto& lv : visuals_->visuals()) {
     const int i = kin_->linkIndex(lv.first);
-    if (i < 0) continue;
-    const Eigen::Isometry3d link = bodyPose(link_body_[i]) * link_offset_[i];
-    for (const Shape& sh : lv.second) {
-      const Eigen::Isometry3d pose = link * sh.origin;
-      switch (sh.type) {
-        case Shape::kBox:
-          s.push_back(Primitive::box(pose, sh.size, sh.color));
-          break;
-        case Shape::kCylinder: {
-          const double r = sh.size.x(), len = std::max(0.0, sh.size.y() - 2 * r);
-          s.push_back(Primitive::capsule(pose.translation(), pose.linear().col(2), r, len, sh.color));
-          break;
-        }
-        case Shape::kSphere:
-          s.push_back(Primitive::sphere(pose.translation(), sh.size.x(), sh.color));
-          break;
-      }
-    }
+    if (i >= 0) appendShapes(lv.second, bodyPose(link_body_[i]) * link_offset_[i], s);
   }
-  if (duster_) {
-    for (const Capsule& c : duster_->shapes())
-      s.push_back(Primitive::capsule(c.center, c.axis, c.radius, c.length, c.color));
-  }
+  if (duster_) appendCapsules(duster_->shapes(), s);
   return s;
 }
 

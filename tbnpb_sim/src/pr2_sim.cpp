@@ -1,5 +1,7 @@
 #include "tbnpb_sim/pr2_sim.h"
 
+#include "tbnpb_sim/scene.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -245,26 +247,9 @@ std::vector<Primitive> Pr2Sim::scene() const {
   std::vector<Primitive> s = static_scene_;
   for (const auto& lv : model_.visuals()) {
     const auto it = fk_.find(lv.first);
-    if (it == fk_.end()) continue;
-    for (const Shape& sh : lv.second) {
-      const Eigen::Isometry3d pose = it->second * sh.origin;
-      switch (sh.type) {
-        case Shape::kBox:
-          s.push_back(Primitive::box(pose, sh.size, sh.color));
-          break;
-        case Shape::kCylinder: {
-          const double r = sh.size.x(), len = std::max(0.0, sh.size.y() - 2 * r);
-          s.push_back(Primitive::capsule(pose.translation(), pose.linear().col(2), r, len, sh.color));
-          break;
-        }
-        case Shape::kSphere:
-          s.push_back(Primitive::sphere(pose.translation(), sh.size.x(), sh.color));
-          break;
-      }
-    }
+    if (it != fk_.end()) appendShapes(lv.second, it->second, s);
   }
-  for (const Capsule& c : duster_.shapes())
-    s.push_back(Primitive::capsule(c.center, c.axis, c.radius, c.length, c.color));
+  appendCapsules(duster_.shapes(), s);
   return s;
 }
 
