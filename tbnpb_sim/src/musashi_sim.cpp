@@ -113,10 +113,11 @@ MusashiSim::MusashiSim(const std::string& urdf_xml, const MusashiParams& params,
   visuals_ = std::make_unique<RobotModel>(urdf_xml);
   for (const auto& name : params_.commanded_joints)
     if (kin_->jointIndex(name) < 0) throw std::invalid_argument("the robot model has no movable joint " + name);
+  sprung_.assign(kin_->joints().size(), false);
   for (const auto& name : params_.spring_joints) {
     const int j = kin_->jointIndex(name);
     if (j < 0) throw std::invalid_argument("the robot model has no movable joint " + name);
-    spring_index_.push_back(j);
+    sprung_[j] = true;
   }
   for (const auto& kv : params_.initial)
     if (kin_->jointIndex(kv.first) < 0) throw std::invalid_argument("initial posture: unknown joint " + kv.first);
@@ -448,11 +449,9 @@ void MusashiSim::step() {
   }
   // Joint damping (URDF) and the wrist's springs.
   for (size_t j = 0; j < hinges_.size(); ++j) {
-    double tau = -hinge_damping_[j] * dJointGetHingeAngleRate(hinges_[j]);
-    if (std::find(spring_index_.begin(), spring_index_.end(), static_cast<int>(j)) != spring_index_.end()) {
-      tau += -params_.spring_stiffness * dJointGetHingeAngle(hinges_[j]) -
-             params_.spring_damping * dJointGetHingeAngleRate(hinges_[j]);
-    }
+    const double rate = dJointGetHingeAngleRate(hinges_[j]);
+    double tau = -hinge_damping_[j] * rate;
+    if (sprung_[j]) tau -= params_.spring_stiffness * dJointGetHingeAngle(hinges_[j]) + params_.spring_damping * rate;
     dJointAddHingeTorque(hinges_[j], tau);
   }
   if (duster_) duster_->applyForces(dt);

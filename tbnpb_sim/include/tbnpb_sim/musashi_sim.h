@@ -138,7 +138,7 @@ class MusashiSim {
   std::vector<int> link_body_;                  // per link: body index, -1 for the fixed torso
   std::vector<Eigen::Isometry3d> link_offset_;  // per link: in its body's frame (or the root's)
   std::vector<dJointID> hinges_;                // per movable joint
-  std::vector<int> spring_index_;               // joints held by springs
+  std::vector<bool> sprung_;                    // per movable joint: held by springs
   std::vector<double> hinge_damping_;
   std::unique_ptr<DusterWorld> duster_;
   // muscles: per route point its body (-1 = fixed) and point in that body's frame (or the root's)
