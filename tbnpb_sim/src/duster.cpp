@@ -95,22 +95,22 @@ void DusterWorld::destroyTool() {
   grasp_joint_ = foam_joint_ = nullptr;
 }
 
-std::string DusterWorld::validate(const GraspState& g) const {
-  if (params_.grip != "friction" && params_.grip != "compliant") {
-    return "unknown grip '" + params_.grip + "' (known: friction, compliant)";
+std::string validateGrasp(const DusterParams& params, const GraspState& g) {
+  if (params.grip != "friction" && params.grip != "compliant") {
+    return "unknown grip '" + params.grip + "' (known: friction, compliant)";
   }
   if (g.tool_type != "normal" && g.tool_type != "connected") {
     return "unknown tool type '" + g.tool_type + "' (known: normal, connected)";
   }
   if (!std::isfinite(g.l_tool) || !std::isfinite(g.phi_tool) || !std::isfinite(g.psi_tool)) return "NaN in the grasp";
-  if (g.l_tool < params_.l_min || g.l_tool > params_.l_max) {
+  if (g.l_tool < params.l_min || g.l_tool > params.l_max) {
     char b[128];
-    std::snprintf(b, sizeof(b), "l_tool %.3f m is outside %.2f .. %.2f m", g.l_tool, params_.l_min, params_.l_max);
+    std::snprintf(b, sizeof(b), "l_tool %.3f m is outside %.2f .. %.2f m", g.l_tool, params.l_min, params.l_max);
     return b;
   }
-  if (std::abs(g.phi_tool) > params_.phi_max || std::abs(g.psi_tool) > params_.phi_max) {
+  if (std::abs(g.phi_tool) > params.phi_max || std::abs(g.psi_tool) > params.phi_max) {
     char b[128];
-    std::snprintf(b, sizeof(b), "phi_tool / psi_tool must be within +-%.2f rad", params_.phi_max);
+    std::snprintf(b, sizeof(b), "phi_tool / psi_tool must be within +-%.2f rad", params.phi_max);
     return b;
   }
   return "";

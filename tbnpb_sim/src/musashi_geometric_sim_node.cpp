@@ -57,7 +57,7 @@ class GeometricSimNode {
     pnh_.param("l_tool", initial_grasp_.l_tool, 0.5);
     pnh_.param("phi_tool", initial_grasp_.phi_tool, 0.5236);
     pnh_.param("psi_tool", initial_grasp_.psi_tool, 0.0);
-    const std::string why = DusterWorld().validate(initial_grasp_);
+    const std::string why = validateGrasp(DusterParams(), initial_grasp_);
     if (!why.empty()) throw std::runtime_error("the initial grasp: " + why);
     q_ = initial_;
     grasp_ = initial_grasp_;
@@ -120,7 +120,7 @@ class GeometricSimNode {
     g.l_tool = req.l_tool;
     g.phi_tool = req.phi_tool;
     g.psi_tool = req.psi_tool;
-    res.message = DusterWorld().validate(g);
+    res.message = validateGrasp(DusterParams(), g);
     res.success = res.message.empty();
     if (res.success) {
       std::lock_guard<std::mutex> lock(mutex_);

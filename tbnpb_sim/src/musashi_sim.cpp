@@ -124,7 +124,7 @@ MusashiSim::MusashiSim(const std::string& urdf_xml, const MusashiParams& params,
   for (const std::string* f : {&params_.tool_frame, &params_.camera_frame, &params_.model_frame})
     if (kin_->linkIndex(*f) < 0) throw std::invalid_argument("the robot model has no link " + *f);
   if (params_.with_tool) {
-    const std::string why = DusterWorld(duster_params_).validate(grasp);
+    const std::string why = validateGrasp(duster_params_, grasp);
     if (!why.empty()) throw std::invalid_argument("initial grasp: " + why);
   }
   static_scene_ = makeWorld(params_.scene_objects);

@@ -55,6 +55,10 @@ struct DusterParams {
   double grip_slip_angle = 0.45;
 };
 
+// Why a grasp is not valid for a tool of these parameters (unknown tool or grip, NaN, out of
+// range), or empty. Needs no ODE world: simulators without a tool check grasps with it too.
+std::string validateGrasp(const DusterParams& params, const GraspState& grasp);
+
 // A capsule (or sphere when length is 0) for the camera: centre, axis, radius, colour.
 struct Capsule {
   Eigen::Vector3d center, axis;
@@ -76,7 +80,7 @@ class DusterWorld {
   // world), hanging at rest. Throws std::invalid_argument for an unknown tool or a value out of
   // range (the tool is then unchanged).
   void setGrasp(const GraspState& grasp, const Eigen::Isometry3d& hand);
-  std::string validate(const GraspState& grasp) const;  // empty when valid
+  std::string validate(const GraspState& grasp) const { return validateGrasp(params_, grasp); }
 
   // Moves the hand (kinematic) to `hand` over the next step of dt seconds, then steps.
   // (Own world only.)
