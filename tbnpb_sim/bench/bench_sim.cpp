@@ -18,6 +18,23 @@
 using namespace tbnpb_sim;
 using Clock = std::chrono::steady_clock;
 
+// The median time [ms] to render one frame of the simulation's scene, over 15 frames 66 steps apart
+// (the arm moves between them).
+template <class Sim>
+double medianFrameMs(Sim& sim, const CameraParams& params) {
+  DepthCamera cam(params);
+  DepthImage img;
+  std::vector<double> ms;
+  for (int i = 0; i < 15; ++i) {
+    for (int k = 0; k < 66; ++k) sim.step();
+    const auto a = Clock::now();
+    sim.render(cam, img);
+    ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - a).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  return ms[ms.size() / 2];
+}
+
 // The MusashiLarm: physics alone (median of 5 runs of 3000 steps while the arm moves between
 // postures) and physics + one 640x480 frame every 1/15 s.
 void benchMusashi() {
@@ -40,17 +57,7 @@ void benchMusashi() {
   }
   std::sort(step_us.begin(), step_us.end());
   const double us = step_us[step_us.size() / 2];
-  DepthCamera cam(astraSCamera());
-  DepthImage img;
-  std::vector<double> ms;
-  for (int i = 0; i < 15; ++i) {
-    for (int k = 0; k < 66; ++k) sim.step();
-    const auto a = Clock::now();
-    sim.render(cam, img);
-    ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - a).count());
-  }
-  std::sort(ms.begin(), ms.end());
-  const double frame = ms[ms.size() / 2];
+  const double frame = medianFrameMs(sim, astraSCamera());
   const double rtf = p.dt / (us * 1e-6);
   const double rtf_cam = 1.0 / (1000 * us * 1e-6 + 15 * frame / 1e3);
   std::printf(
@@ -83,20 +90,8 @@ int main(int argc, char** argv) {
   for (int i = 0; i < steps; ++i) sim.step();
   const double physics_s = std::chrono::duration<double>(Clock::now() - t0).count();
 
-  auto frame_ms = [&](int w, int h) {
-    DepthCamera cam(CameraParams().scaled(w, h));
-    DepthImage img;
-    std::vector<double> ms;
-    for (int i = 0; i < 15; ++i) {
-      for (int k = 0; k < 66; ++k) sim.step();
-      const auto a = Clock::now();
-      sim.render(cam, img);
-      ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - a).count());
-    }
-    std::sort(ms.begin(), ms.end());
-    return ms[ms.size() / 2];
-  };
-  const double vga = frame_ms(640, 480), qvga = frame_ms(320, 240);
+  const double vga = medianFrameMs(sim, CameraParams().scaled(640, 480));
+  const double qvga = medianFrameMs(sim, CameraParams().scaled(320, 240));
   const double step_s = physics_s / steps;
   const double rtf = sp.dt / step_s;
   // one simulated second: 1000 steps + 15 frames
