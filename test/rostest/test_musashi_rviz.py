@@ -5,20 +5,18 @@ The graph (musashi_rviz.test): musashi_sim, musashi_muscle_conversion and musash
 time. The test sends a JointTrajectory on /musashi/command, waits until /musashi/joint_states
 is there, then runs rviz_screenshot with musashi.rviz under Xvfb and checks the PNG.
 """
-import os
-import re
 import shutil
-import subprocess
-import tempfile
 import unittest
 
 import matplotlib
 import numpy as np
-import rospkg
 import rospy
 import rostest
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+import rviz_shot  # test/rostest/rviz_shot.py
+from rviz_shot import colour_mask
 
 matplotlib.use('Agg')
 import matplotlib.image  # noqa: E402 (after the backend)
@@ -27,14 +25,8 @@ WAIT = 20.0  # [s] for the graph's start-up (the bridge asks the conversion serv
 SCREENSHOT_TIMEOUT = 60.0  # [s] Xvfb + rviz start-up under load
 SETTLE = 3.0  # [s] after the displays came up
 BACKGROUND = np.array([48, 48, 48]) / 255.0  # musashi.rviz's Background Color
-ANSI = re.compile(r'\x1b\[[0-9;]*[A-Za-z]')
 JOINTS = ['l_shoulder_p_joint', 'l_shoulder_r_joint', 'l_shoulder_y_joint', 'l_elbow_p_joint', 'l_elbow_y_joint']
 POSTURE = [-0.7, 0.2, 0.1, -1.0, 0.2]  # [rad] the forearm forward and a little out: arm, stick and cloth in view
-
-
-def colour_mask(img, lo, hi):
-    """Pixels with every channel within [lo, hi] (rgb, 0..1)."""
-    return np.all((img >= np.array(lo)) & (img <= np.array(hi)), axis=-1)
 
 
 class MusashiRviz(unittest.TestCase):
@@ -60,16 +52,8 @@ class MusashiRviz(unittest.TestCase):
             err = max(abs(q[j] - p) for j, p in zip(JOINTS, POSTURE))
         self.assertLess(err, np.radians(2.0), 'the arm did not reach the command: %.2f deg off' % np.degrees(err))
 
-        tmp = tempfile.mkdtemp(prefix='test_musashi_rviz-')
-        png, log = os.path.join(tmp, 'musashi.png'), os.path.join(tmp, 'rviz.log')
-        tool = os.path.join(rospkg.RosPack().get_path('launch_scripts'), 'scripts', 'rviz_screenshot')
-        r = subprocess.run([tool, '--config', rospy.get_param('~config'), '--output', png, '--log', log,
-                            '--settle', str(SETTLE), '--timeout', str(SCREENSHOT_TIMEOUT)],
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True,
-                           timeout=SCREENSHOT_TIMEOUT + 30)
+        r, png, errors, tmp = rviz_shot.screenshot(rospy.get_param('~config'), 'musashi', SETTLE, SCREENSHOT_TIMEOUT)
         self.assertEqual(r.returncode, 0, 'rviz_screenshot failed:\n%s%s' % (r.stdout, r.stderr))
-        with open(log, errors='replace') as f:
-            errors = [ln for ln in (ANSI.sub('', x) for x in f) if ln.lstrip().startswith('[ERROR]')]
         self.assertEqual(errors, [], 'rviz logged errors')
         img = matplotlib.image.imread(png)[..., :3]
         self.assertEqual(img.shape, (800, 1200, 3))

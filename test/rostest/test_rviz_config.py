@@ -25,6 +25,8 @@ from tbnpb_msgs.msg import GraspingState
 from tbnpb_msgs.srv import GetModelInfo, SetParametricBias
 from visualization_msgs.msg import Marker
 
+import rviz_shot  # test/rostest/rviz_shot.py
+from rviz_shot import colour_mask
 from state_markers import StateMarkers, find, text_of  # test/rostest/state_markers.py
 
 matplotlib.use('Agg')
@@ -34,12 +36,6 @@ WAIT = 20.0  # [s] for the graph's start-up and for each marker update (publishe
 SCREENSHOT_TIMEOUT = 60.0  # [s] Xvfb + rviz start-up under load, and the settle time
 SETTLE = 3.0  # [s] rviz_screenshot waits this long after the displays came up
 BACKGROUND = np.array([48, 48, 48]) / 255.0  # demo.rviz's Background Color
-ANSI = re.compile(r'\x1b\[[0-9;]*[A-Za-z]')
-
-
-def colour_mask(img, lo, hi):
-    """Pixels with every channel within [lo, hi] (rgb, 0..1)."""
-    return np.all((img >= np.array(lo)) & (img <= np.array(hi)), axis=-1)
 
 
 class RvizConfig(unittest.TestCase):
@@ -141,17 +137,9 @@ class RvizConfig(unittest.TestCase):
             self.set_p(label=lab)
         self.wait_markers('the trajectory', lambda a: find(a, 'pb_panel', 5) is not None and len(
             find(a, 'pb_panel', 5).points) >= 3)
-        tmp = tempfile.mkdtemp(prefix='test_rviz_config-')
-        png, log = os.path.join(tmp, 'demo.png'), os.path.join(tmp, 'rviz.log')
-        tool = os.path.join(rospkg.RosPack().get_path('launch_scripts'), 'scripts', 'rviz_screenshot')
-        r = subprocess.run([tool, '--config', rospy.get_param('~config'), '--output', png, '--log', log,
-                            '--settle', str(SETTLE), '--timeout', str(SCREENSHOT_TIMEOUT)],
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True,
-                           timeout=SCREENSHOT_TIMEOUT + 30)
+        r, png, errors, tmp = rviz_shot.screenshot(rospy.get_param('~config'), 'demo', SETTLE, SCREENSHOT_TIMEOUT)
         self.assertEqual(r.returncode, 0, 'rviz_screenshot failed:\n%s%s' % (r.stdout, r.stderr))
         self.assertRegex(r.stdout.strip(), r'^rviz_screenshot: wrote %s \(1200x800' % re.escape(png))
-        with open(log, errors='replace') as f:
-            errors = [ln for ln in (ANSI.sub('', x) for x in f) if ln.lstrip().startswith('[ERROR]')]
         self.assertEqual(errors, [], 'rviz logged errors')
         img = matplotlib.image.imread(png)[..., :3]
         # the screen is the config's window geometry
