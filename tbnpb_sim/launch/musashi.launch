@@ -15,8 +15,11 @@
   <arg name="free_grasp_seed" default="1" doc="grasp1..grasp4 are drawn from it"/>
   <arg name="respawn" default="false" doc="restart the simulator when it dies (tests of the bridge)"/>
   <arg name="output" default="log"/>
+  <arg name="urdf" default="$(find tbnpb_sim)/urdf/musashi_larm.urdf" doc="the arm's URDF (on /robot_description)"/>
 
-  <include file="$(find tbnpb_sim)/launch/musashi_model.launch"/>
+  <include file="$(find tbnpb_sim)/launch/musashi_model.launch">
+    <arg name="urdf" value="$(arg urdf)"/>
+  </include>
   <include file="$(find tbnpb_sim)/launch/musashi_sim_node.launch">
     <arg name="use_sim_time" value="$(arg use_sim_time)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>

@@ -39,8 +39,14 @@
     <origin xyz="0 0 0.37" rpy="0 0 0"/>
   </joint>
 
-  <!-- Astra S: 640x480, about 60 x 49.5 deg field of view, 0.4-2 m; looking down and to the
-       left at the left hand's workspace. -->
+  <!-- Astra S: 640x480, about 60 x 49.5 deg field of view, 0.4-2 m; looking down (0.5 rad) and
+       to the left (0.45 rad) at the duster task (launch_scripts/config/musashi_duster_task.yaml).
+       At x ~0.95 m in front it sees from z ~0.39 m (the top edge) down to ~-0.7 m, so the whole
+       200 mm cloth stays in view with the tip 250 mm above the task's highest target (where the
+       untrained geometric model leaves it); left and right, the task's targets and the stage-2
+       data's reference points lie within 22 deg of the axis (half-angle 30). Looking down 0.72
+       rad, the top edge was at z ~0.19 m there: the cloth's upper part left the image, and the
+       tip perception measured the visible lower part, 60-90 mm below the cloth's centre. -->
   <link name="head_camera_link">
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -51,7 +57,7 @@
   <joint name="head_camera_joint" type="fixed">
     <parent link="head_link"/>
     <child link="head_camera_link"/>
-    <origin xyz="0.09 0 0.08" rpy="0 0.72 0.3"/>
+    <origin xyz="0.09 0 0.08" rpy="0 0.5 0.45"/>
   </joint>
   <link name="head_camera_depth_optical_frame"/>
   <joint name="head_camera_depth_optical_joint" type="fixed">

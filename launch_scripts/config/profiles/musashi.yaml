@@ -18,6 +18,7 @@ push: {force: [0.0, 0.0, -15.0], frame: base_link, duration: 0.2}
 # The second phase of control_update_p_vs_w stays near this very different posture: the upper
 # arm yawed in and lifted out, the elbow bent 0.5 rad more, the forearm turned; every joint
 # within 0.5 rad of the working posture (-0.6, 0.15, 0, -0.9, 0), inside the +-0.6 rad the
-# stage-1 data cover, the tip in the head camera's view (about (0.75, 0.18, -0.45) m).
-other_posture: [-0.2, 0.5, -0.4, -1.4, 0.5]
+# stage-1 data cover, the tip in the head camera's view (about (0.86, 0.19, -0.28) m with the
+# tool at phi 30; perception 5-24 mm off over the test's seven grasps, test_musashi_perception).
+other_posture: [-0.5, 0.5, -0.4, -1.4, 0.5]
 task: musashi_duster_task.yaml   # the duster task's geometry (launch_scripts/config/)
