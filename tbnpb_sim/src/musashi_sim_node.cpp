@@ -28,6 +28,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -37,6 +39,16 @@
 #include "tbnpb_sim/sim_ros.h"
 
 namespace tbnpb_sim {
+
+namespace {
+// "grasp1 (l 0.512 m, phi 31.0 deg, psi -4.2 deg)": a grasp's measured geometry, for messages.
+std::string describe(const GraspState& g) {
+  char buf[96];
+  std::snprintf(buf, sizeof(buf), " (l %.3f m, phi %.1f deg, psi %.1f deg)", g.l_tool, g.phi_tool * 180.0 / M_PI,
+                g.psi_tool * 180.0 / M_PI);
+  return g.label() + buf;
+}
+}  // namespace
 
 class MusashiSimNode {
  public:
@@ -347,7 +359,9 @@ class MusashiSimNode {
                   std::abs(after.psi_tool - before.psi_tool) > 0.02;
     res.grasp_after = toMsg(after);
     res.grasp_after.header.stamp = stamp();
-    res.message = res.success ? (res.slipped ? "the grasp moved to " + after.label() : "the grasp held") : why;
+    res.message = !res.success ? why
+                  : res.slipped ? "the grasp moved from " + describe(before) + " to " + describe(after)
+                                : "the grasp held: " + describe(after);
     return true;
   }
 

@@ -59,6 +59,7 @@ def run_one(session, args, out, run):
         adapt_push.save_grasping_state(session, out)
         result.update(rows=rows, push=push, figures=adapt_push.figures(rows), samples=session.collected,
                       perceived=adapt_push.figures(rows, column=4))
+    session.reaches.write_csv(os.path.join(out, 'reaches_%s.csv' % run))
     return result
 
 

@@ -59,6 +59,11 @@ class Session:
         self.states = Series(['t', 'p0', 'p1', 'nearest', 'buffered', 'updates', 'mode'])
         self.collected = 0  # grasping-state messages seen: one per collected sample
         self.estimation = Series(['t', 'error_m'])
+        # every reach(): the target, the model's tip h(u, p) for the command u it sent, the true
+        # and the perceived tip once arrived (NaN when unseen), the controller's verdict and u
+        self.reaches = Series(['t', 'target_x', 'target_y', 'target_z', 'model_x', 'model_y', 'model_z',
+                               'true_x', 'true_y', 'true_z', 'seen_x', 'seen_y', 'seen_z', 'success', 'message',
+                               'command'])
         rospy.Subscriber('/tbnpb/grasping_state', GraspingState, self.on_state, queue_size=50)
         rospy.Subscriber('/tbnpb/estimated_tool_tip', PointStamped, self.on_estimate, queue_size=50)
 
@@ -126,7 +131,13 @@ class Session:
         err = math.dist(latest[1], target) if latest else None
         seen = self.perceived.latest()
         # a tip measured once the arm had arrived, or none
-        self.perceived_error = math.dist(seen[1], target) if seen and seen[0] >= t_arrived else None
+        seen = seen[1] if seen and seen[0] >= t_arrived else None
+        self.perceived_error = math.dist(seen, target) if seen else None
+        nan3 = (float('nan'),) * 3
+        est = (res.estimated_tip.point.x, res.estimated_tip.point.y, res.estimated_tip.point.z) if res else nan3
+        self.reaches.add(rospy.Time.now().to_sec(), *target, *est, *(latest[1] if latest else nan3),
+                         *(seen or nan3), bool(res and res.success), res.message if res else 'no result',
+                         ' '.join('%.5f' % v for v in res.command) if res else '')
         return state, res, err
 
     def succeeded(self, state):
