@@ -8,9 +8,17 @@ paper found (the distance between the phi 0 and phi 60 states for each l_tool). 
 model (the paper's simulation figure) and, when it has been trained, the stage-2 model (the
 paper's real-PR2 figure: the long and short grasps x phi 0/30/60, "neatly distributed" after
 fine-tuning) are measured alike.
+
+Where stage 2 is of free grasps (the MusashiLarm's grasp1..grasp4, which have no parameters to
+correlate with), the figure is where they land among the stage-1 states: each free grasp's PB
+in the stage-1 model, its weights fixed, fitted to that grasp's stage-2 data (the PB-only phase
+of fine-tuning, alone: `train --fine-tune-from STAGE1 --pb-only-epochs N --epochs N`), drawn in
+the stage-1 map with its nearest trained state and whether it lies inside their convex hull
+(interpolated) or outside (extrapolated).
 """
 import os
 import re
+import subprocess
 
 import numpy as np
 
@@ -124,6 +132,76 @@ def measure(model, out, name):
     return ok, text
 
 
+def metadata(model):
+    """{key: value} of the metadata block that inspect prints for a model."""
+    meta, inside = {}, False
+    for line in common.inspect_model(model).splitlines():
+        if line.strip() == 'metadata':
+            inside = True
+        elif inside and line.startswith('  '):
+            key, _, value = line.strip().partition(' ')
+            meta[key] = value.strip()
+    return meta
+
+
+def convex_hull(points):
+    """The 2-D convex hull, counter-clockwise (Andrew's monotone chain)."""
+    pts = sorted(map(tuple, points))
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    def half(seq):
+        h = []
+        for p in seq:
+            while len(h) >= 2 and cross(h[-2], h[-1], p) <= 0:
+                h.pop()
+            h.append(p)
+        return h[:-1]
+    return half(pts) + half(reversed(pts)) if len(pts) > 2 else pts
+
+
+def inside_hull(hull, p):
+    n = len(hull)
+    return n > 2 and all((hull[(i + 1) % n][0] - hull[i][0]) * (p[1] - hull[i][1]) -
+                         (hull[(i + 1) % n][1] - hull[i][1]) * (p[0] - hull[i][0]) >= 0 for i in range(n))
+
+
+def free_grasps_in_stage1(stage1, stage2, out, epochs=100):
+    """(markdown, figure) of where the stage-2 data's free grasps land in the stage-1 PB map."""
+    data = metadata(stage2).get('datasets', '').split(',')[0]
+    if not data or not os.path.exists(data):
+        return 'Not measured: the stage-2 data `%s` are not there.\n' % data
+    fitted = os.path.join(out, 'free_grasps_in_stage1.tbnpb')
+    subprocess.run(['rosrun', 'tbnpb_learning', 'train', '--data', data, '--out', fitted, '--fine-tune-from', stage1,
+                    '--epochs', str(epochs), '--pb-only-epochs', str(epochs), '--batch', '30', '--seed', '1',
+                    '--quiet'], check=True, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    trained, free = read_pb_table(stage1), read_pb_table(fitted)
+    p1 = np.array([r[1] for r in trained])
+    centre = p1.mean(axis=0)
+    axes = np.linalg.svd(p1 - centre)[2]  # the stage-1 table's principal axes, for both
+    xy1, xyf = (p1 - centre) @ axes.T, (np.array([r[1] for r in free]) - centre) @ axes.T
+    labels = [r[0] for r in trained]
+    _, levels = parameters(labels)
+    colour = levels['psi_tool'] if len(set(levels['psi_tool'])) > 1 else levels['l_tool']
+    plots.pb_map(xy1, labels, colour, levels['phi_tool'], os.path.join(out, 'pb_map_free_grasps.png'),
+                 colour_name='psi_tool [deg]' if len(set(levels['psi_tool'])) > 1 else 'l_tool [mm]',
+                 extra=[(r[0], xy) for r, xy in zip(free, xyf)],
+                 title='free grasps (stars) among the stage-1 states')
+    spacing = np.median([np.sort(np.linalg.norm(xy1 - x, axis=1))[1] for x in xy1])
+    hull = convex_hull(xy1)
+    text = ('Each free grasp\'s PB fitted in the stage-1 model (its weights fixed, %d epochs on the grasp\'s '
+            'stage-2 samples of `%s`), in the stage-1 map (the median distance between neighbouring trained '
+            'states: %.3f).\n\n| free grasp | nearest stage-1 state | distance | in the trained states\' hull |\n'
+            '|---|---|---|---|\n' % (epochs, os.path.basename(data), spacing))
+    for r, xy in zip(free, xyf):
+        d = np.linalg.norm(xy1 - xy, axis=1)
+        k = int(np.argmin(d))
+        text += '| %s | %s | %.3f (%.1f x the spacing) | %s |\n' % (
+            r[0], labels[k], d[k], d[k] / spacing, 'inside' if inside_hull(hull, xy) else 'outside')
+    return text + '\n![free grasps in the stage-1 map](pb_map_free_grasps.png)\n'
+
+
 def run(_session, args, out):
     profile = common.load_profile(args.profile)
     ok, text = measure(common.model_path(profile, 'sim'), out, 'pb_map')
@@ -133,5 +211,8 @@ def run(_session, args, out):
     except ValueError as e:
         text += '\n### Stage 2 (the real profile, fine-tuned)\n\nNot measured: %s.\n' % e
         return ok, text
+    if any(grasps.is_free(r[0]) for r in read_pb_table(stage2)):
+        return ok, text + ('\n### Stage 2: the free grasps among the stage-1 states\n\n' +
+                           free_grasps_in_stage1(common.model_path(profile, 'sim'), stage2, out))
     ok2, text2 = measure(stage2, out, 'pb_map_stage2')
     return ok and ok2, text + '\n### Stage 2 (the real profile, fine-tuned)\n\n' + text2

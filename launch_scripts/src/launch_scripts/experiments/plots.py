@@ -41,17 +41,23 @@ def online_update(results, states, path):
     save(fig, path)
 
 
-def pb_map(values, labels, colour, phi_deg, path, colour_name='l_tool [mm]'):
-    """The PB table in the PCA plane: colour by `colour` (l_tool, or psi_tool), marker size by phi_tool."""
+def pb_map(values, labels, colour, phi_deg, path, colour_name='l_tool [mm]', extra=None, title=None):
+    """The PB table in the PCA plane: colour by `colour` (l_tool, or psi_tool), marker size by phi_tool.
+
+    extra: [(label, (x, y))] drawn as red stars in the same plane (the free grasps).
+    """
     fig, a = plt.subplots(figsize=(6, 5))
     sc = a.scatter(values[:, 0], values[:, 1], c=colour, cmap='viridis', s=40 + np.asarray(phi_deg) * 2,
                    edgecolors='k')
     for (x, y), lab in zip(values, labels):
         a.annotate(lab, (x, y), fontsize=7, xytext=(4, 4), textcoords='offset points')
     fig.colorbar(sc, label='%s (marker size: phi_tool)' % colour_name)
+    for lab, (x, y) in extra or []:
+        a.plot(x, y, 'r*', ms=12, mec='k')
+        a.annotate(lab, (x, y), fontsize=8, color='r', xytext=(4, -10), textcoords='offset points')
     a.set_xlabel('PCA 1')
     a.set_ylabel('PCA 2')
-    a.set_title('PB table of the trained model (PCA)')
+    a.set_title(title or 'PB table of the trained model (PCA)')
     fig.tight_layout()
     save(fig, path)
 
