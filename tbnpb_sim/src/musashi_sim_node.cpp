@@ -359,7 +359,7 @@ class MusashiSimNode {
                   std::abs(after.psi_tool - before.psi_tool) > 0.02;
     res.grasp_after = toMsg(after);
     res.grasp_after.header.stamp = stamp();
-    res.message = !res.success ? why
+    res.message = !res.success  ? why
                   : res.slipped ? "the grasp moved from " + describe(before) + " to " + describe(after)
                                 : "the grasp held: " + describe(after);
     return true;
