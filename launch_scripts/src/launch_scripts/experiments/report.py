@@ -9,7 +9,7 @@ from .common import commit
 
 
 def report(results, names):
-    parts = ['# tbnpb: the paper\'s experiments on the simulated PR2\n',
+    parts = ['# tbnpb: the paper\'s experiments on the simulated PR2 and MusashiLarm\n',
              'Commit %s. Each section is the experiment\'s `summary.md` (our figures next to the paper\'s); '
              'figures are linked from `results/NAME/`.\n' % commit()]
     for name in names:
