@@ -1,5 +1,5 @@
 <launch>
-  <!-- The MusashiLarm demo (launch_scripts/demo --robot musashi): the musculoskeletal arm dusting
+  <!-- The MusashiLarm demo (what launch_scripts/demo runs for the robot musashi): the musculoskeletal arm dusting
        with the whole tbnpb graph (musashi_graph.launch: the simulator with its muscles on LCM,
        perception on the Astra S cloud, learning, control), driven by the duster task of
        config/musashi_duster_task.yaml. The arm holds the duster in a free grasp none of the
@@ -8,7 +8,7 @@
        pushes the tool partway (the profile's push: 15 N down at the stick for 0.2 s moves the
        grasp in the hand of springs), writes results_dir and ends the launch. -->
   <arg name="rviz" default="false" doc="open rviz with launch_scripts/rviz/musashi_demo.rviz"/>
-  <arg name="model_path" default="" doc="the TBNPB model (required; launch_scripts/demo --robot musashi passes models/musashi_stage2.tbnpb)"/>
+  <arg name="model_path" default="" doc="the TBNPB model (required; launch_scripts/demo passes models/musashi_stage2.tbnpb for the robot musashi)"/>
   <arg name="duration" default="150.0" doc="seconds to record before the demo ends"/>
   <arg name="push_at" default="70.0" doc="when the tool is pushed [s]; negative: never"/>
   <arg name="results_dir" default="$(optenv TBNPB_RESULTS /tmp/tbnpb_results)/demo_musashi" doc="where the outputs are written"/>
