@@ -1,5 +1,12 @@
 #!/usr/bin/python3
-"""The demo writes its CSVs, plots and summary; the duster task moved the tip; the push slipped the grasp."""
+"""The demo writes its CSVs, plots and summary; the duster task moved the tip; the push slipped the grasp.
+
+demo_graph.test (the PR2) and musashi_demo.test (the MusashiLarm) run it. Parameters: ~results_dir;
+~push_text, what the simulator's answer to the push says when the grasp changed ("slipped" on
+the PR2, "the grasp moved" on the MusashiLarm); ~min_estimates, the estimated tips expected
+(the PR2's learning node estimates from /joint_states at 10 Hz; the MusashiLarm's from each
+command, one per target).
+"""
 import csv
 import os
 import time
@@ -32,11 +39,12 @@ class DemoOutputs(unittest.TestCase):
         early = [p for r, p in zip(rows, phi) if float(r['t']) < 9.0]
         late = [p for r, p in zip(rows, phi) if float(r['t']) > 16.0]
         self.assertTrue(early and late, 'the recording does not span the push')
-        # the 8 N push at 12 s turns the stick in the gripper by more than 0.05 rad
+        # the push at 12 s (the PR2's 8 N, the MusashiLarm's 15 N) turns the stick in the hand by
+        # more than 0.05 rad (measured: ~0.2 and ~1 rad)
         self.assertGreater(abs(late[-1] - early[0]), 0.05, 'the push did not slip the grasp')
         with open(summary) as f:
             text = f.read()
-        self.assertIn('slipped', text)
+        self.assertIn(rospy.get_param('~push_text', 'slipped'), text)
         # perception ran on the camera and tracked the tip: the mean error is stated in mm;
         # bound 40 mm (measured about 10-13 mm with the arm moving, tbnpb_perception/README.md)
         self.assertIn('perception: ', text)
@@ -51,8 +59,9 @@ class DemoOutputs(unittest.TestCase):
             control = list(csv.DictReader(f))
         self.assertGreaterEqual(len(control), 3, 'only %d targets reached' % len(control))
         with open(os.path.join(out, 'estimation.csv')) as f:
-            # at least 5 s of the 10 Hz estimates: the learning node starts last (it loads the model)
-            self.assertGreater(len(list(csv.DictReader(f))), 50)
+            # the PR2: at least 5 s of the 10 Hz estimates (the learning node starts last: it loads
+            # the model); the MusashiLarm: one per target
+            self.assertGreaterEqual(len(list(csv.DictReader(f))), rospy.get_param('~min_estimates', 50))
         with open(os.path.join(out, 'pb.csv')) as f:
             self.assertGreater(len(list(csv.DictReader(f))), 1)
         self.assertIn('| estimation |', text)
