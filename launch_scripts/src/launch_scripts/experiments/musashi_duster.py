@@ -15,6 +15,7 @@ tip perception measures (what a real robot can score itself with). The paper (re
 about 410 / 260 / 120 / 180 mm. Targets: the paper's order (a) > (b) > (c); (c) at most 60 mm;
 (d) re-adapted at most 80 mm.
 """
+import math
 import os
 import random
 
@@ -93,7 +94,10 @@ def aggregate(results, args, out):
               '<= %.0f mm: %s' % (TARGET['readapted'], common.verdict(ok['readapted']))))
     for key, name, tgt in lines:
         paper = 'about %.0f mm' % PAPER[key] if key in PAPER else ''
-        seen = '%.1f mm' % perceived[key] if key in perceived else '%.1f mm' % s2['perceived'].get(key, float('nan'))
+        seen = perceived[key] if key in perceived else s2['perceived'].get(key, float('nan'))
+        # unseen: the tip stayed out of the camera's view whenever the arm had arrived (the
+        # geometric model leaves it ~0.3 m above the targets, the cloth above the image's top edge)
+        seen = '%.1f mm' % seen if math.isfinite(seen) else 'not seen'
         text += '| %s | %.1f mm | %s | %s | %s |\n' % (name, fig[key], seen, paper, tgt)
     text += '\nThe push: %s.\n\n![control error](control_error.png)\n' % (s2['push'] or 'not applied')
     return all(ok.values()), text
