@@ -6,7 +6,8 @@ catkin_python_setup()
 catkin_package()
 
 catkin_install_python(PROGRAMS scripts/arm_motion scripts/collect_data scripts/demo_recorder scripts/duster_task
-                      scripts/experiment scripts/merge_samples scripts/rviz_screenshot scripts/state_display
+                      scripts/experiment scripts/leave_one_grasp_out scripts/merge_samples scripts/rviz_screenshot
+                      scripts/state_display
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/musashi_bench DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch rviz config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
