@@ -2,6 +2,7 @@
 import csv
 import datetime
 import os
+import re
 import signal
 import socket
 import subprocess
@@ -56,6 +57,20 @@ def model_path(profile, which):
 def inspect_model(model):
     """The text `rosrun tbnpb_learning inspect MODEL` prints (the PB table, the normalisation, ...)."""
     return subprocess.check_output(['rosrun', 'tbnpb_learning', 'inspect', model], text=True)
+
+
+_TRAIN_ERROR = re.compile(r'mean training error ([0-9.]+) mm')
+
+
+def train_model(args):
+    """Runs `rosrun tbnpb_learning train --quiet ARGS`; the mean training error [mm] it reports.
+    RuntimeError with its output when it fails."""
+    out = subprocess.run(['rosrun', 'tbnpb_learning', 'train', '--quiet'] + list(args), stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, text=True)
+    m = _TRAIN_ERROR.search(out.stdout)
+    if out.returncode != 0 or not m:
+        raise RuntimeError('train %s failed:\n%s' % (' '.join(args), out.stdout[-2000:]))
+    return float(m.group(1))
 
 
 def training_postures(model):

@@ -18,7 +18,6 @@ the stage-1 map with its nearest trained state and whether it lies inside their 
 """
 import os
 import re
-import subprocess
 
 import numpy as np
 
@@ -80,6 +79,13 @@ def parameters(labels):
     return {k: levels[k].astype(int) for k in FACTORS if len(set(levels[k])) > 1}, levels
 
 
+def colour(varying, levels):
+    """(values, name) the PB map is coloured by: l_tool, or psi_tool where l_tool is fixed (the
+    MusashiLarm); the marker size is phi_tool."""
+    key = 'psi_tool' if 'l_tool' not in varying and 'psi_tool' in varying else 'l_tool'
+    return levels[key], '%s [%s]' % (key, 'mm' if key == 'l_tool' else 'deg')
+
+
 def analyse(rows):
     labels = [r[0] for r in rows]
     pca = np.array([r[2] for r in rows])
@@ -101,10 +107,8 @@ def measure(model, out, name):
     labels, pca, levels, varying, rho, spread, grows = analyse(read_pb_table(model))
     l_mm, phi, psi = levels['l_tool'], levels['phi_tool'], levels['psi_tool']
     with_psi = 'psi_tool' in varying
-    # colour: l_tool, or psi_tool where l_tool is fixed (the MusashiLarm); marker size: phi_tool
-    colour = ('psi_tool', psi) if 'l_tool' not in varying and with_psi else ('l_tool', l_mm)
-    plots.pb_map(pca, labels, colour[1], phi, os.path.join(out, name + '.png'),
-                 colour_name='%s [%s]' % (colour[0], 'mm' if colour[0] == 'l_tool' else 'deg'))
+    values, colour_name = colour(varying, levels)
+    plots.pb_map(pca, labels, values, phi, os.path.join(out, name + '.png'), colour_name)
 
     def write(f):
         f.write('label,l_tool_mm,phi_tool_deg,%spca1,pca2\n' % ('psi_tool_deg,' if with_psi else ''))
@@ -173,19 +177,17 @@ def free_grasps_in_stage1(stage1, stage2, out, epochs=100):
     if not data or not os.path.exists(data):
         return 'Not measured: the stage-2 data `%s` are not there.\n' % data
     fitted = os.path.join(out, 'free_grasps_in_stage1.tbnpb')
-    subprocess.run(['rosrun', 'tbnpb_learning', 'train', '--data', data, '--out', fitted, '--fine-tune-from', stage1,
-                    '--epochs', str(epochs), '--pb-only-epochs', str(epochs), '--batch', '30', '--seed', '1',
-                    '--quiet'], check=True, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    common.train_model(['--data', data, '--out', fitted, '--fine-tune-from', stage1, '--epochs', str(epochs),
+                        '--pb-only-epochs', str(epochs), '--batch', '30', '--seed', '1'])
     trained, free = read_pb_table(stage1), read_pb_table(fitted)
     p1 = np.array([r[1] for r in trained])
     centre = p1.mean(axis=0)
     axes = np.linalg.svd(p1 - centre)[2]  # the stage-1 table's principal axes, for both
     xy1, xyf = (p1 - centre) @ axes.T, (np.array([r[1] for r in free]) - centre) @ axes.T
     labels = [r[0] for r in trained]
-    _, levels = parameters(labels)
-    colour = levels['psi_tool'] if len(set(levels['psi_tool'])) > 1 else levels['l_tool']
-    plots.pb_map(xy1, labels, colour, levels['phi_tool'], os.path.join(out, 'pb_map_free_grasps.png'),
-                 colour_name='psi_tool [deg]' if len(set(levels['psi_tool'])) > 1 else 'l_tool [mm]',
+    varying, levels = parameters(labels)
+    values, colour_name = colour(varying, levels)
+    plots.pb_map(xy1, labels, values, levels['phi_tool'], os.path.join(out, 'pb_map_free_grasps.png'), colour_name,
                  extra=[(r[0], xy) for r, xy in zip(free, xyf)],
                  title='free grasps (stars) among the stage-1 states')
     spacing = np.median([np.sort(np.linalg.norm(xy1 - x, axis=1))[1] for x in xy1])
