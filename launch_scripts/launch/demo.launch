@@ -19,18 +19,22 @@
     <arg name="camera_width" value="$(arg camera_width)"/>
     <arg name="camera_height" value="$(arg camera_height)"/>
   </include>
-  <node pkg="launch_scripts" type="duster_task" name="duster_task" output="screen">
-    <rosparam file="$(find launch_scripts)/config/duster_task.yaml" command="load"/>
-    <param name="cycles" value="0"/>
-  </node>
-  <node pkg="launch_scripts" type="demo_recorder" name="demo_recorder" required="true" output="screen">
-    <param name="duration" value="$(arg duration)"/>
-    <param name="push_at" value="$(arg push_at)"/>
-    <param name="results_dir" value="$(arg results_dir)"/>
-  </node>
-  <!-- the PB trajectory, the state and the errors as rviz markers (/tbnpb/state_markers) -->
-  <node pkg="launch_scripts" type="state_display" name="state_display">
-    <param name="target_topic" value="/duster_task/target"/>
-  </node>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find launch_scripts)/rviz/demo.rviz"/>
+  <!-- the PR2's push: 8 N down in the gripper's frame for 0.1 s (its grasp slips); the PB panel
+       beside the robot, state_display's defaults -->
+  <include file="$(find launch_scripts)/launch/demo_task.launch">
+    <arg name="task" value="duster_task.yaml"/>
+    <arg name="robot" value="the simulated PR2"/>
+    <arg name="simulator" value="/pr2_sim"/>
+    <arg name="push_force" value="8.0"/>
+    <arg name="push_frame" value="r_gripper_tool_frame"/>
+    <arg name="push_duration" value="0.1"/>
+    <arg name="duration" value="$(arg duration)"/>
+    <arg name="push_at" value="$(arg push_at)"/>
+    <arg name="results_dir" value="$(arg results_dir)"/>
+    <arg name="panel_origin" value="[0.05, 0.9, 1.3]"/>
+    <arg name="panel_yaw" value="0.95"/>
+    <arg name="panel_size" value="0.5"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="rviz_config" value="demo.rviz"/>
+  </include>
 </launch>

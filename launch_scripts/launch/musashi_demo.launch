@@ -24,27 +24,23 @@
     <arg name="free_grasp_seed" value="$(arg free_grasp_seed)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
   </include>
-  <node pkg="launch_scripts" type="duster_task" name="duster_task" output="screen">
-    <rosparam file="$(find launch_scripts)/config/musashi_duster_task.yaml" command="load"/>
-    <rosparam param="joints">[l_shoulder_p_joint, l_shoulder_r_joint, l_shoulder_y_joint, l_elbow_p_joint, l_elbow_y_joint]</rosparam>
-    <param name="cycles" value="0"/>
-  </node>
-  <node pkg="launch_scripts" type="demo_recorder" name="demo_recorder" required="true" output="screen">
-    <param name="robot" value="the simulated MusashiLarm"/>
-    <param name="simulator" value="/musashi_sim"/>
-    <param name="duration" value="$(arg duration)"/>
-    <param name="push_at" value="$(arg push_at)"/>
-    <rosparam param="push_force">[0.0, 0.0, -15.0]</rosparam>
-    <param name="push_frame" value="base_link"/>
-    <param name="push_duration" value="0.2"/>
-    <param name="results_dir" value="$(arg results_dir)"/>
-  </node>
-  <!-- the PB panel to the arm's right, facing the view of musashi_demo.rviz -->
-  <node pkg="launch_scripts" type="state_display" name="state_display">
-    <param name="target_topic" value="/duster_task/target"/>
-    <rosparam param="panel_origin">[0.4, -0.45, 0.15]</rosparam>
-    <param name="panel_yaw" value="0.6"/>
-    <param name="panel_size" value="0.4"/>
-  </node>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find launch_scripts)/rviz/musashi_demo.rviz"/>
+  <!-- the profile's push (15 N down for 0.2 s); the PB panel to the arm's right, facing the view
+       of musashi_demo.rviz -->
+  <include file="$(find launch_scripts)/launch/demo_task.launch">
+    <arg name="task" value="musashi_duster_task.yaml"/>
+    <arg name="joints" value="[l_shoulder_p_joint, l_shoulder_r_joint, l_shoulder_y_joint, l_elbow_p_joint, l_elbow_y_joint]"/>
+    <arg name="robot" value="the simulated MusashiLarm"/>
+    <arg name="simulator" value="/musashi_sim"/>
+    <arg name="push_force" value="[0.0, 0.0, -15.0]"/>
+    <arg name="push_frame" value="base_link"/>
+    <arg name="push_duration" value="0.2"/>
+    <arg name="duration" value="$(arg duration)"/>
+    <arg name="push_at" value="$(arg push_at)"/>
+    <arg name="results_dir" value="$(arg results_dir)"/>
+    <arg name="panel_origin" value="[0.4, -0.45, 0.15]"/>
+    <arg name="panel_yaw" value="0.6"/>
+    <arg name="panel_size" value="0.4"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="rviz_config" value="musashi_demo.rviz"/>
+  </include>
 </launch>
