@@ -9,7 +9,7 @@ find_program(LCM_GEN lcm-gen REQUIRED)
 # src/tbnpb_msgs: goal_client, next to the generated msg and srv modules.
 catkin_python_setup()
 
-add_message_files(FILES GraspingState.msg GraspState.msg MuscleStates.msg ToolTipSample.msg)
+add_message_files(FILES GraspingState.msg GraspState.msg LockStepAck.msg MuscleStates.msg ToolTipSample.msg)
 add_service_files(FILES
   ApplyDisturbance.srv EstimateToolTip.srv GetModelInfo.srv JointToMuscle.srv
   MoveAndSettle.srv SetGraspState.srv SetParametricBias.srv UpdateGraspingState.srv)
@@ -38,11 +38,13 @@ add_custom_target(${PROJECT_NAME}_lcm ALL DEPENDS ${LCM_OUTPUTS})
 # Dependents that use ${catkin_EXPORTED_TARGETS} wait for the LCM headers too.
 list(APPEND ${PROJECT_NAME}_EXPORTED_TARGETS ${PROJECT_NAME}_lcm)
 
-catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs actionlib_msgs)
+# include/tbnpb_msgs/lock_step.h: the acknowledgement helper of lock-step simulation (roscpp).
+catkin_package(INCLUDE_DIRS include CATKIN_DEPENDS message_runtime std_msgs geometry_msgs actionlib_msgs roscpp)
 
 install(DIRECTORY ${LCM_CPP_DIR}/tbnpb_lcm DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY ${LCM_PY_DIR}/tbnpb_lcm DESTINATION ${CATKIN_GLOBAL_PYTHON_DESTINATION})
 install(DIRECTORY lcm DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

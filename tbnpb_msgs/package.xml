@@ -14,6 +14,9 @@
   <build_depend>lcm</build_depend>
   <build_export_depend>message_runtime</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
+  <!-- include/tbnpb_msgs/lock_step.h -->
+  <build_export_depend>roscpp</build_export_depend>
+  <exec_depend>roscpp</exec_depend>
   <!-- goal_client (Python) -->
   <exec_depend>rospy</exec_depend>
   <exec_depend>actionlib</exec_depend>

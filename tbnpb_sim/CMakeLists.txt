@@ -23,10 +23,11 @@ catkin_package(
   DEPENDS EIGEN3)
 
 # libtbnpb_sim_core: robot model (urdfdom), KDL tree kinematics, ODE duster, ray-cast depth camera,
-# the PR2 simulator, and the MusashiLarm (muscles, joint-muscle mapping, ODE arm). No ROS (kdl_parser
+# the PR2 simulator, the MusashiLarm (muscles, joint-muscle mapping, ODE arm), the lock-step gate. No ROS (kdl_parser
 # itself links rosconsole, not roscpp).
 add_library(tbnpb_sim_core src/robot_model.cpp src/duster.cpp src/camera.cpp src/pr2_sim.cpp
-                           src/scene.cpp src/tree_kinematics.cpp src/kinematic_tool.cpp src/musashi_muscles.cpp src/musashi_sim.cpp)
+                           src/scene.cpp src/tree_kinematics.cpp src/kinematic_tool.cpp src/musashi_muscles.cpp src/musashi_sim.cpp
+                           src/lock_step.cpp)
 target_include_directories(tbnpb_sim_core PUBLIC include)
 target_include_directories(tbnpb_sim_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS}
                            ${orocos_kdl_INCLUDE_DIRS} ${kdl_parser_INCLUDE_DIRS})
@@ -87,6 +88,9 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(tbnpb_sim_musashi_test PRIVATE -Wall -Wextra)
   target_compile_definitions(tbnpb_sim_musashi_test PRIVATE
                              TBNPB_MUSASHI_URDF="${PROJECT_SOURCE_DIR}/urdf/musashi_larm.urdf")
+  catkin_add_gtest(tbnpb_sim_lock_step_test test/lock_step_test.cpp)
+  target_link_libraries(tbnpb_sim_lock_step_test tbnpb_sim_core)
+  target_compile_options(tbnpb_sim_lock_step_test PRIVATE -Wall -Wextra)
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch)

@@ -26,10 +26,13 @@
   <arg name="camera_height" default="480"/>
   <arg name="use_sim_time" default="false"/>
   <arg name="real_time_factor" default="1.0"/>
+  <arg name="lock_step" default="false"
+       doc="with use_sim_time: simulated time waits for the nodes to process each joint state and frame (tbnpb_sim/lock_step.h)"/>
   <arg name="seed" default="1"/>
   <arg name="perception" default="true" doc="false: the learning node sees the simulator's ground truth instead"/>
   <arg name="output" default="log"/>
 
+  <param name="/tbnpb/lock_step" value="$(arg lock_step)"/>
   <include file="$(find tbnpb_sim)/launch/pr2_sim.launch">
     <arg name="use_sim_time" value="$(arg use_sim_time)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>

@@ -19,6 +19,7 @@
 #include <sys/stat.h>
 #include <tbnpb_msgs/GraspingState.h>
 #include <tbnpb_msgs/ReachToolTipAction.h>
+#include <tbnpb_msgs/lock_step.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -78,7 +79,10 @@ class ToolTipController {
     readLimits();
 
     command_pub_ = nh_.advertise<trajectory_msgs::JointTrajectory>("command", 1);
-    js_sub_ = nh_.subscribe("joint_states", 10, &ToolTipController::onJointState, this);
+    joint_state_ack_ = tbnpb_msgs::LockStepAcker(nh_, "joint_states");
+    // no Nagle delay: in lock step the simulator waits for each joint state to be processed
+    js_sub_ =
+        nh_.subscribe("joint_states", 10, &ToolTipController::onJointState, this, ros::TransportHints().tcpNoDelay());
     state_sub_ = nh_.subscribe("grasping_state", 1, &ToolTipController::onGraspingState, this);
     target_sub_ = pnh_.subscribe("target", 1, &ToolTipController::onTarget, this);
     double check_period = 1.0;
@@ -165,6 +169,7 @@ class ToolTipController {
   }
 
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
+    tbnpb_msgs::LockStepAcker::Scope processed(joint_state_ack_, msg->header.stamp);
     std::lock_guard<std::mutex> lock(mutex_);
     const auto& names = model_->joint_names;
     VectorD u(static_cast<Eigen::Index>(names.size()));
@@ -422,6 +427,7 @@ class ToolTipController {
   std::unique_ptr<GeometricModel> geometric_;
   ros::Publisher command_pub_;
   ros::Subscriber js_sub_, state_sub_, target_sub_;
+  tbnpb_msgs::LockStepAcker joint_state_ack_;  // lock-step simulation (/tbnpb/lock_step)
   ros::WallTimer reload_timer_;
   ros::Timer stream_timer_;
   std::unique_ptr<actionlib::SimpleActionServer<tbnpb_msgs::ReachToolTipAction>> server_;

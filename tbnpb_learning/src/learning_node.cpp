@@ -131,12 +131,16 @@ LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   }
   reconfigure_server_->setCallback([this](tbnpb_learning::UpdaterConfig& c, uint32_t l) { reconfigure(c, l); });
 
+  joint_state_ack_ = tbnpb_msgs::LockStepAcker(nh_, "joint_states");
+  tip_ack_ = tbnpb_msgs::LockStepAcker(nh_, "tip");
   if (command_source_ == "joint_states") {
-    command_sub_ = nh_.subscribe("joint_states", 10, &LearningNode::onJointState, this);
+    // no Nagle delay: in lock step the simulator waits for each joint state and tip to be processed
+    command_sub_ =
+        nh_.subscribe("joint_states", 10, &LearningNode::onJointState, this, ros::TransportHints().tcpNoDelay());
   } else {
     command_sub_ = nh_.subscribe("command", 10, &LearningNode::onCommand, this);
   }
-  tip_sub_ = nh_.subscribe("tool_tip/measured", 10, &LearningNode::onTip, this);
+  tip_sub_ = nh_.subscribe("tool_tip/measured", 10, &LearningNode::onTip, this, ros::TransportHints().tcpNoDelay());
   estimate_srv_ = pnh_.advertiseService("estimate", &LearningNode::estimate, this);
   update_srv_ = pnh_.advertiseService("update", &LearningNode::update, this);
   set_pb_srv_ = pnh_.advertiseService("set_parametric_bias", &LearningNode::setParametricBias, this);
@@ -209,6 +213,7 @@ bool LearningNode::commandFromNames(const std::vector<std::string>& names, const
 }
 
 void LearningNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
+  tbnpb_msgs::LockStepAcker::Scope processed(joint_state_ack_, msg->header.stamp);
   std::lock_guard<std::mutex> lock(mutex_);
   VectorD u;
   std::string why;
@@ -281,6 +286,8 @@ bool LearningNode::toModelFrame(const geometry_msgs::PointStamped& in, VectorD& 
 }
 
 void LearningNode::onTip(const geometry_msgs::PointStamped::ConstPtr& msg) {
+  // acknowledged once the sample is in the buffer and p updated, or the tip refused
+  tbnpb_msgs::LockStepAcker::Scope processed(tip_ack_, msg->header.stamp);
   VectorD x;
   std::string why;
   {

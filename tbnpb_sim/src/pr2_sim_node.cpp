@@ -7,6 +7,9 @@
 //             tbnpb_sim/ground_truth/grasp_state (tbnpb_msgs/GraspState), tbnpb_sim/tool_markers
 //             (the duster for rviz), /clock with use_sim_time
 // Services    ~set_grasp_state, ~apply_disturbance, ~reset, ~pause (std_srvs/SetBool), ~step
+// Lock step   with /use_sim_time and /tbnpb/lock_step true, joint_states and the cloud go out only
+//             when the nodes acknowledging them on /lock_step/ack have processed the last ones
+//             (tbnpb_sim/lock_step.h; ~lock_step_timeout [s, wall] bounds the wait for one node)
 #include <geometry_msgs/PointStamped.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
@@ -26,6 +29,8 @@
 #include <mutex>
 #include <thread>
 
+#include "tbnpb_msgs/LockStepAck.h"
+#include "tbnpb_sim/lock_step.h"
 #include "tbnpb_sim/pr2_sim.h"
 #include "tbnpb_sim/sim_ros.h"
 
@@ -108,9 +113,19 @@ class Pr2SimNode {
     srvs_.push_back(pnh_.advertiseService("step", &Pr2SimNode::step, this));
     srvs_.push_back(pnh_.advertiseService("move_and_settle", &Pr2SimNode::moveAndSettle, this));
     pnh_.param("step_duration", step_duration_, 0.1);
+    bool lock_step = false;
+    nh_.param("/tbnpb/lock_step", lock_step, false);
+    if (lock_step && !sim_time_) {
+      ROS_WARN("pr2_sim: /tbnpb/lock_step needs /use_sim_time; not in lock step");
+    } else if (lock_step) {
+      double timeout = 2.0;
+      pnh_.param("lock_step_timeout", timeout, 2.0);
+      gate_ = std::make_unique<LockStepGate>(timeout);
+      ack_sub_ = nh_.subscribe("/lock_step/ack", 100, &Pr2SimNode::onAck, this, ros::TransportHints().tcpNoDelay());
+    }
     ROS_INFO("pr2_sim: %s control, %s duster (l %.2f m, phi %.0f deg), camera %dx%d at %.0f Hz, %s",
              sp.control_mode.c_str(), g.tool_type.c_str(), g.l_tool, g.phi_tool * 180 / M_PI, w, h, cam_rate,
-             sim_time_ ? "simulated time" : "wall time");
+             sim_time_ ? (gate_ ? "simulated time in lock step" : "simulated time") : "wall time");
   }
 
   void run() {
@@ -119,14 +134,20 @@ class Pr2SimNode {
     publishAll(true);
     while (ros::ok()) {
       bool paused;
+      Due due;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         paused = paused_ && pending_steps_ == 0;
         if (!paused) {
           sim_->step();
           if (pending_steps_ > 0) --pending_steps_;
-          publishAll(false);
+          due = dueNow(false, true);
         }
+      }
+      if (!paused) {
+        if (gate_) waitForTheGraph(due);
+        std::lock_guard<std::mutex> lock(mutex_);
+        publishDue(due);
       }
       if (paused) {
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -148,18 +169,56 @@ class Pr2SimNode {
  private:
   ros::Time stamp() const { return sim_time_ ? ros::Time(1.0 + sim_->time()) : ros::Time::now(); }
 
+  // What is due at the current simulated time.
+  struct Due {
+    bool clock = false, joint_states = false, ground_truth = false, markers = false, cloud = false;
+  };
+
   // camera = false skips the head camera (move_and_settle: frames of a moving tool are not wanted
   // and rendering would dominate the call).
-  void publishAll(bool force, bool camera = true) {
+  Due dueNow(bool force, bool camera) const {
+    const double t = sim_->time();
+    Due d;
+    d.clock = sim_time_ && (force || t >= next_clock_ - 1e-9);
+    d.joint_states = force || t >= next_js_;
+    d.ground_truth = force || t >= next_gt_;
+    d.markers = (force || t >= next_marker_) && marker_pub_.getNumSubscribers() > 0;
+    d.cloud = camera && (force || t >= next_cam_) && cloud_pub_.getNumSubscribers() > 0;
+    return d;
+  }
+
+  void publishAll(bool force, bool camera = true) { publishDue(dueNow(force, camera)); }
+
+  // Lock step: hold simulated time until the graph has processed the last joint states and frame.
+  void waitForTheGraph(const Due& due) {
+    const std::pair<const char*, bool> inputs[] = {{"joint_states", due.joint_states}, {"cloud", due.cloud}};
+    for (const auto& [input, is_due] : inputs) {
+      if (!is_due) continue;
+      const std::vector<std::string> late = gate_->wait(input);
+      if (late.empty()) continue;
+      std::string names;
+      for (const auto& n : late) names += (names.empty() ? "" : ", ") + n;
+      ROS_WARN(
+          "pr2_sim: lock step: no acknowledgement from %s within %.1f s; going on without them until they "
+          "acknowledge again",
+          names.c_str(), gate_->timeout());
+    }
+  }
+
+  void onAck(const tbnpb_msgs::LockStepAck::ConstPtr& msg) {
+    gate_->ack(msg->node, msg->input, msg->stamp.toSec(), msg->passed_on);
+  }
+
+  void publishDue(const Due& due) {
     const double t = sim_->time();
     const ros::Time now = stamp();
-    if (sim_time_ && (force || t >= next_clock_ - 1e-9)) {
+    if (due.clock) {
       next_clock_ = t + clock_period_;
       rosgraph_msgs::Clock c;
       c.clock = now;
       clock_pub_.publish(c);
     }
-    if (force || t >= next_js_) {
+    if (due.joint_states) {
       next_js_ = t + js_period_;
       sensor_msgs::JointState js;
       js.header.stamp = now;
@@ -169,8 +228,9 @@ class Pr2SimNode {
         js.velocity.push_back(sim_->velocities().at(kv.first));
       }
       js_pub_.publish(js);
+      if (gate_) gate_->published("joint_states", now.toSec());
     }
-    if (force || t >= next_gt_) {
+    if (due.ground_truth) {
       next_gt_ = t + gt_period_;
       geometry_msgs::PointStamped tip;
       tip.header.stamp = now;
@@ -185,13 +245,14 @@ class Pr2SimNode {
       gs.header.stamp = now;
       grasp_pub_.publish(gs);
     }
-    if ((force || t >= next_marker_) && marker_pub_.getNumSubscribers() > 0) {
+    if (due.markers) {
       next_marker_ = t + 1.0 / 30;
       publishToolMarkers(now);
     }
-    if (camera && (force || t >= next_cam_) && cloud_pub_.getNumSubscribers() > 0) {
+    if (due.cloud) {
       next_cam_ = t + cam_period_;
       publishCloud(now);
+      if (gate_) gate_->published("cloud", now.toSec());
     }
   }
 
@@ -298,6 +359,7 @@ class Pr2SimNode {
   bool reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     sim_->reset();
+    if (gate_) gate_->reset();
     next_js_ = next_cam_ = next_gt_ = next_clock_ = 0;
     pace_wall0_ = PaceClock::now();
     pace_sim0_ = sim_->time();
@@ -394,8 +456,9 @@ class Pr2SimNode {
   double pace_sim0_ = 0;
   double next_js_ = 0, next_cam_ = 0, next_gt_ = 0, next_marker_ = 0;
   ros::Publisher js_pub_, cloud_pub_, tip_pub_, grasp_pub_, clock_pub_, marker_pub_;
-  ros::Subscriber traj_sub_, target_sub_;
+  ros::Subscriber traj_sub_, target_sub_, ack_sub_;
   std::vector<ros::ServiceServer> srvs_;
+  std::unique_ptr<LockStepGate> gate_;  // lock step (null: simulated time waits for nobody)
 };
 
 }  // namespace tbnpb_sim

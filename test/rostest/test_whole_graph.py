@@ -2,14 +2,21 @@
 """The whole graph adapts to a grasp change and a push, reaches targets, and survives bad goals
 and a perception restart (whole_graph.test).
 
+The graph runs in lock step (whole_graph.test): simulated time waits for the controller, the
+learning node and perception to process each joint state and frame, so a node starved by a loaded
+machine is not left behind (before, a reach could end in EXECUTION_FAILED when the simulator ran on
+without the camera, test_5) and every frame is processed, as on a robot running in real time.
+
 Bounds (the small test model: 5 states x 300 samples, 3 hidden layers of 100):
 - estimation error after >= 20 samples: mean over the last 5 s below 60 mm, and below half the
   error in the 5 s after the change (after a push, which moves the tip less, only the first
-  bound). Measured: 34-41 mm after the grasp change (from about 255 mm) with this fixture and one
-  of 500 samples per state, 49 mm with 200 per state; 16-27 mm after the push. Which 20 samples
-  the motion gives varies from run to run. (The full stage-1
-  model reaches about 20 mm in the same motion, results/online_update.) A first bound of 40 mm,
-  set before these runs, was under that spread.
+  bound). Measured in lock step: 55.9, 56.3 and (under a one-core hog) 52.0 mm after the grasp
+  change (from about 256 mm), 20.5-26.6 mm after the push. Free-running (lock_step:=false), where
+  perception drops the frames it cannot keep up with so that the 20 samples spread over more
+  reaches: 34-47 mm with this fixture, 49 mm with 200 samples per state. Which 20 samples the
+  motion gives decides the figure. (The full stage-1 model reaches about 20 mm in the same motion,
+  results/online_update.) A first bound of 40 mm, set before the free-running runs, was under
+  their spread.
 - control error |true tip - target| below 70 mm: the adapted estimation error (about 40 mm)
   plus the controller's goal tolerance (30 mm, tbnpb_control/config/controller.yaml).
 """

@@ -15,6 +15,7 @@
 #include <tbnpb_msgs/SetParametricBias.h>
 #include <tbnpb_msgs/TrainAction.h>
 #include <tbnpb_msgs/UpdateGraspingState.h>
+#include <tbnpb_msgs/lock_step.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <trajectory_msgs/JointTrajectory.h>
@@ -88,6 +89,7 @@ class LearningNode {
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   ros::Subscriber command_sub_, tip_sub_;
+  tbnpb_msgs::LockStepAcker joint_state_ack_, tip_ack_;  // lock-step simulation (/tbnpb/lock_step)
   ros::Publisher state_pub_, estimate_pub_, marker_pub_;
   ros::ServiceServer estimate_srv_, update_srv_, set_pb_srv_, info_srv_, save_srv_;
   std::unique_ptr<actionlib::SimpleActionServer<tbnpb_msgs::TrainAction>> train_server_;

@@ -31,7 +31,29 @@ std::unique_ptr<TipOutput> TipOutput::fromParams(const ros::NodeHandle& pnh, con
     tf_timeout = 0.1;
     surface_offset = 0.0;
   }
-  return std::make_unique<TipOutput>(target_frame, tf_timeout, surface_offset);
+  auto out = std::make_unique<TipOutput>(target_frame, tf_timeout, surface_offset);
+  bool lock_step = false;
+  pnh.param("/tbnpb/lock_step", lock_step, false);
+  if (lock_step) {
+    double wall = 1.0;
+    pnh.param("lock_step_tf_timeout", wall, 1.0);
+    out->waitInWallTime(wall);
+  }
+  return out;
+}
+
+bool TipOutput::transform(const geometry_msgs::PointStamped& in, geometry_msgs::PointStamped* out) {
+  if (wall_timeout_ <= 0.0) {
+    *out = buffer_->transform(in, target_frame_, timeout_);
+    return true;
+  }
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(wall_timeout_);
+  while (!buffer_->canTransform(target_frame_, in.header.frame_id, in.header.stamp, ros::Duration(0)) &&
+         ros::WallTime::now() < deadline) {
+    ros::WallDuration(0.0005).sleep();
+  }
+  *out = buffer_->transform(in, target_frame_, ros::Duration(0));  // throws with the reason if it never came
+  return true;
 }
 
 bool TipOutput::publish(const std_msgs::Header& cloud_header, const TipResult& result, const ros::Publisher& tip_pub,
@@ -65,7 +87,7 @@ bool TipOutput::toTarget(const std_msgs::Header& cloud_header, const TipResult& 
     return false;
   }
   try {
-    *out = buffer_->transform(in, target_frame_, timeout_);
+    transform(in, out);
   } catch (const tf2::TransformException& e) {
     *why = std::string("no transform from '") + cloud_header.frame_id + "' to '" + target_frame_ +
            "' at the cloud's stamp: " + e.what();

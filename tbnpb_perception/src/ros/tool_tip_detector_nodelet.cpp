@@ -13,6 +13,7 @@
 #include <geometry_msgs/PointStamped.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/Int32.h>
+#include <tbnpb_msgs/lock_step.h>
 #include <visualization_msgs/Marker.h>
 #include <pluginlib/class_list_macros.hpp>
 
@@ -32,12 +33,15 @@ class ToolTipDetectorNodelet : public LazyNodelet {
     pub_ = advertise<geometry_msgs::PointStamped>(*pnh_, "output", 1);
     marker_pub_ = advertise<visualization_msgs::Marker>(*pnh_, "marker", 1);
     num_pub_ = advertise<std_msgs::Int32>(*pnh_, "cluster_num", 1);
+    cloud_ack_ = tbnpb_msgs::LockStepAcker(*nh_, "cloud", getName());
     server_ = std::make_shared<dynamic_reconfigure::Server<ToolTipDetectorConfig>>(*pnh_);
     server_->setCallback([this](ToolTipDetectorConfig& c, std::uint32_t) { configure(c); });
     onInitPostProcess();
   }
 
-  void subscribe() override { sub_ = pnh_->subscribe("input", 1, &ToolTipDetectorNodelet::callback, this); }
+  void subscribe() override {
+    sub_ = pnh_->subscribe("input", 1, &ToolTipDetectorNodelet::callback, this, ros::TransportHints().tcpNoDelay());
+  }
   void unsubscribe() override { sub_.shutdown(); }
 
   void configure(const ToolTipDetectorConfig& config) {
@@ -55,6 +59,8 @@ class ToolTipDetectorNodelet : public LazyNodelet {
   }
 
   void callback(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+    // lock step: the frame is acknowledged on every way out, with the tip when one went out
+    tbnpb_msgs::LockStepAcker::Scope processed(cloud_ack_, msg->header.stamp);
     TipResult result;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -93,6 +99,7 @@ class ToolTipDetectorNodelet : public LazyNodelet {
       NODELET_WARN_THROTTLE(5.0, "tip not published: %s", why.c_str());
       return;
     }
+    processed.passOn("tip");
     if (num_pub_.getNumSubscribers() > 0) publishNum(result);
   }
 
@@ -108,6 +115,7 @@ class ToolTipDetectorNodelet : public LazyNodelet {
   std::unique_ptr<TipOutput> output_;
   ros::Publisher pub_, marker_pub_, num_pub_;
   ros::Subscriber sub_;
+  tbnpb_msgs::LockStepAcker cloud_ack_;  // lock-step simulation (/tbnpb/lock_step)
   std::shared_ptr<dynamic_reconfigure::Server<ToolTipDetectorConfig>> server_;
 };
 

@@ -40,9 +40,16 @@ class TipOutput {
 
   const std::string& targetFrame() const { return target_frame_; }
 
+  /// Wait for the transform in wall time, at most `seconds` (lock-step simulation: simulated time stands still
+  /// until this frame is processed, so a wait in ROS time would never end); <= 0 goes back to ROS time.
+  void waitInWallTime(double seconds) { wall_timeout_ = seconds; }
+
  private:
+  bool transform(const geometry_msgs::PointStamped& in, geometry_msgs::PointStamped* out);
+
   std::string target_frame_;
   ros::Duration timeout_;
+  double wall_timeout_ = 0.0;
   double surface_offset_;
   std::unique_ptr<tf2_ros::Buffer> buffer_;
   std::unique_ptr<tf2_ros::TransformListener> listener_;

@@ -1,0 +1,72 @@
+// Lock-step simulation, the graph's side: a node that consumes an input of the simulator
+// acknowledges each message once it has processed it, so that simulated time does not run on
+// while the node is behind (tbnpb_msgs/LockStepAck, tbnpb_sim/lock_step.h for the simulator's side).
+//
+//   tbnpb_msgs::LockStepAcker ack_(nh, "joint_states");          // in the node's constructor
+//   void onJointState(const sensor_msgs::JointState::ConstPtr& m) {
+//     tbnpb_msgs::LockStepAcker::Scope done(ack_, m->header.stamp);  // acknowledges on every return
+//     ...
+//   }
+//
+// It publishes only while /tbnpb/lock_step is true when the node starts; otherwise ack() does nothing.
+#ifndef TBNPB_MSGS_LOCK_STEP_H
+#define TBNPB_MSGS_LOCK_STEP_H
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <ros/ros.h>
+
+#include "tbnpb_msgs/LockStepAck.h"
+
+namespace tbnpb_msgs {
+
+class LockStepAcker {
+ public:
+  LockStepAcker() = default;
+  // `node`: the name the simulator reports a late node by (a nodelet passes getName(); empty:
+  // this process's node name).
+  LockStepAcker(ros::NodeHandle nh, const std::string& input, const std::string& node = std::string()) {
+    bool on = false;
+    nh.param("/tbnpb/lock_step", on, false);
+    if (!on) return;
+    pub_ = nh.advertise<LockStepAck>("/lock_step/ack", 100);
+    msg_.node = node.empty() ? ros::this_node::getName() : node;
+    msg_.input = input;
+  }
+
+  bool enabled() const { return static_cast<bool>(pub_); }
+
+  void ack(const ros::Time& stamp, std::vector<std::string> passed_on = {}) {
+    if (!pub_) return;
+    LockStepAck m = msg_;
+    m.stamp = stamp;
+    m.passed_on = std::move(passed_on);
+    pub_.publish(m);
+  }
+
+  // Acknowledges `stamp` when it goes out of scope, on every path out of a callback; what the
+  // callback passed on is added with passOn().
+  class Scope {
+   public:
+    Scope(LockStepAcker& acker, const ros::Time& stamp) : acker_(acker), stamp_(stamp) {}
+    ~Scope() { acker_.ack(stamp_, std::move(passed_on_)); }
+    void passOn(const std::string& input) { passed_on_.push_back(input); }
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+
+   private:
+    LockStepAcker& acker_;
+    ros::Time stamp_;
+    std::vector<std::string> passed_on_;
+  };
+
+ private:
+  ros::Publisher pub_;
+  LockStepAck msg_;
+};
+
+}  // namespace tbnpb_msgs
+
+#endif  // TBNPB_MSGS_LOCK_STEP_H

@@ -1,0 +1,100 @@
+#include "tbnpb_sim/lock_step.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace tbnpb_sim {
+
+namespace {
+// stamps travel as ros::Time (nanoseconds): equal within this
+constexpr double kStampEps = 1e-7;
+}  // namespace
+
+LockStepGate::LockStepGate(double timeout) : timeout_(timeout) {
+  if (!(timeout > 0 && std::isfinite(timeout))) throw std::invalid_argument("lock-step timeout must be > 0 s");
+}
+
+void LockStepGate::ack(const std::string& node, const std::string& input, double stamp,
+                       const std::vector<std::string>& passed_on) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    nodes_[input][node] = Node{stamp, true};
+    const auto o = origin_.find(input);
+    const std::string& root = o == origin_.end() ? input : o->second;
+    for (const auto& p : passed_on) {
+      origin_[p] = root;
+      pending_[root].emplace_back(p, stamp);
+    }
+  }
+  cv_.notify_all();
+}
+
+void LockStepGate::published(const std::string& input, double stamp) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  pending_[input] = {{input, stamp}};
+}
+
+std::vector<std::string> LockStepGate::behindLocked(const std::string& input) const {
+  std::vector<std::string> out;
+  const auto p = pending_.find(input);
+  if (p == pending_.end()) return out;
+  for (const auto& need : p->second) {
+    const auto n = nodes_.find(need.first);
+    if (n == nodes_.end()) continue;
+    for (const auto& kv : n->second) {
+      if (kv.second.active && kv.second.acked < need.second - kStampEps)
+        out.push_back(kv.first + " (" + need.first + ")");
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> LockStepGate::behind(const std::string& input) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return behindLocked(input);
+}
+
+std::vector<std::string> LockStepGate::wait(const std::string& input) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const Clock::time_point deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_));
+  while (true) {
+    if (behindLocked(input).empty()) return {};
+    if (cv_.wait_until(lock, deadline) == std::cv_status::timeout) break;
+  }
+  std::vector<std::string> late = behindLocked(input);
+  // give up on them until they acknowledge again
+  const auto p = pending_.find(input);
+  if (p != pending_.end()) {
+    for (const auto& need : p->second) {
+      auto n = nodes_.find(need.first);
+      if (n == nodes_.end()) continue;
+      for (auto& kv : n->second) {
+        if (kv.second.acked < need.second - kStampEps) kv.second.active = false;
+      }
+    }
+  }
+  return late;
+}
+
+void LockStepGate::reset() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (auto& in : nodes_) {
+    for (auto& kv : in.second) kv.second.acked = -std::numeric_limits<double>::infinity();
+  }
+  pending_.clear();
+}
+
+std::vector<std::string> LockStepGate::nodes(const std::string& input) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::string> out;
+  const auto n = nodes_.find(input);
+  if (n == nodes_.end()) return out;
+  for (const auto& kv : n->second) {
+    if (kv.second.active) out.push_back(kv.first);
+  }
+  return out;
+}
+
+}  // namespace tbnpb_sim

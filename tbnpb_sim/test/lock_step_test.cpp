@@ -1,0 +1,107 @@
+// The lock-step gate: who is waited for, what is passed on, and that a silent node delays the
+// simulation by the timeout once and then no more.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "tbnpb_sim/lock_step.h"
+
+using tbnpb_sim::LockStepGate;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+}  // namespace
+
+TEST(LockStepGate, RefusesABadTimeout) {
+  EXPECT_THROW(LockStepGate(0.0), std::invalid_argument);
+  EXPECT_THROW(LockStepGate(-1.0), std::invalid_argument);
+}
+
+TEST(LockStepGate, NobodyToWaitForBeforeTheFirstAcknowledgement) {
+  LockStepGate g(1.0);
+  g.published("joint_states", 1.0);
+  const auto t0 = Clock::now();
+  EXPECT_TRUE(g.wait("joint_states").empty());
+  EXPECT_LT(secondsSince(t0), 0.05);
+}
+
+TEST(LockStepGate, WaitsForEveryNodeOfTheInputOnly) {
+  LockStepGate g(5.0);
+  g.ack("/controller", "joint_states", 1.00);
+  g.ack("/learning", "joint_states", 1.00);
+  g.ack("/detector", "cloud", 1.00);
+  g.published("joint_states", 1.01);
+  EXPECT_EQ(g.behind("joint_states").size(), 2u);
+  EXPECT_TRUE(g.behind("cloud").empty());  // no cloud published since the detector's ack
+  g.ack("/controller", "joint_states", 1.01);
+  ASSERT_EQ(g.behind("joint_states").size(), 1u);
+  EXPECT_EQ(g.behind("joint_states")[0], "/learning (joint_states)");
+  // the last acknowledgement, from another thread, releases a waiting simulator
+  std::thread late([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    g.ack("/learning", "joint_states", 1.01);
+  });
+  const auto t0 = Clock::now();
+  EXPECT_TRUE(g.wait("joint_states").empty());
+  const double waited = secondsSince(t0);
+  late.join();
+  EXPECT_GT(waited, 0.05);
+  EXPECT_LT(waited, 2.0);
+}
+
+TEST(LockStepGate, WaitsForWhatWasPassedOn) {
+  LockStepGate g(5.0);
+  g.ack("/detector", "cloud", 0.5);
+  g.ack("/learning", "tip", 0.5);
+  g.published("cloud", 1.0);
+  // the frame gave a tip: the next frame waits for the learning node's acknowledgement of it too
+  g.ack("/detector", "cloud", 1.0, {"tip"});
+  ASSERT_EQ(g.behind("cloud").size(), 1u);
+  EXPECT_EQ(g.behind("cloud")[0], "/learning (tip)");
+  g.ack("/learning", "tip", 1.0);
+  EXPECT_TRUE(g.behind("cloud").empty());
+  // a frame without a tip waits for the detector only
+  g.published("cloud", 1.1);
+  g.ack("/detector", "cloud", 1.1);
+  EXPECT_TRUE(g.behind("cloud").empty());
+}
+
+TEST(LockStepGate, GivesUpOnASilentNodeOnceUntilItComesBack) {
+  LockStepGate g(0.2);
+  g.ack("/detector", "cloud", 1.0);
+  g.published("cloud", 2.0);
+  auto t0 = Clock::now();
+  const auto late = g.wait("cloud");
+  EXPECT_GE(secondsSince(t0), 0.19);
+  ASSERT_EQ(late.size(), 1u);
+  EXPECT_EQ(late[0], "/detector (cloud)");
+  EXPECT_TRUE(g.nodes("cloud").empty());
+  // given up: the next frames go out at once
+  g.published("cloud", 3.0);
+  t0 = Clock::now();
+  EXPECT_TRUE(g.wait("cloud").empty());
+  EXPECT_LT(secondsSince(t0), 0.05);
+  // it acknowledges again (a restarted detector): waited for again
+  g.ack("/detector", "cloud", 3.0);
+  EXPECT_EQ(g.nodes("cloud").size(), 1u);
+  g.published("cloud", 4.0);
+  EXPECT_EQ(g.behind("cloud").size(), 1u);
+}
+
+TEST(LockStepGate, ResetForgetsTheAcknowledgements) {
+  LockStepGate g(5.0);
+  g.ack("/controller", "joint_states", 100.0);
+  g.reset();
+  EXPECT_TRUE(g.behind("joint_states").empty());   // nothing pending after a reset
+  g.published("joint_states", 1.0);                // simulated time started again
+  EXPECT_EQ(g.behind("joint_states").size(), 1u);  // the old acknowledgement of 100 s does not count
+  g.ack("/controller", "joint_states", 1.0);
+  EXPECT_TRUE(g.behind("joint_states").empty());
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
