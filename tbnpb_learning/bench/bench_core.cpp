@@ -89,6 +89,20 @@ int main(int argc, char** argv) {
     online_s.push_back(since(t));
   }
 
+  // Mode gauss_newton as samples arrive online (its default iterations), timed without the add.
+  UpdaterConfig gn_cfg;
+  gn_cfg.mode = UpdateMode::kGaussNewton;
+  GraspingStateUpdater gn(r.model, VectorD::Zero(2), gn_cfg);
+  for (int i = 0; i < 20; ++i) gn.add(data.U.col(i * 450), data.X.col(i * 450));
+  std::vector<double> gn_s;
+  for (int i = 0; i < updates; ++i) {
+    const int j = (20 + i) * 450 % data.size() + i % 450;
+    gn.add(data.U.col(j), data.X.col(j));
+    const auto t = Clock::now();
+    gn.update();
+    gn_s.push_back(since(t));
+  }
+
   // Estimate h(u, p) of one command, and with dx/du.
   std::vector<double> est_s, jac_s;
   VectorD p = r.model.pbTable().values.col(4);
@@ -105,10 +119,10 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "{\"train_epoch_s\": %.4f, \"update_p50_ms\": %.4f, \"update_p99_ms\": %.4f, \"update_new_sample_p50_ms\": %.4f, "
-      "\"update_reference_p50_ms\": %.4f, \"estimate_p50_us\": %.2f, "
-      "\"estimate_jacobian_p50_us\": %.2f, \"samples\": %d, \"check\": %.3g}\n",
+      "\"update_reference_p50_ms\": %.4f, \"update_gauss_newton_p50_ms\": %.4f, \"update_gauss_newton_p99_ms\": %.4f, "
+      "\"estimate_p50_us\": %.2f, \"estimate_jacobian_p50_us\": %.2f, \"samples\": %d, \"check\": %.3g}\n",
       percentile(epoch_s, 0.5), 1e3 * percentile(update_s, 0.5), 1e3 * percentile(update_s, 0.99),
-      1e3 * percentile(online_s, 0.5), 1e3 * percentile(reference_s, 0.5), 1e6 * percentile(est_s, 0.5),
-      1e6 * percentile(jac_s, 0.5), data.size(), sink * 0);
+      1e3 * percentile(online_s, 0.5), 1e3 * percentile(reference_s, 0.5), 1e3 * percentile(gn_s, 0.5),
+      1e3 * percentile(gn_s, 0.99), 1e6 * percentile(est_s, 0.5), 1e6 * percentile(jac_s, 0.5), data.size(), sink * 0);
   return 0;
 }

@@ -354,6 +354,10 @@ void LearningNode::publishState() {
   s.update_mode = updateModeName(updater_->config().mode);
   s.update_count = static_cast<uint32_t>(updater_->updateCount());
   s.mean_residual = updater_->meanResidual();
+  const MatrixD& cov = updater_->pCovariance();
+  if (updater_->config().mode == UpdateMode::kGaussNewton && cov.size() > 0) {
+    s.p_covariance.assign(cov.data(), cov.data() + cov.size());  // symmetric: either order
+  }
   state_pub_.publish(s);
 }
 
@@ -428,8 +432,14 @@ bool LearningNode::estimate(tbnpb_msgs::EstimateToolTip::Request& req, tbnpb_msg
   try {
     const VectorD u = toVector(req.u);
     const VectorD p = req.p.empty() ? updater_->p() : toVector(req.p);
-    MatrixD j;
-    const VectorD x = updater_->model().estimate(u, p, &j);
+    MatrixD j, jp;
+    const MatrixD& cov = updater_->pCovariance();
+    const bool with_cov = req.p.empty() && cov.rows() == updater_->model().dimP();
+    const VectorD x = updater_->model().estimate(u, p, &j, with_cov ? &jp : nullptr);
+    if (with_cov) {
+      const MatrixD tip_cov = jp * cov * jp.transpose();
+      res.tip_covariance.assign(tip_cov.data(), tip_cov.data() + tip_cov.size());  // symmetric: either order
+    }
     res.success = true;
     res.tip.x = x[0];
     res.tip.y = x[1];
@@ -664,6 +674,10 @@ UpdaterConfig LearningNode::fromReconfigure(const tbnpb_learning::UpdaterConfig&
   u.lr_w = c.lr_w;
   u.momentum = c.momentum;
   u.mode = updateModeFromName(c.mode);
+  u.gn_iterations = c.gn_iterations;
+  u.gn_damping = c.gn_damping;
+  u.gn_max_step = c.gn_max_step;
+  u.gn_margin = c.gn_margin;
   const std::string why = u.validate();
   if (!why.empty()) throw std::invalid_argument(why);
   return u;

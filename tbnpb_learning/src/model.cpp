@@ -95,12 +95,19 @@ VectorD TbnpbModel::estimate(const Eigen::Ref<const VectorD>& u, const Eigen::Re
 
 VectorD TbnpbModel::estimate(const Eigen::Ref<const VectorD>& u, const Eigen::Ref<const VectorD>& p,
                              MatrixD* jacobian_u) const {
+  return estimate(u, p, jacobian_u, nullptr);
+}
+
+VectorD TbnpbModel::estimate(const Eigen::Ref<const VectorD>& u, const Eigen::Ref<const VectorD>& p,
+                             MatrixD* jacobian_u, MatrixD* jacobian_p) const {
   checkInputs(u, p);
   const Matrix in = networkInput(u, p);
-  if (jacobian_u) {
-    // dx/du = diag(out_std) * dnet/din[:, :dim_u] * diag(1 / in_std)
-    const MatrixD j = net_.jacobian(in.col(0)).leftCols(dim_u_).cast<double>();
-    *jacobian_u = norm_.output_std.asDiagonal() * j * norm_.input_std.head(dim_u_).cwiseInverse().asDiagonal();
+  if (jacobian_u || jacobian_p) {
+    // dx/din = diag(out_std) * dnet/din * diag(1 / in_std), split into its u and p columns
+    const MatrixD j = norm_.output_std.asDiagonal() * net_.jacobian(in.col(0)).cast<double>() *
+                      norm_.input_std.cwiseInverse().asDiagonal();
+    if (jacobian_u) *jacobian_u = j.leftCols(dim_u_);
+    if (jacobian_p) *jacobian_p = j.rightCols(dim_p_);
   }
   return denormalizeOutput(net_.forward(in));
 }

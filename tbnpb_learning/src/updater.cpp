@@ -1,19 +1,33 @@
 #include "tbnpb_learning/updater.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include <omp.h>
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <stdexcept>
 
 namespace tbnpb {
 
-std::string updateModeName(UpdateMode m) { return m == UpdateMode::kP ? "p" : "W"; }
+std::string updateModeName(UpdateMode m) {
+  switch (m) {
+    case UpdateMode::kP:
+      return "p";
+    case UpdateMode::kW:
+      return "W";
+    case UpdateMode::kGaussNewton:
+      return "gauss_newton";
+  }
+  return "?";
+}
 
 UpdateMode updateModeFromName(const std::string& name) {
   if (name == "p") return UpdateMode::kP;
   if (name == "W" || name == "w") return UpdateMode::kW;
-  throw std::invalid_argument("unknown update mode '" + name + "' (known: p, W)");
+  if (name == "gauss_newton") return UpdateMode::kGaussNewton;
+  throw std::invalid_argument("unknown update mode '" + name + "' (known: p, W, gauss_newton)");
 }
 
 std::string UpdaterConfig::validate() const {
@@ -25,6 +39,10 @@ std::string UpdaterConfig::validate() const {
     return "learning rates must be >= 0";
   }
   if (!(momentum >= 0 && momentum < 1)) return "momentum must be within [0, 1)";
+  if (gn_iterations < 1) return "gn_iterations must be >= 1";
+  if (!(gn_damping > 0) || !std::isfinite(gn_damping)) return "gn_damping must be > 0";
+  if (!(gn_max_step > 0) || !std::isfinite(gn_max_step)) return "gn_max_step must be > 0";
+  if (!(gn_margin >= 0) || !std::isfinite(gn_margin)) return "gn_margin must be >= 0";
   return "";
 }
 
@@ -41,6 +59,26 @@ GraspingStateUpdater::GraspingStateUpdater(const TbnpbModel& model, const Vector
   const MlpGradients zero = model_.network().zeroGradients();
   velocity_w_ = zero.weights;
   velocity_b_ = zero.biases;
+  damping_ = config.gn_damping;
+  setPBox();
+}
+
+void GraspingStateUpdater::setPBox() {
+  const int dim_p = model_.dimP();
+  const MatrixD& table = model_.pbTable().values;
+  if (table.cols() == 0 || table.rows() != dim_p) {
+    // no table: the unit box around p0
+    p_lo_ = p0_.array() - 1.0;
+    p_hi_ = p0_.array() + 1.0;
+    return;
+  }
+  const VectorD lo = table.rowwise().minCoeff(), hi = table.rowwise().maxCoeff();
+  // a table flat along a direction still gets a box of the table's overall size there
+  const double size = std::max((hi - lo).maxCoeff(), 1e-3);
+  const VectorD extent = (hi - lo).cwiseMax(size);
+  const VectorD centre = 0.5 * (hi + lo);
+  p_lo_ = centre - (0.5 + config_.gn_margin) * extent;
+  p_hi_ = centre + (0.5 + config_.gn_margin) * extent;
 }
 
 void GraspingStateUpdater::checkSample(const VectorD& u, const VectorD& x) const {
@@ -113,6 +151,7 @@ GraspingStateUpdater::Outcome GraspingStateUpdater::update() {
     U.col(i) = buffer_u_[static_cast<size_t>(i)];
     X.col(i) = buffer_x_[static_cast<size_t>(i)];
   }
+  if (config_.mode == UpdateMode::kGaussNewton) return gaussNewton(U, X);
   Matrix in = model_.networkInput(U, p_.replicate(1, n));
   const Matrix y = model_.normalizeOutput(X);
   const Eigen::Array<Scalar, 3, 1> out_std = model_.normalization().output_std.cast<Scalar>().array();
@@ -186,6 +225,94 @@ VectorD GraspingStateUpdater::pGradient(const Matrix& in, const Matrix& y, const
   return g.rowwise().sum();
 }
 
+void GraspingStateUpdater::residuals(const MatrixD& U, const MatrixD& X, const VectorD& p, VectorD* r, MatrixD* J) {
+  const Eigen::Index n = U.cols();
+  const int dim_p = model_.dimP();
+  const Mlp& net = model_.network();
+  net.forward(model_.networkInput(U, p.replicate(1, n)), ws_);
+  const MatrixD tips = model_.denormalizeOutput(ws_.activations.back());
+  r->resize(3 * n);
+  for (Eigen::Index i = 0; i < n; ++i) r->segment<3>(3 * i) = tips.col(i) - X.col(i);
+  if (!J) return;
+  // d tip_k / d p for every sample: a backward pass seeded with output k (the tip is
+  // output * output_std + mean, the network's p input (p - mean) / std)
+  J->resize(3 * n, dim_p);
+  Matrix dy(3, n), dx;
+  const VectorD& out_std = model_.normalization().output_std;
+  const Eigen::ArrayXd in_std_p = model_.normalization().input_std.tail(dim_p).array();
+  for (int k = 0; k < 3; ++k) {
+    dy.setZero();
+    dy.row(k).setOnes();
+    net.backward(ws_, dy, nullptr, &dx);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      J->row(3 * i + k) = out_std[k] * (dx.col(i).tail(dim_p).cast<double>().array() / in_std_p).matrix().transpose();
+    }
+  }
+}
+
+// Levenberg-Marquardt on the buffer: minimise sum ||h(u_i, p) - x_i||^2 over p, W fixed. The
+// step solves (J^T J + lambda diag(J^T J)) dp = -J^T r, is cut to gn_max_step of the PB box's
+// diagonal and p kept in the box; a step that does not lower the cost is retried with 10x the
+// damping, an accepted one lowers it 10x. lambda carries over to the next update.
+GraspingStateUpdater::Outcome GraspingStateUpdater::gaussNewton(const MatrixD& U, const MatrixD& X) {
+  Outcome out;
+  const Eigen::Index n = U.cols();
+  const int dim_p = model_.dimP();
+  VectorD r, r_new;
+  MatrixD J;
+  residuals(U, X, p_, &r, &J);
+  auto meanNorm = [n](const VectorD& res) {
+    double s = 0;
+    for (Eigen::Index i = 0; i < n; ++i) s += res.segment<3>(3 * i).norm();
+    return s / static_cast<double>(n);
+  };
+  out.loss_before = meanNorm(r);
+  double cost = r.squaredNorm();
+  const double max_step = config_.gn_max_step * (p_hi_ - p_lo_).norm() / (1.0 + 2.0 * config_.gn_margin);
+  for (int it = 0; it < config_.gn_iterations; ++it) {
+    const MatrixD A = J.transpose() * J;
+    const VectorD g = J.transpose() * r;
+    bool accepted = false;
+    for (int attempt = 0; attempt < 8 && !accepted; ++attempt) {
+      MatrixD damped = A;
+      damped.diagonal() += damping_ * (A.diagonal().array() + 1e-12).matrix();
+      VectorD step = damped.ldlt().solve(-g);
+      if (!step.allFinite()) {
+        damping_ *= 10;
+        continue;
+      }
+      if (step.norm() > max_step) step *= max_step / step.norm();
+      const VectorD p_new = (p_ + step).cwiseMax(p_lo_).cwiseMin(p_hi_);
+      residuals(U, X, p_new, &r_new, nullptr);
+      const double cost_new = r_new.squaredNorm();
+      if (cost_new < cost) {
+        accepted = true;
+        p_ = p_new;
+        cost = cost_new;
+        damping_ = std::max(damping_ / 10, 1e-9);
+        residuals(U, X, p_, &r, &J);  // the same forward pass again, then J at the new p
+      } else {
+        damping_ = std::min(damping_ * 10, 1e9);
+      }
+    }
+    if (!accepted) break;  // p is where the damped steps cannot lower the cost
+  }
+  // covariance of p from the fit at the final p
+  const Eigen::Index dof = 3 * n - dim_p;
+  const MatrixD A = J.transpose() * J;
+  Eigen::FullPivLU<MatrixD> lu(A);
+  if (dof > 0 && lu.isInvertible()) {
+    covariance_ = (cost / static_cast<double>(dof)) * lu.inverse();
+  } else {
+    covariance_ = MatrixD::Constant(dim_p, dim_p, std::numeric_limits<double>::infinity());
+  }
+  velocity_p_.setZero();
+  out.updated = true;
+  out.loss_after = meanNorm(r);
+  ++update_count_;
+  return out;
+}
+
 double GraspingStateUpdater::meanResidual() const {
   const int n = buffered();
   if (n == 0) return std::numeric_limits<double>::quiet_NaN();
@@ -207,6 +334,8 @@ void GraspingStateUpdater::reset() {
   clearBuffer();
   p_ = p0_;
   velocity_p_.setZero();
+  damping_ = config_.gn_damping;
+  covariance_.resize(0, 0);
   model_ = original_;
   pb_sgd_.invalidate();
   for (auto& v : velocity_w_) v.setZero();
@@ -226,11 +355,13 @@ void GraspingStateUpdater::setConfig(const UpdaterConfig& config) {
   const std::string why = config.validate();
   if (!why.empty()) throw std::invalid_argument("updater configuration: " + why);
   if (config.mode != config_.mode) {
+    damping_ = config.gn_damping;
     velocity_p_.setZero();
     for (auto& v : velocity_w_) v.setZero();
     for (auto& v : velocity_b_) v.setZero();
   }
   config_ = config;
+  setPBox();
   while (static_cast<int>(buffer_u_.size()) > config_.n_max) {
     buffer_u_.pop_front();
     buffer_x_.pop_front();

@@ -183,6 +183,39 @@ class LearningNode(unittest.TestCase):
         client.update_configuration({'n_max': 20, 'mode': 'p'})
         self.wait_state(lambda s: s.buffer_capacity == 20 and s.update_mode == 'p', 'N_max 20, mode p')
 
+    def test_6b_gauss_newton_mode_gives_the_confidence_of_p(self):
+        client = ReconfigureClient(NS.rstrip('/'), timeout=TIMEOUT)
+        client.update_configuration({'mode': 'gauss_newton'})
+        try:
+            self.wait_state(lambda s: s.update_mode == 'gauss_newton', 'mode gauss_newton')
+            self.set_pb(p=[], label='l500_phi0', clear_buffer=True)
+            truth = self.of_label('l500_phi60', 20)
+            few = self.update(samples=[self.sample_msg(s) for s in truth[:6]], reset=False, run_update=True)
+            self.assertTrue(few.success, few.message)
+            st = self.wait_state(lambda s: len(s.p_covariance) == 4, 'a 2 x 2 covariance of p')
+            cov_few = st.p_covariance
+            many = self.update(samples=[self.sample_msg(s) for s in truth[6:]], reset=False, run_update=True)
+            self.assertTrue(many.success, many.message)
+            self.assertLess(many.loss_after, many.loss_before)
+            st = self.wait_state(lambda s: len(s.p_covariance) == 4 and list(s.p_covariance) != list(cov_few),
+                                 'the covariance after 20 samples')
+            cov = st.p_covariance
+            self.assertTrue(all(math.isfinite(v) for v in cov), cov)
+            self.assertGreater(cov[0], 0.0)
+            self.assertGreater(cov[3], 0.0)
+            self.assertAlmostEqual(cov[1], cov[2], places=12)
+            # 20 samples of one grasp determine p better than 6 (Kinematic data: no noise)
+            self.assertLess(cov[0] + cov[3], cov_few[0] + cov_few[3])
+            est = self.estimate(u=truth[0][1], p=[])
+            self.assertTrue(est.success, est.message)
+            self.assertEqual(len(est.tip_covariance), 9)
+            self.assertTrue(all(est.tip_covariance[4 * k] >= 0.0 for k in range(3)), est.tip_covariance)
+            # the request's own p has no covariance
+            self.assertEqual(len(self.estimate(u=truth[0][1], p=list(est.p)).tip_covariance), 0)
+        finally:
+            client.update_configuration({'mode': 'p'})
+            self.wait_state(lambda s: s.update_mode == 'p' and len(s.p_covariance) == 0, 'mode p again')
+
     def test_7_save_state(self):
         r = rospy.ServiceProxy(NS + 'save_state', Trigger)()
         self.assertTrue(r.success, r.message)

@@ -201,6 +201,63 @@ TEST_F(Training, UpdaterFindsAChangedState) {
   EXPECT_LT((upd.p() - p_true).norm(), (p_start - p_true).norm());
 }
 
+// Mode gauss_newton on the same change: its p is the buffer's best fit, checked against an
+// independent search (the buffer's cost on a 201 x 201 grid over the box p is kept in), and
+// its covariance narrows as samples come in.
+TEST_F(Training, GaussNewtonFitsTheBufferAsWellAsAGridSearch) {
+  const TbnpbModel& m = result_->model;
+  const State truth{0.5, 60 * M_PI / 180}, start{0.5, 0.0};
+  const VectorD p_start = m.pbTable().values.col(m.pbTable().find(label(start)));
+  UpdaterConfig cfg;
+  cfg.mode = UpdateMode::kGaussNewton;
+  GraspingStateUpdater gn(m, p_start, cfg), sgd(m, p_start);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  double trace_first = 0;
+  while (gn.buffered() < 20) {
+    VectorD u(3);
+    u << d(rng), d(rng), d(rng);
+    const auto out = gn.offer(u, tip(u, truth));
+    sgd.offer(u, tip(u, truth));
+    if (out.updated && trace_first == 0) trace_first = gn.pCovariance().trace();
+  }
+  ASSERT_EQ(gn.updateCount(), 10);
+  auto cost = [&](const VectorD& p) {
+    double c = 0;
+    for (int i = 0; i < gn.buffered(); ++i) {
+      c += (m.estimate(gn.bufferU()[static_cast<size_t>(i)], p) - gn.bufferX()[static_cast<size_t>(i)]).squaredNorm();
+    }
+    return c;
+  };
+  double grid_best = 1e300;
+  VectorD p_grid(2);
+  for (int i = 0; i <= 200; ++i) {
+    for (int j = 0; j <= 200; ++j) {
+      VectorD p(2);
+      p << gn.pLower()[0] + (gn.pUpper()[0] - gn.pLower()[0]) * i / 200.0,
+          gn.pLower()[1] + (gn.pUpper()[1] - gn.pLower()[1]) * j / 200.0;
+      const double c = cost(p);
+      if (c < grid_best) {
+        grid_best = c;
+        p_grid = p;
+      }
+    }
+  }
+  const double c_gn = cost(gn.p()), c_sgd = cost(sgd.p());
+  std::printf("buffer cost: gauss_newton %.3g, grid %.3g, SGD %.3g (mean residual %.4f vs %.4f m)\n", c_gn, grid_best,
+              c_sgd, gn.meanResidual(), sgd.meanResidual());
+  // the grid's step is 1/200 of the box: its best is at most a cell off the optimum; a fit that
+  // found the optimum is within a few percent of it or below
+  EXPECT_LE(c_gn, 1.05 * grid_best) << "p " << gn.p().transpose() << ", grid best at " << p_grid.transpose();
+  EXPECT_LT(c_gn, c_sgd) << "the fit is no better than the paper's 3 SGD epochs";
+  EXPECT_TRUE((gn.p().array() >= gn.pLower().array()).all() && (gn.p().array() <= gn.pUpper().array()).all());
+  ASSERT_EQ(gn.pCovariance().rows(), 2);
+  const double trace_last = gn.pCovariance().trace();
+  std::printf("trace of cov(p): %.3g after 11 samples, %.3g after 20\n", trace_first, trace_last);
+  EXPECT_TRUE(std::isfinite(trace_last));
+  EXPECT_LT(trace_last, trace_first) << "the covariance of p did not narrow with more samples";
+}
+
 TEST_F(Training, FineTuningKeepsWAndStartsPAtZero) {
   const Dataset real = realRobotData();
   TrainerConfig cfg = smallConfig();

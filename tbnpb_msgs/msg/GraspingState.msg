@@ -21,8 +21,8 @@ uint32 buffer_capacity
 # sample runs an update.
 bool updater_active
 
-# What the updater adapts: "p" (the method: W fixed, p updated) or "W" (the baseline: p fixed,
-# weights updated).
+# What the updater adapts: "p" (the method: W fixed, p updated by momentum SGD), "W" (the
+# baseline: p fixed, weights updated) or "gauss_newton" (W fixed, p fitted to the buffer).
 string update_mode
 
 # Number of updates run since the last reset.
@@ -31,3 +31,9 @@ uint32 update_count
 # Mean tool-tip residual ||h(u_i, p) - x_i|| over the buffered samples [m], with the current
 # model and p. NaN when the buffer is empty.
 float64 mean_residual
+
+# Mode gauss_newton: the covariance of p from the buffer's fit, sigma^2 (J^T J)^-1 (J = dh/dp
+# over the buffered samples, sigma^2 the residual variance per tip coordinate), dim(p) x dim(p)
+# row-major (unitless^2). Empty in the other modes and before the first fit; Inf where the fit
+# does not determine p.
+float64[] p_covariance

@@ -49,6 +49,9 @@ class TbnpbModel {
   VectorD estimate(const Eigen::Ref<const VectorD>& u, const Eigen::Ref<const VectorD>& p) const;
   // Tip and dx/du (3 x dim_u) [m/rad].
   VectorD estimate(const Eigen::Ref<const VectorD>& u, const Eigen::Ref<const VectorD>& p, MatrixD* jacobian_u) const;
+  // Tip, dx/du (3 x dim_u) [m/rad] and dx/dp (3 x dim_p) [m per unit of p]; either may be null.
+  VectorD estimate(const Eigen::Ref<const VectorD>& u, const Eigen::Ref<const VectorD>& p, MatrixD* jacobian_u,
+                   MatrixD* jacobian_p) const;
   // Tip at (u, p) and the gradient dL/du of a loss of the tip, by one backward pass: `dloss`
   // maps the tip [m] to dL/dtip. Cheaper than the Jacobian when only dL/du is needed.
   VectorD gradientU(const Eigen::Ref<const VectorD>& u, const Eigen::Ref<const VectorD>& p,

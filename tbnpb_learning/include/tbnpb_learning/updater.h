@@ -1,6 +1,8 @@
 // The online grasping-state updater: collects (u, x_tool) samples by the method's rule and,
 // once enough are buffered, adapts p (W fixed) by momentum SGD on the whole buffer after
-// every new sample. The baseline mode adapts the weights instead (p fixed).
+// every new sample. The baseline mode adapts the weights instead (p fixed). Mode gauss_newton
+// fits p (W fixed) to the buffer by damped Gauss-Newton (Levenberg-Marquardt) on the tip
+// residuals, and gives the covariance of p from the fit.
 #pragma once
 
 #include <deque>
@@ -11,9 +13,10 @@
 
 namespace tbnpb {
 
-enum class UpdateMode { kP, kW };
+enum class UpdateMode { kP, kW, kGaussNewton };
 std::string updateModeName(UpdateMode m);
-UpdateMode updateModeFromName(const std::string& name);  // "p" or "W"; throws std::invalid_argument
+// "p", "W" or "gauss_newton"; throws std::invalid_argument
+UpdateMode updateModeFromName(const std::string& name);
 
 struct UpdaterConfig {
   bool enabled = true;
@@ -25,6 +28,13 @@ struct UpdaterConfig {
   double lr_w = 0.01;                      // momentum SGD on W (mode W, the baseline)
   double momentum = 0.9;
   UpdateMode mode = UpdateMode::kP;
+  // Mode gauss_newton: Levenberg-Marquardt iterations per update, the damping it starts from
+  // (relative to diag(J^T J)), and the longest step, as a fraction of the diagonal of the box
+  // the PB table spans; p stays within that box widened by gn_margin of its size on every side.
+  int gn_iterations = 3;
+  double gn_damping = 1e-3;
+  double gn_max_step = 0.25;
+  double gn_margin = 0.25;
 
   std::string validate() const;  // empty when usable
 };
@@ -69,6 +79,13 @@ class GraspingStateUpdater {
   const std::deque<VectorD>& bufferX() const { return buffer_x_; }
   // Mean ||h(u_i, p) - x_i|| over the buffer [m]; NaN when empty.
   double meanResidual() const;
+  // The covariance of p from the last Gauss-Newton fit, sigma^2 (J^T J)^-1 with sigma^2 the
+  // residual variance per coordinate (dim_p x dim_p; infinite when the fit does not determine
+  // p, empty before the first fit).
+  const MatrixD& pCovariance() const { return covariance_; }
+  // The box p is kept in (mode gauss_newton): the PB table's, widened by gn_margin.
+  const VectorD& pLower() const { return p_lo_; }
+  const VectorD& pUpper() const { return p_hi_; }
 
   // Mode p runs on PbSgd (pb_sgd.h). With `on`, it runs the plain forward/backward of Mlp
   // instead: the reference the fast path is tested and benchmarked against.
@@ -80,11 +97,19 @@ class GraspingStateUpdater {
   void checkSample(const VectorD& u, const VectorD& x) const;
   void push(const VectorD& u, const VectorD& x);
   VectorD pGradient(const Matrix& in, const Matrix& y, const Eigen::Array<Scalar, 3, 1>& out_std, double* loss);
+  Outcome gaussNewton(const MatrixD& U, const MatrixD& X);
+  // Residuals h(u_i, p) - x_i stacked (3n) [m] at p, by one forward pass into ws_; with J, also
+  // their Jacobian d/dp (3n x dim_p) by three backward passes.
+  void residuals(const MatrixD& U, const MatrixD& X, const VectorD& p, VectorD* r, MatrixD* J);
+  void setPBox();
 
   TbnpbModel original_;
   TbnpbModel model_;
   UpdaterConfig config_;
   VectorD p0_, p_, velocity_p_;
+  VectorD p_lo_, p_hi_;  // the box of mode gauss_newton
+  double damping_ = 0;   // Levenberg-Marquardt's lambda, carried from update to update
+  MatrixD covariance_;   // of p, from the last fit
   std::vector<Matrix> velocity_w_;
   std::vector<Vector> velocity_b_;
   std::deque<VectorD> buffer_u_, buffer_x_;
