@@ -328,6 +328,12 @@ void LearningNode::onTip(const geometry_msgs::PointStamped::ConstPtr& msg) {
     last_measured_ = x;
     have_measured_ = true;
     const GraspingStateUpdater::Outcome out = updater_->offer(best->u, x);
+    if (out.change_detected) {
+      ROS_INFO_NAMED("tbnpb_learning",
+                     "grasp change detected: the new tip is %.0f mm from the estimate; %d samples of the old grasp "
+                     "dropped, %d kept",
+                     1e3 * out.prediction_error, out.dropped, updater_->buffered());
+    }
     if (out.collected) {
       ROS_DEBUG_NAMED("tbnpb_learning", "sample %d collected%s: residual %.1f -> %.1f mm", updater_->buffered(),
                       out.updated ? ", p updated" : "", 1e3 * out.loss_before, 1e3 * out.loss_after);
@@ -354,6 +360,7 @@ void LearningNode::publishState() {
   s.update_mode = updateModeName(updater_->config().mode);
   s.update_count = static_cast<uint32_t>(updater_->updateCount());
   s.mean_residual = updater_->meanResidual();
+  s.grasp_changes = static_cast<uint32_t>(updater_->changesDetected());
   const MatrixD& cov = updater_->pCovariance();
   if (updater_->config().mode == UpdateMode::kGaussNewton && cov.size() > 0) {
     s.p_covariance.assign(cov.data(), cov.data() + cov.size());  // symmetric: either order
@@ -678,6 +685,12 @@ UpdaterConfig LearningNode::fromReconfigure(const tbnpb_learning::UpdaterConfig&
   u.gn_damping = c.gn_damping;
   u.gn_max_step = c.gn_max_step;
   u.gn_margin = c.gn_margin;
+  u.gn_min_samples = c.gn_min_samples;
+  u.change_detection = c.change_detection;
+  u.change_floor = c.change_floor;
+  u.change_drift = c.change_drift;
+  u.change_threshold = c.change_threshold;
+  u.change_window = c.change_window;
   const std::string why = u.validate();
   if (!why.empty()) throw std::invalid_argument(why);
   return u;

@@ -43,6 +43,11 @@ std::string UpdaterConfig::validate() const {
   if (!(gn_damping > 0) || !std::isfinite(gn_damping)) return "gn_damping must be > 0";
   if (!(gn_max_step > 0) || !std::isfinite(gn_max_step)) return "gn_max_step must be > 0";
   if (!(gn_margin >= 0) || !std::isfinite(gn_margin)) return "gn_margin must be >= 0";
+  if (gn_min_samples < 1) return "gn_min_samples must be >= 1";
+  if (!(change_floor > 0) || !std::isfinite(change_floor)) return "change_floor must be > 0";
+  if (!(change_drift >= 0) || !std::isfinite(change_drift)) return "change_drift must be >= 0";
+  if (!(change_threshold > 0) || !std::isfinite(change_threshold)) return "change_threshold must be > 0";
+  if (change_window < 1) return "change_window must be >= 1";
   return "";
 }
 
@@ -122,11 +127,18 @@ GraspingStateUpdater::Outcome GraspingStateUpdater::offer(const VectorD& u, cons
       return out;
     }
   }
+  // the prediction error before the sample enters the fit, for the grasp-change test
+  if (config_.change_detection && buffered() > 0) out.prediction_error = (model_.estimate(u, p_) - x).norm();
   push(u, x);
   out.collected = true;
-  if (buffered() <= config_.n_thre) {
-    out.reason = std::to_string(buffered()) +
-                 " samples buffered, updates start above N_thre = " + std::to_string(config_.n_thre);
+  if (config_.change_detection && std::isfinite(out.prediction_error)) {
+    out.change_detected = detectChange(out.prediction_error, &out.dropped);
+  }
+  if (!active()) {
+    out.reason =
+        std::to_string(buffered()) + " samples buffered, updates start " +
+        (config_.mode == UpdateMode::kGaussNewton ? "at gn_min_samples = " + std::to_string(config_.gn_min_samples)
+                                                  : "above N_thre = " + std::to_string(config_.n_thre));
     out.loss_before = out.loss_after = meanResidual();
     return out;
   }
@@ -313,6 +325,52 @@ GraspingStateUpdater::Outcome GraspingStateUpdater::gaussNewton(const MatrixD& U
   return out;
 }
 
+// One-sided CUSUM on the normalised prediction error. The scale is the median of the recent
+// errors under the current grasp (the model's error there and the perception noise, whatever
+// they are), at least change_floor; the sample that starts a rise is remembered, and on the
+// alarm every sample before it is dropped. The test starts once change_window samples were
+// buffered (at the start and after an alarm), so that it tests against a fit.
+bool GraspingStateUpdater::detectChange(double error, int* dropped) {
+  *dropped = 0;
+  double scale = config_.change_floor;
+  if (!recent_errors_.empty()) {
+    std::vector<double> v(recent_errors_.begin(), recent_errors_.end());
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    scale = std::max(scale, v[v.size() / 2]);
+  }
+  if (buffered() - 1 < config_.change_window) {
+    // too few samples for a fit to test against (the start, or just after an alarm): the error
+    // only feeds the scale
+    recent_errors_.push_back(error);
+    while (static_cast<int>(recent_errors_.size()) > config_.change_window) recent_errors_.pop_front();
+    return false;
+  }
+  const double before = cusum_;
+  cusum_ = std::max(0.0, cusum_ + error / scale - config_.change_drift);
+  if (cusum_ > 0.0) cusum_start_ = before == 0.0 ? 1 : cusum_start_ + 1;  // samples since the rise began
+  if (cusum_ <= config_.change_threshold) {
+    if (cusum_ == 0.0) {
+      // only errors of the current grasp set the scale
+      recent_errors_.push_back(error);
+      while (static_cast<int>(recent_errors_.size()) > config_.change_window) recent_errors_.pop_front();
+    }
+    return false;
+  }
+  const int keep = std::min(cusum_start_, buffered());
+  *dropped = buffered() - keep;
+  while (buffered() > keep) {
+    buffer_u_.pop_front();
+    buffer_x_.pop_front();
+  }
+  cusum_ = 0;
+  cusum_start_ = 0;
+  recent_errors_.clear();
+  velocity_p_.setZero();
+  damping_ = config_.gn_damping;
+  ++changes_;
+  return true;
+}
+
 double GraspingStateUpdater::meanResidual() const {
   const int n = buffered();
   if (n == 0) return std::numeric_limits<double>::quiet_NaN();
@@ -328,6 +386,9 @@ void GraspingStateUpdater::clearBuffer() {
   buffer_u_.clear();
   buffer_x_.clear();
   has_prev_ = false;
+  recent_errors_.clear();
+  cusum_ = 0;
+  cusum_start_ = 0;
 }
 
 void GraspingStateUpdater::reset() {
@@ -341,6 +402,7 @@ void GraspingStateUpdater::reset() {
   for (auto& v : velocity_w_) v.setZero();
   for (auto& v : velocity_b_) v.setZero();
   update_count_ = 0;
+  changes_ = 0;
 }
 
 void GraspingStateUpdater::setP(const VectorD& p) {

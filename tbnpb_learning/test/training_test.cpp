@@ -221,7 +221,7 @@ TEST_F(Training, GaussNewtonFitsTheBufferAsWellAsAGridSearch) {
     sgd.offer(u, tip(u, truth));
     if (out.updated && trace_first == 0) trace_first = gn.pCovariance().trace();
   }
-  ASSERT_EQ(gn.updateCount(), 10);
+  ASSERT_EQ(gn.updateCount(), 18);  // from gn_min_samples = 3 on
   auto cost = [&](const VectorD& p) {
     double c = 0;
     for (int i = 0; i < gn.buffered(); ++i) {
@@ -253,9 +253,73 @@ TEST_F(Training, GaussNewtonFitsTheBufferAsWellAsAGridSearch) {
   EXPECT_TRUE((gn.p().array() >= gn.pLower().array()).all() && (gn.p().array() <= gn.pUpper().array()).all());
   ASSERT_EQ(gn.pCovariance().rows(), 2);
   const double trace_last = gn.pCovariance().trace();
-  std::printf("trace of cov(p): %.3g after 11 samples, %.3g after 20\n", trace_first, trace_last);
+  std::printf("trace of cov(p): %.3g after 3 samples, %.3g after 20\n", trace_first, trace_last);
   EXPECT_TRUE(std::isfinite(trace_last));
   EXPECT_LT(trace_last, trace_first) << "the covariance of p did not narrow with more samples";
+}
+
+// Grasp-change detection: 1000 samples of a still grasp under 5 mm of noise per coordinate (the
+// duster task collects a sample every 0.5-1 s: 10 minutes or more) raise no alarm; a push that
+// turns the stick by 10 deg (the tip moves ~90 mm) does within 3 samples, the buffer then holds
+// the new grasp only, and 10 samples later the fit has found it.
+TEST_F(Training, AGraspChangeIsDetectedAndAStillGraspUnderNoiseIsNot) {
+  const TbnpbModel& m = result_->model;
+  const State still{0.5, 30 * M_PI / 180}, pushed{0.5, 40 * M_PI / 180};
+  UpdaterConfig cfg;
+  cfg.mode = UpdateMode::kGaussNewton;
+  cfg.change_detection = true;
+  GraspingStateUpdater upd(m, m.pbTable().values.col(m.pbTable().find(label(still))), cfg);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.005);
+  auto sample = [&](const State& s) {
+    VectorD u(3);
+    u << d(rng), d(rng), d(rng);
+    VectorD x = tip(u, s);
+    for (int k = 0; k < 3; ++k) x[k] += noise(rng);
+    return upd.offer(u, x);
+  };
+  int collected = 0;
+  double max_statistic = 0;
+  while (collected < 1000) {
+    const auto out = sample(still);
+    collected += out.collected;
+    max_statistic = std::max(max_statistic, upd.changeStatistic());
+    ASSERT_FALSE(out.change_detected) << "false alarm at sample " << collected << " (prediction error "
+                                      << out.prediction_error << " m)";
+  }
+  std::printf("still grasp: largest CUSUM statistic %.2f over 1000 samples (alarm above %.1f)\n", max_statistic,
+              cfg.change_threshold);
+  EXPECT_EQ(upd.changesDetected(), 0);
+  const double trace_still = upd.pCovariance().trace();
+  int after = 0, dropped = 0;
+  bool detected = false;
+  while (!detected && after < 10) {
+    const auto out = sample(pushed);
+    after += out.collected;
+    detected = out.change_detected;
+    dropped = out.dropped;
+  }
+  ASSERT_TRUE(detected) << "the push was not detected within 10 samples";
+  std::printf("push detected at the %d. sample after it, %d old samples dropped\n", after, dropped);
+  EXPECT_LE(after, 3);
+  EXPECT_LE(upd.buffered(), after) << "samples of the old grasp stayed in the buffer";
+  while (upd.buffered() < cfg.gn_min_samples) sample(pushed);
+  // the few new samples determine p less well than the 20 of the still grasp did
+  std::printf("trace of cov(p): %.3g before the push, %.3g from %d samples after it\n", trace_still,
+              upd.pCovariance().trace(), upd.buffered());
+  EXPECT_GT(upd.pCovariance().trace(), trace_still);
+  for (int i = 0; i < 10;) i += sample(pushed).collected;
+  std::mt19937_64 r2(23);
+  double err = 0;
+  for (int i = 0; i < 200; ++i) {
+    VectorD u(3);
+    u << d(r2), d(r2), d(r2);
+    err += (m.estimate(u, upd.p()) - tip(u, pushed)).norm() / 200;
+  }
+  std::printf("estimation error 10 samples after the detected push: %.1f mm\n", 1e3 * err);
+  // the model's own error on this family is a few mm, the noise 5 mm per coordinate
+  EXPECT_LT(err, 0.02);
 }
 
 TEST_F(Training, FineTuningKeepsWAndStartsPAtZero) {

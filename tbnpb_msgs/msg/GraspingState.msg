@@ -37,3 +37,8 @@ float64 mean_residual
 # row-major (unitless^2). Empty in the other modes and before the first fit; Inf where the fit
 # does not determine p.
 float64[] p_covariance
+
+# Grasp changes the updater detected since the last reset (its change_detection: new samples'
+# prediction errors far above the recent ones'); on each, the samples of the old grasp were
+# dropped from the buffer.
+uint32 grasp_changes

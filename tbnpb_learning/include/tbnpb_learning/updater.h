@@ -6,6 +6,7 @@
 #pragma once
 
 #include <deque>
+#include <limits>
 #include <string>
 
 #include "tbnpb_learning/model.h"
@@ -35,6 +36,18 @@ struct UpdaterConfig {
   double gn_damping = 1e-3;
   double gn_max_step = 0.25;
   double gn_margin = 0.25;
+  // Mode gauss_newton fits from this many buffered samples on (N_thre is the SGD modes' rule;
+  // 3 tips give 9 residuals for a 2-D p).
+  int gn_min_samples = 3;
+  // Grasp-change detection (any mode): a one-sided CUSUM on each new sample's prediction error
+  // e = ||h(u, p) - x|| (before the sample is fitted) in units of the recent ones' median s
+  // (at least change_floor): S = max(0, S + e / s - change_drift); at S > change_threshold the
+  // samples before the rise are dropped, so the buffer holds the new grasp only.
+  bool change_detection = false;
+  double change_floor = 0.01;  // [m] the smallest scale: perception noise and model error
+  double change_drift = 2.0;
+  double change_threshold = 8.0;
+  int change_window = 10;  // prediction errors the median s is taken over
 
   std::string validate() const;  // empty when usable
 };
@@ -46,7 +59,10 @@ class GraspingStateUpdater {
     bool updated = false;    // an update ran
     double loss_before = 0;  // mean tip residual over the buffer before / after [m]
     double loss_after = 0;
-    std::string reason;  // why a sample was not collected / no update ran
+    std::string reason;            // why a sample was not collected / no update ran
+    bool change_detected = false;  // the sample raised the grasp-change alarm
+    int dropped = 0;               // samples dropped on the alarm
+    double prediction_error = std::numeric_limits<double>::quiet_NaN();  // [m] of the sample, before its fit
   };
 
   // Works on its own copy of the model (mode W changes that copy's weights). p0 is the
@@ -74,7 +90,12 @@ class GraspingStateUpdater {
   const UpdaterConfig& config() const { return config_; }
   int buffered() const { return static_cast<int>(buffer_u_.size()); }
   int updateCount() const { return update_count_; }
-  bool active() const { return config_.enabled && buffered() > config_.n_thre; }
+  bool active() const {
+    return config_.enabled && (config_.mode == UpdateMode::kGaussNewton ? buffered() >= config_.gn_min_samples
+                                                                        : buffered() > config_.n_thre);
+  }
+  int changesDetected() const { return changes_; }
+  double changeStatistic() const { return cusum_; }
   const std::deque<VectorD>& bufferU() const { return buffer_u_; }
   const std::deque<VectorD>& bufferX() const { return buffer_x_; }
   // Mean ||h(u_i, p) - x_i|| over the buffer [m]; NaN when empty.
@@ -102,14 +123,20 @@ class GraspingStateUpdater {
   // their Jacobian d/dp (3n x dim_p) by three backward passes.
   void residuals(const MatrixD& U, const MatrixD& X, const VectorD& p, VectorD* r, MatrixD* J);
   void setPBox();
+  // The grasp-change test on a collected sample's prediction error; true on an alarm.
+  bool detectChange(double error, int* dropped);
 
   TbnpbModel original_;
   TbnpbModel model_;
   UpdaterConfig config_;
   VectorD p0_, p_, velocity_p_;
-  VectorD p_lo_, p_hi_;  // the box of mode gauss_newton
-  double damping_ = 0;   // Levenberg-Marquardt's lambda, carried from update to update
-  MatrixD covariance_;   // of p, from the last fit
+  VectorD p_lo_, p_hi_;               // the box of mode gauss_newton
+  double damping_ = 0;                // Levenberg-Marquardt's lambda, carried from update to update
+  MatrixD covariance_;                // of p, from the last fit
+  std::deque<double> recent_errors_;  // the grasp-change test's scale
+  double cusum_ = 0;
+  int cusum_start_ = 0;  // samples in the buffer since S was last 0
+  int changes_ = 0;
   std::vector<Matrix> velocity_w_;
   std::vector<Vector> velocity_b_;
   std::deque<VectorD> buffer_u_, buffer_x_;
