@@ -18,7 +18,8 @@
   <arg name="iterations" default="30"/>
   <arg name="state_path" default=""/>
   <arg name="initial_label" default="" doc="the trained state p starts at (empty: the PB table's centre)"/>
-  <arg name="mode" default="p" doc="updater mode: p (the method) or W (the baseline)"/>
+  <arg name="mode" default="p" doc="updater mode: p (the method), W (the baseline) or gauss_newton (p fitted)"/>
+  <arg name="change_detection" default="false" doc="the updater drops the old grasp's samples on a detected change"/>
   <arg name="controller_mode" default="tbnpb"
        doc="tbnpb (the method), or geometric: the paper's geometric baseline (l 500 mm, phi 30 deg, psi 0)"/>
   <arg name="grasp_name" default="" doc="grasp1..grasp4 (a free grasp of the flexible hand), or empty: phi_tool / psi_tool"/>
@@ -64,6 +65,7 @@
     <arg name="state_path" value="$(arg state_path)"/>
     <arg name="initial_label" value="$(arg initial_label)"/>
     <arg name="mode" value="$(arg mode)"/>
+    <arg name="change_detection" value="$(arg change_detection)"/>
     <arg name="command_source" value="command"/>
     <arg name="command" value="/musashi/command"/>
     <arg name="joint_states" value="/musashi/joint_states"/>

@@ -17,7 +17,8 @@
   <arg name="iterations" default="30"/>
   <arg name="state_path" default=""/>
   <arg name="initial_label" default="" doc="the trained state p starts at (empty: the PB table's centre)"/>
-  <arg name="mode" default="p" doc="updater mode: p (the method) or W (the baseline)"/>
+  <arg name="mode" default="p" doc="updater mode: p (the method), W (the baseline) or gauss_newton (p fitted)"/>
+  <arg name="change_detection" default="false" doc="the updater drops the old grasp's samples on a detected change"/>
   <arg name="profile" default="sim" doc="simulator profile: sim or real"/>
   <arg name="tool_type" default="normal"/>
   <arg name="l_tool" default="0.5"/>
@@ -56,6 +57,7 @@
     <arg name="state_path" value="$(arg state_path)"/>
     <arg name="initial_label" value="$(arg initial_label)"/>
     <arg name="mode" value="$(arg mode)"/>
+    <arg name="change_detection" value="$(arg change_detection)"/>
     <arg name="measured_tip" value="$(eval '/tool_tip/measured' if arg('perception') else '/tbnpb_sim/ground_truth/tool_tip')"/>
     <arg name="output" value="$(arg output)"/>
   </include>

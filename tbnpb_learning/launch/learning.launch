@@ -9,7 +9,9 @@
   <arg name="joint_states" default="/joint_states"/>
   <arg name="command" default="/r_arm_controller/command"/>
   <arg name="measured_tip" default="/tool_tip/measured"/>
-  <arg name="mode" default="p" doc="p: update the grasping state (the method); W: update the weights (baseline)"/>
+  <arg name="mode" default="p"
+       doc="p: update the grasping state by momentum SGD (the method); W: update the weights (baseline); gauss_newton: fit p"/>
+  <arg name="change_detection" default="false" doc="drop the old grasp's samples when a grasp change is detected"/>
   <arg name="output" default="log"/>
 
   <node ns="tbnpb" pkg="tbnpb_learning" type="tbnpb_learning_node" name="learning" output="$(arg output)">
@@ -20,6 +22,7 @@
     <param name="command_source" value="$(arg command_source)"/>
     <param name="mode" value="$(arg mode)"/>
     <rosparam file="$(find tbnpb_learning)/config/updater.yaml" command="load"/>
+    <param name="change_detection" value="$(arg change_detection)"/>
     <remap from="joint_states" to="$(arg joint_states)"/>
     <remap from="command" to="$(arg command)"/>
     <remap from="tool_tip/measured" to="$(arg measured_tip)"/>

@@ -21,8 +21,10 @@ SCENARIOS = (('l500_phi60', 'l500_phi0', 52.2, 30.0), ('l700_phi30', 'l300_phi30
 
 
 def graph_args(args, profile):
-    return dict(model_path=common.model_path(profile, 'sim'), initial_label=SCENARIOS[0][0], mode='p',
-                l_tool=0.5, phi_tool=1.0472, seed=args.seed)
+    updater = getattr(args, 'updater', 'p')
+    return dict(model_path=common.model_path(profile, 'sim'), initial_label=SCENARIOS[0][0], mode=updater,
+                change_detection='true' if updater == 'gauss_newton' else 'false', l_tool=0.5, phi_tool=1.0472,
+                seed=args.seed)
 
 
 def run(session, args, out):
@@ -59,24 +61,28 @@ def run(session, args, out):
         err = np.array([r for r in session.estimation.snapshot() if t_change - 5 <= r[0] <= t_end])
         before = err[err[:, 0] < t_change, 1] if len(err) else np.array([])
         late = err[err[:, 0] >= t20, 1] if len(err) else np.array([])
+        # the time from the change until the error stays under 50 mm
+        above = err[(err[:, 0] >= t_change) & (err[:, 1] >= 0.050), 0] if len(err) else np.array([])
+        t50 = (float(above.max()) if len(above) else t_change) - t_change
         results.append(dict(first=first, second=second, paper=paper, target=target, t_change=t_change, t20=t20,
                             t_end=t_end, n=session.collected - n0, before_mm=1000 * float(np.mean(before)) if len(
                                 before) else float('nan'), after20_mm=1000 * float(np.mean(late)) if len(late) else
-                            float('nan'), series=err))
+                            float('nan'), t_under_50mm_s=t50, series=err))
     stop.set()
     session.estimation.write_csv(os.path.join(out, 'estimation_error.csv'))
     session.states.write_csv(os.path.join(out, 'grasping_state.csv'))
     plots.online_update(results, session.states.snapshot(), os.path.join(out, 'online_update.png'))
-    lines = ['| change | samples after | mean error after >= 20 samples | paper | target | |',
-             '|---|---|---|---|---|---|']
+    lines = ['| change | samples after | mean error after >= 20 samples | paper | target | | under 50 mm from |',
+             '|---|---|---|---|---|---|---|']
     ok = True
     for r in results:
         good = r['after20_mm'] <= r['target']
         ok &= good
-        lines.append('| %s -> %s | %d | %.1f mm | %.1f mm | <= %.0f mm | %s |' % (
-            r['first'], r['second'], r['n'], r['after20_mm'], r['paper'], r['target'], common.verdict(good)))
-    text = '\n'.join(lines) + '\n\nThe estimation error before the change (last 5 s): %s.\n' % ', '.join(
-        '%.1f mm' % r['before_mm'] for r in results)
+        lines.append('| %s -> %s | %d | %.1f mm | %.1f mm | <= %.0f mm | %s | %.0f s after the change |' % (
+            r['first'], r['second'], r['n'], r['after20_mm'], r['paper'], r['target'], common.verdict(good),
+            r['t_under_50mm_s']))
+    text = '\n'.join(lines) + '\n\nUpdater: %s. The estimation error before the change (last 5 s): %s.\n' % (
+        getattr(args, 'updater', 'p'), ', '.join('%.1f mm' % r['before_mm'] for r in results))
     return ok, text
 
 
