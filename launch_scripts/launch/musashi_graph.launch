@@ -28,6 +28,8 @@
   <arg name="camera_rate" default="15.0" doc="[Hz] of the Astra S cloud"/>
   <arg name="use_sim_time" default="false"/>
   <arg name="real_time_factor" default="1.0"/>
+  <arg name="lock_step" default="false"
+       doc="the nodes acknowledge what they processed (tbnpb_msgs/lock_step.h); musashi_sim does not wait for them yet"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0" doc="the simulator's and the bridge's LCM (a port per graph)"/>
   <arg name="seed" default="1"/>
   <arg name="free_grasp_seed" default="1" doc="grasp1..grasp4 are drawn from it (the stage-2 data: 1)"/>
@@ -39,6 +41,7 @@
   <arg name="arrival_tolerance" default="0.07" doc="[rad] the controller counts the arm arrived this close"/>
   <arg name="output" default="log"/>
 
+  <param name="/tbnpb/lock_step" value="$(arg lock_step)"/>
   <include file="$(find tbnpb_sim)/launch/musashi.launch">
     <arg name="use_sim_time" value="$(arg use_sim_time)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
