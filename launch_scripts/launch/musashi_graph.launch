@@ -20,6 +20,7 @@
   <arg name="initial_label" default="" doc="the trained state p starts at (empty: the PB table's centre)"/>
   <arg name="mode" default="p" doc="updater mode: p (the method), W (the baseline) or gauss_newton (p fitted)"/>
   <arg name="change_detection" default="false" doc="the updater drops the old grasp's samples on a detected change"/>
+  <arg name="controller_direction" default="gradient" doc="the controller's: gradient (the paper's) or gauss_newton"/>
   <arg name="controller_mode" default="tbnpb"
        doc="tbnpb (the method), or geometric: the paper's geometric baseline (l 500 mm, phi 30 deg, psi 0)"/>
   <arg name="grasp_name" default="" doc="grasp1..grasp4 (a free grasp of the flexible hand), or empty: phi_tool / psi_tool"/>
@@ -82,6 +83,7 @@
     <arg name="model_check_period" value="$(arg model_check_period)"/>
     <arg name="refine" value="$(arg refine)"/>
     <arg name="iterations" value="$(arg iterations)"/>
+    <arg name="direction" value="$(arg controller_direction)"/>
     <arg name="arrival_tolerance" value="$(arg arrival_tolerance)"/>
     <arg name="mode" value="$(arg controller_mode)"/>
     <arg name="tool_frame" value="l_hand_tool_frame"/>

@@ -19,6 +19,7 @@
   <arg name="initial_label" default="" doc="the trained state p starts at (empty: the PB table's centre)"/>
   <arg name="mode" default="p" doc="updater mode: p (the method), W (the baseline) or gauss_newton (p fitted)"/>
   <arg name="change_detection" default="false" doc="the updater drops the old grasp's samples on a detected change"/>
+  <arg name="controller_direction" default="gradient" doc="the controller's: gradient (the paper's) or gauss_newton"/>
   <arg name="profile" default="sim" doc="simulator profile: sim or real"/>
   <arg name="tool_type" default="normal"/>
   <arg name="l_tool" default="0.5"/>
@@ -66,6 +67,7 @@
     <arg name="model_check_period" value="$(arg model_check_period)"/>
     <arg name="refine" value="$(arg refine)"/>
     <arg name="iterations" value="$(arg iterations)"/>
+    <arg name="direction" value="$(arg controller_direction)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
 </launch>

@@ -4,6 +4,7 @@ line_search_size: 30      # N_control_batch
 gamma_max: 0.5
 alpha: 0.0                # constraint weight when a goal gives none (goal alpha < 0)
 refine: false             # beyond the paper: adapt the step range near the target
+damping: 0.01             # [m] direction gauss_newton (launch arg): damped least squares
 goal_tolerance: 0.03      # [m] estimated tip error counted as reached
 trajectory_duration: 2.0  # [s] at least; longer for moves over 1 rad/s
 arrival_tolerance: 0.01   # [rad] the arm has arrived when every joint is this close

@@ -8,6 +8,8 @@
   <arg name="model_check_period" default="1.0" doc="[s] how often the model file is checked for changes"/>
   <arg name="refine" default="false" doc="beyond the paper: adapt the line-search range near the target"/>
   <arg name="iterations" default="10" doc="N_control_epoch (the paper: 10)"/>
+  <arg name="direction" default="gradient"
+       doc="gradient (the paper's) or gauss_newton: damped least squares on the tip residual"/>
   <arg name="arrival_tolerance" default="0.01" doc="[rad] the arm has arrived when every joint is this close"/>
   <arg name="mode" default="tbnpb" doc="tbnpb, or geometric: the baseline (a rigid tool on the URDF, numerical IK)"/>
   <arg name="tool_frame" default="r_gripper_tool_frame" doc="the geometric mode's frame that holds the tool"/>
@@ -23,6 +25,7 @@
     <param name="model_check_period" value="$(arg model_check_period)"/>
     <param name="refine" value="$(arg refine)"/>
     <param name="iterations" value="$(arg iterations)"/>
+    <param name="direction" value="$(arg direction)"/>
     <param name="arrival_tolerance" value="$(arg arrival_tolerance)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="tool_frame" value="$(arg tool_frame)"/>

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include <omp.h>
+#include <Eigen/Cholesky>
 
 namespace tbnpb_control {
 namespace {
@@ -52,6 +53,14 @@ std::string constraintName(Constraint c) {
   return "none";
 }
 
+std::string directionName(Direction d) { return d == Direction::kGaussNewton ? "gauss_newton" : "gradient"; }
+
+Direction directionFromName(const std::string& name) {
+  if (name.empty() || name == "gradient") return Direction::kGradient;
+  if (name == "gauss_newton") return Direction::kGaussNewton;
+  throw std::invalid_argument("unknown direction '" + name + "' (known: gradient, gauss_newton)");
+}
+
 Constraint constraintFromName(const std::string& name) {
   if (name.empty() || name == "none") return Constraint::kNone;
   if (name == "near_current") return Constraint::kNearCurrent;
@@ -67,6 +76,8 @@ std::string OptimizerConfig::validate(int dim_u) const {
   if (!(gamma_max > 0) || !std::isfinite(gamma_max)) return "gamma_max must be > 0";
   if (!(alpha >= 0) || !std::isfinite(alpha)) return "alpha must be >= 0";
   if (!(tolerance >= 0)) return "tolerance must be >= 0";
+  if (!(damping > 0) || !std::isfinite(damping)) return "damping must be > 0";
+  if (!(gn_gamma_max > 0) || !std::isfinite(gn_gamma_max)) return "gn_gamma_max must be > 0";
   if (constraint == Constraint::kNearReference && (reference.size() != dim_u || !reference.allFinite())) {
     return "near_reference needs a reference command of " + std::to_string(dim_u) + " finite values";
   }
@@ -147,7 +158,29 @@ OptimizerResult ToolTipOptimizer::solve(const VectorD& u_cur, const VectorD& p, 
   res.loss_history.push_back(loss);
   res.stop_reason = "iterations";
   MatrixD candidates(n, c.line_search);
-  double range = c.gamma_max;
+  const bool gauss_newton = c.direction == Direction::kGaussNewton;
+  double range = gauss_newton ? c.gn_gamma_max : c.gamma_max;
+  const double range_max = range;
+  // the search direction at res.u: -g (the paper's) or the Gauss-Newton step
+  VectorD dir;
+  auto direction = [&]() {
+    if (!gauss_newton) {
+      dir = -g;
+      return;
+    }
+    MatrixD J;
+    const VectorD x = model_.estimate(res.u, p, &J);
+    const Eigen::Matrix3d JJt = J * J.transpose() + c.damping * c.damping * Eigen::Matrix3d::Identity();
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(JJt);
+    dir = -J.transpose() * ldlt.solve(x - x_ref);
+    if (c.constraint != Constraint::kNone && c.alpha > 0) {
+      VectorD gc;
+      constraintTerm(res.u, u_cur, c, &gc);
+      const VectorD gc_task = J.transpose() * ldlt.solve(J * gc);  // the part of gc the task sees
+      dir -= c.alpha * (gc - gc_task);
+    }
+  };
+  direction();
   for (int it = 0; it < c.iterations; ++it) {
     if (c.tolerance > 0 && (tip - x_ref).norm() < c.tolerance) {
       res.stop_reason = "tolerance";
@@ -155,7 +188,7 @@ OptimizerResult ToolTipOptimizer::solve(const VectorD& u_cur, const VectorD& p, 
     }
     for (int k = 0; k < c.line_search; ++k) {
       const double gamma = range * k / (c.line_search - 1);
-      candidates.col(k) = project(res.u - gamma * g);
+      candidates.col(k) = project(res.u + gamma * dir);
     }
     VectorD L;
     if (c.batched) {
@@ -167,7 +200,7 @@ OptimizerResult ToolTipOptimizer::solve(const VectorD& u_cur, const VectorD& p, 
     Eigen::Index best;
     L.minCoeff(&best);
     ++res.iterations;
-    if (best == 0 && c.refine && range > 1e-6 * c.gamma_max) {
+    if (best == 0 && c.refine && range > 1e-6 * range_max) {
       // no step in the range helps: look closer
       range *= 0.25;
       res.loss_history.push_back(loss);
@@ -186,10 +219,11 @@ OptimizerResult ToolTipOptimizer::solve(const VectorD& u_cur, const VectorD& p, 
     }
     if (c.refine) {
       if (best == 1) range *= 0.25;
-      if (best == c.line_search - 1) range = std::min(c.gamma_max, 2 * range);
+      if (best == c.line_search - 1) range = std::min(range_max, 2 * range);
     }
     res.u = candidates.col(best);
     loss = lossAndGradient(res.u, p, x_ref, u_cur, c, &g, &tip);
+    direction();
     res.loss_history.push_back(loss);
     if (callback && !callback({res.iterations, loss, (tip - x_ref).norm(), tip})) {
       res.stop_reason = "preempted";

@@ -56,6 +56,14 @@ class ToolTipController {
     pnh_.param("gamma_max", defaults_.gamma_max, defaults_.gamma_max);
     pnh_.param("alpha", defaults_.alpha, 0.0);
     pnh_.param("refine", defaults_.refine, false);
+    std::string direction;
+    pnh_.param<std::string>("direction", direction, "gradient");
+    pnh_.param("damping", defaults_.damping, defaults_.damping);
+    try {
+      defaults_.direction = directionFromName(direction);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("'~direction': ") + e.what());
+    }
     pnh_.param<std::string>("mode", mode_, "tbnpb");
     pnh_.param<std::string>("tool_frame", tool_frame_, "r_gripper_tool_frame");
     pnh_.param("geometric_l_tool", tool_.l_tool, 0.5);

@@ -89,6 +89,45 @@ TEST(Optimizer, ReachesReachableTargets) {
   EXPECT_LT(sum_true / n, 0.03);
 }
 
+// The Gauss-Newton direction on the same targets, with the paper's 10 iterations: the step
+// shrinks with the residual, so it resolves the last centimetres the gradient's evenly spaced
+// steps cannot; within the joint limits and with a constraint too.
+TEST(Optimizer, GaussNewtonDirectionResolvesTheLastCentimetres) {
+  ToolTipOptimizer opt(model());
+  std::mt19937_64 rng(5);
+  std::vector<double> paper, gn;
+  const int n = 30;
+  OptimizerConfig g;
+  g.direction = Direction::kGaussNewton;
+  OptimizerConfig limited = g;
+  limited.lower = VectorD::Constant(3, -1.0);
+  limited.upper = VectorD::Constant(3, 1.0);
+  limited.constraint = Constraint::kNearCurrent;
+  limited.alpha = 0.01;
+  int within_limits = 0;
+  for (int i = 0; i < n; ++i) {
+    const VectorD u0 = randomU(rng, 0.8);
+    const VectorD ut = u0 + randomU(rng, 0.6);
+    const Eigen::Vector3d target = model().estimate(ut, pOf());
+    paper.push_back(opt.solve(u0, pOf(), target, OptimizerConfig()).tip_error);
+    const OptimizerResult r = opt.solve(u0, pOf(), target, g);
+    EXPECT_LE(r.loss_history.back(), r.loss_history.front() + 1e-12) << "the loss rose";
+    gn.push_back(r.tip_error);
+    const OptimizerResult l = opt.solve(u0, pOf(), target, limited);
+    within_limits += (l.u.array() >= -1.0 - 1e-12).all() && (l.u.array() <= 1.0 + 1e-12).all();
+  }
+  std::sort(paper.begin(), paper.end());
+  std::sort(gn.begin(), gn.end());
+  std::printf("median tip error, 10 iterations: gradient %.4f m, Gauss-Newton %.4f m (90th percentile %.4f m)\n",
+              paper[n / 2], gn[n / 2], gn[n * 9 / 10]);
+  EXPECT_LT(gn[n / 2], 0.002);
+  EXPECT_LT(gn[n / 2], 0.2 * paper[n / 2]);
+  EXPECT_EQ(within_limits, n);
+  EXPECT_EQ(directionFromName("gauss_newton"), Direction::kGaussNewton);
+  EXPECT_EQ(directionName(Direction::kGradient), "gradient");
+  EXPECT_THROW(directionFromName("newton"), std::invalid_argument);
+}
+
 TEST(Optimizer, ConstraintsPullAsSpecified) {
   ToolTipOptimizer opt(model());
   std::mt19937_64 rng(6);

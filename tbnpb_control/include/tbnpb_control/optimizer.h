@@ -19,6 +19,11 @@ using tbnpb::MatrixD;
 using tbnpb::VectorD;
 
 enum class Constraint { kNone, kNearCurrent, kNearReference, kFixedJoints };
+// The search direction: the gradient of L (the paper's), or a Gauss-Newton step on the tip
+// residual (damped least squares, the constraint's gradient in the task's null space).
+enum class Direction { kGradient, kGaussNewton };
+std::string directionName(Direction d);
+Direction directionFromName(const std::string& name);  // "gradient" or "gauss_newton"; throws
 std::string constraintName(Constraint c);
 Constraint constraintFromName(const std::string& name);  // "" -> none; throws std::invalid_argument
 
@@ -38,6 +43,13 @@ struct OptimizerConfig {
   // whenever the largest does. Off by default (the paper's controller).
   bool refine = false;
   bool batched = true;  // evaluate the line search in one batch (false: one call each, for tests)
+  // Beyond the paper: Direction::kGaussNewton steps along d = -J^T (J J^T + damping^2 I)^-1 r
+  // (J = dx/du, r = h(u, p) - x_ref) minus the constraint's gradient (times alpha) projected into
+  // J's null space; the line search runs over gamma in [0, gn_gamma_max] along d (1 = the full
+  // step), on the same loss L as the paper's.
+  Direction direction = Direction::kGradient;
+  double damping = 0.01;  // [m] of damped least squares
+  double gn_gamma_max = 1.0;
 
   std::string validate(int dim_u) const;  // empty when usable
 };
