@@ -46,8 +46,25 @@ int main(int argc, char** argv) {
     ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - t).count());
     sink += r.loss;
   }
-  std::sort(ms.begin(), ms.end());
-  std::printf("{\"solve_p50_ms\": %.3f, \"solve_p99_ms\": %.3f, \"solves\": %d, \"check\": %.3g}\n", ms[ms.size() / 2],
-              ms[std::min(ms.size() - 1, static_cast<size_t>(0.99 * (ms.size() - 1) + 0.5))], solves, sink * 0);
+  // The same solves along the Gauss-Newton direction (one dx/du Jacobian more per iteration).
+  OptimizerConfig gn = oc;
+  gn.direction = Direction::kGaussNewton;
+  std::vector<double> gn_ms;
+  for (int i = 0; i < solves; ++i) {
+    const tbnpb::VectorD u = data.U.col(i % data.size());
+    const Eigen::Vector3d target = data.X.col((i * 7 + 3) % data.size());
+    const auto t = Clock::now();
+    const OptimizerResult r = opt.solve(u, model.pbTable().values.col(4), target, gn);
+    gn_ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - t).count());
+    sink += r.loss;
+  }
+  auto pct = [](std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5))];
+  };
+  std::printf(
+      "{\"solve_p50_ms\": %.3f, \"solve_p99_ms\": %.3f, \"solve_gauss_newton_p50_ms\": %.3f, "
+      "\"solve_gauss_newton_p99_ms\": %.3f, \"solves\": %d, \"check\": %.3g}\n",
+      pct(ms, 0.5), pct(ms, 0.99), pct(gn_ms, 0.5), pct(gn_ms, 0.99), solves, sink * 0);
   return 0;
 }
