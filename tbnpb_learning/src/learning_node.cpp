@@ -184,6 +184,7 @@ void LearningNode::installModel(std::shared_ptr<const TbnpbModel> model, const V
   if (updater_ && updater_->model().dimU() == model->dimU()) {
     for (size_t i = 0; i < updater_->bufferU().size(); ++i) next->add(updater_->bufferU()[i], updater_->bufferX()[i]);
   }
+  if (updater_) collected_before_swap_ += updater_->collectedCount();  // the count goes on across a swap
   model_ = std::move(model);
   updater_ = std::move(next);
   publishState();
@@ -361,6 +362,7 @@ void LearningNode::publishState() {
   s.update_count = static_cast<uint32_t>(updater_->updateCount());
   s.mean_residual = updater_->meanResidual();
   s.grasp_changes = static_cast<uint32_t>(updater_->changesDetected());
+  s.samples_collected = static_cast<uint32_t>(collected_before_swap_ + updater_->collectedCount());
   const MatrixD& cov = updater_->pCovariance();
   if (updater_->config().mode == UpdateMode::kGaussNewton && cov.size() > 0) {
     s.p_covariance.assign(cov.data(), cov.data() + cov.size());  // symmetric: either order

@@ -131,6 +131,7 @@ GraspingStateUpdater::Outcome GraspingStateUpdater::offer(const VectorD& u, cons
   if (config_.change_detection && buffered() > 0) out.prediction_error = (model_.estimate(u, p_) - x).norm();
   push(u, x);
   out.collected = true;
+  ++collected_count_;
   if (config_.change_detection && std::isfinite(out.prediction_error)) {
     out.change_detected = detectChange(out.prediction_error, &out.dropped);
   }

@@ -145,7 +145,12 @@ class LearningNode(unittest.TestCase):
 
     def test_5_online_pairing(self):
         self.set_pb(p=[], label='l500_phi0', clear_buffer=True)
-        start = self.wait_state(lambda s: s.buffered_samples == 0, 'an empty buffer').update_count
+        first = self.wait_state(lambda s: s.buffered_samples == 0, 'an empty buffer')
+        start, collected0 = first.update_count, first.samples_collected
+        # the node publishes the state on set_parametric_bias too: that is no sample
+        self.set_pb(p=[], label='l500_phi0', clear_buffer=True)
+        self.assertEqual(self.wait_state(lambda s: s.buffered_samples == 0, 'an empty buffer').samples_collected,
+                         collected0)
         js = rospy.Publisher('/joint_states', JointState, queue_size=10)
         tips = rospy.Publisher('/tool_tip/measured', PointStamped, queue_size=10)
         estimates = []
@@ -170,6 +175,7 @@ class LearningNode(unittest.TestCase):
         # 13 > N_thre = 10: updates ran for samples 11..13
         self.assertTrue(st.updater_active)
         self.assertEqual(st.update_count - start, 3)
+        self.assertEqual(st.samples_collected - collected0, 13)
         self.assertTrue(math.isfinite(st.mean_residual))
         self.assertGreater(len(estimates), 0, 'no estimated tip published')
         self.assertEqual(estimates[-1].header.frame_id, 'base_link')

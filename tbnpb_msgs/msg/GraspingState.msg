@@ -42,3 +42,8 @@ float64[] p_covariance
 # prediction errors far above the recent ones'); on each, the samples of the old grasp were
 # dropped from the buffer.
 uint32 grasp_changes
+
+# Samples the updater has collected since the node started (a buffer clear, a detected grasp
+# change or a reset does not lower it). The node publishes this message on other events too
+# (set_parametric_bias, reconfigure, the update service, a model swap): count samples by this.
+uint32 samples_collected

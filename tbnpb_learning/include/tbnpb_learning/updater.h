@@ -95,6 +95,8 @@ class GraspingStateUpdater {
                                                                         : buffered() > config_.n_thre);
   }
   int changesDetected() const { return changes_; }
+  // Samples collected by offer() since construction (not lowered by clears, alarms or reset()).
+  long collectedCount() const { return collected_count_; }
   double changeStatistic() const { return cusum_; }
   const std::deque<VectorD>& bufferU() const { return buffer_u_; }
   const std::deque<VectorD>& bufferX() const { return buffer_x_; }
@@ -137,6 +139,7 @@ class GraspingStateUpdater {
   double cusum_ = 0;
   int cusum_start_ = 0;  // samples in the buffer since S was last 0
   int changes_ = 0;
+  long collected_count_ = 0;
   std::vector<Matrix> velocity_w_;
   std::vector<Vector> velocity_b_;
   std::deque<VectorD> buffer_u_, buffer_x_;

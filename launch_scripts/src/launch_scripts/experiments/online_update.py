@@ -56,8 +56,8 @@ def run(session, args, out):
         wait_samples(session, after)
         t_end = rospy.Time.now().to_sec()
         # the time the 20th sample after the change was collected
-        rows = [r for r in session.states.snapshot() if r[0] > t_change]
-        t20 = rows[19][0] if len(rows) >= 20 else t_end
+        rows = [r for r in session.states.snapshot() if r[0] > t_change and r[7] >= n0 + 20]
+        t20 = rows[0][0] if rows else t_end
         err = np.array([r for r in session.estimation.snapshot() if t_change - 5 <= r[0] <= t_end])
         before = err[err[:, 0] < t_change, 1] if len(err) else np.array([])
         late = err[err[:, 0] >= t20, 1] if len(err) else np.array([])

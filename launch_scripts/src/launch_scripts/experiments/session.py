@@ -56,8 +56,10 @@ class Session:
         self.grasp = None  # the simulator's ground-truth grasp (for the summaries)
         rospy.Subscriber('/tbnpb_sim/ground_truth/grasp_state', GraspState, self.on_grasp, queue_size=5)
         self.state = None
-        self.states = Series(['t', 'p0', 'p1', 'nearest', 'buffered', 'updates', 'mode'])
-        self.collected = 0  # grasping-state messages seen: one per collected sample
+        self.states = Series(['t', 'p0', 'p1', 'nearest', 'buffered', 'updates', 'mode', 'collected'])
+        # samples the learning node collected (GraspingState.samples_collected; the node also
+        # publishes the state on set_parametric_bias, reconfigure and model swaps)
+        self.collected = 0
         self.estimation = Series(['t', 'error_m'])
         # every reach(): the target, the model's tip h(u, p) for the command u it sent, the true
         # and the perceived tip once arrived (NaN when unseen), the controller's verdict and u
@@ -69,10 +71,10 @@ class Session:
 
     def on_state(self, msg):
         self.state = msg
-        self.collected += 1
+        self.collected = msg.samples_collected
         p = list(msg.p) + [float('nan')] * 2
         self.states.add(msg.header.stamp.to_sec(), p[0], p[1], msg.nearest_label, msg.buffered_samples,
-                        msg.update_count, msg.update_mode)
+                        msg.update_count, msg.update_mode, msg.samples_collected)
 
     def on_grasp(self, msg):
         self.grasp = msg
