@@ -85,6 +85,8 @@
     <arg name="iterations" value="$(arg iterations)"/>
     <arg name="direction" value="$(arg controller_direction)"/>
     <arg name="arrival_tolerance" value="$(arg arrival_tolerance)"/>
+    <!-- the elastic body's sway at rest is not measured yet: arrival by position as before -->
+    <arg name="rest_velocity" value="0"/>
     <arg name="mode" value="$(arg controller_mode)"/>
     <arg name="tool_frame" value="l_hand_tool_frame"/>
     <arg name="geometric_l_tool" value="0.5"/>

@@ -11,6 +11,8 @@
   <arg name="direction" default="gradient"
        doc="gradient (the paper's) or gauss_newton: damped least squares on the tip residual"/>
   <arg name="arrival_tolerance" default="0.01" doc="[rad] the arm has arrived when every joint is this close"/>
+  <arg name="rest_velocity" default="0.02"
+       doc="[rad/s] ... and slower than this on every joint, the trajectory's time over (0: no rest test)"/>
   <arg name="mode" default="tbnpb" doc="tbnpb, or geometric: the baseline (a rigid tool on the URDF, numerical IK)"/>
   <arg name="tool_frame" default="r_gripper_tool_frame" doc="the geometric mode's frame that holds the tool"/>
   <arg name="geometric_l_tool" default="0.5" doc="[m] the geometric mode's tool"/>
@@ -27,6 +29,7 @@
     <param name="iterations" value="$(arg iterations)"/>
     <param name="direction" value="$(arg direction)"/>
     <param name="arrival_tolerance" value="$(arg arrival_tolerance)"/>
+    <param name="rest_velocity" value="$(arg rest_velocity)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="tool_frame" value="$(arg tool_frame)"/>
     <param name="geometric_l_tool" value="$(arg geometric_l_tool)"/>

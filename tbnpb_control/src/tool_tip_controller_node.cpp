@@ -51,6 +51,7 @@ class ToolTipController {
     pnh_.param("goal_tolerance", goal_tolerance_, 0.03);
     pnh_.param("arrival_tolerance", arrival_tolerance_, 0.01);
     pnh_.param("arrival_timeout", arrival_timeout_, 5.0);
+    pnh_.param("rest_velocity", rest_velocity_, 0.02);
     pnh_.param("iterations", defaults_.iterations, defaults_.iterations);
     pnh_.param("line_search_size", defaults_.line_search, defaults_.line_search);
     pnh_.param("gamma_max", defaults_.gamma_max, defaults_.gamma_max);
@@ -73,8 +74,8 @@ class ToolTipController {
     double stream_rate = 5.0;
     pnh_.param("stream_rate", stream_rate, 5.0);
     if (!(trajectory_duration_ > 0 && goal_tolerance_ > 0 && arrival_tolerance_ > 0 && arrival_timeout_ > 0 &&
-          stream_rate > 0)) {
-      throw std::runtime_error("durations, tolerances and ~stream_rate must be > 0");
+          stream_rate > 0 && rest_velocity_ >= 0 && std::isfinite(rest_velocity_))) {
+      throw std::runtime_error("durations, tolerances and ~stream_rate must be > 0, ~rest_velocity >= 0");
     }
     if (!pnh_.getParam("geometric_fixed_joints", fixed_joints_) && pnh_.hasParam("geometric_fixed_joints")) {
       throw std::runtime_error("'~geometric_fixed_joints' must map joint names to positions [rad]");
@@ -192,6 +193,15 @@ class ToolTipController {
     }
     u_cur_ = u;
     have_u_ = true;
+    // the joints' speed, for arrival at rest (none when the joint states carry no velocities)
+    speed_ = -1;
+    if (msg->velocity.size() == msg->name.size()) {
+      speed_ = 0;
+      for (const auto& n : names) {
+        const auto it = std::find(msg->name.begin(), msg->name.end(), n);
+        speed_ = std::max(speed_, std::abs(msg->velocity[static_cast<size_t>(it - msg->name.begin())]));
+      }
+    }
     if (geometric_) {
       for (const auto& held : geometric_->heldJoints()) {
         if (fixed_joints_.count(held)) continue;  // held where ~geometric_fixed_joints says
@@ -361,6 +371,7 @@ class ToolTipController {
     traj.points.push_back(pt);
     command_pub_.publish(traj);
     last_duration_ = d;
+    last_sent_ = ros::Time::now();
   }
 
   bool waitArrival(const std::vector<std::string>&, const VectorD& u, Result& res) {
@@ -375,8 +386,14 @@ class ToolTipController {
         return false;
       }
       {
+        // arrived: the trajectory's time is over, every joint is within arrival_tolerance of the
+        // command and, where the joint states give velocities, the arm is at rest (slower than
+        // rest_velocity on every joint; 0 turns that test off)
         std::lock_guard<std::mutex> lock(mutex_);
-        if (have_u_ && (u_cur_ - u).cwiseAbs().maxCoeff() < arrival_tolerance_) return true;
+        const bool at_rest = rest_velocity_ <= 0 || speed_ < 0 || speed_ < rest_velocity_;
+        if (have_u_ && ros::Time::now() >= last_sent_ + ros::Duration(last_duration_) &&
+            (u_cur_ - u).cwiseAbs().maxCoeff() < arrival_tolerance_ && at_rest)
+          return true;
       }
       rate.sleep();
     }
@@ -424,6 +441,9 @@ class ToolTipController {
   OptimizerConfig defaults_;
   VectorD lower_, upper_;
   double trajectory_duration_ = 2.0, goal_tolerance_ = 0.03, arrival_tolerance_ = 0.01, arrival_timeout_ = 5.0;
+  double rest_velocity_ = 0.02;  // [rad/s]
+  double speed_ = -1;            // the model joints' largest speed [rad/s]; -1 when not known
+  ros::Time last_sent_;          // when the last trajectory went out
   double last_duration_ = 2.0;
   std::mutex mutex_;
   VectorD u_cur_, p_;

@@ -8,6 +8,7 @@ the PR2, "the grasp moved" on the MusashiLarm); ~min_estimates, the estimated ti
 command, one per target).
 """
 import csv
+import math
 import os
 import time
 import unittest
@@ -58,6 +59,16 @@ class DemoOutputs(unittest.TestCase):
         with open(os.path.join(out, 'control.csv')) as f:
             control = list(csv.DictReader(f))
         self.assertGreaterEqual(len(control), 3, 'only %d targets reached' % len(control))
+        # scored at rest (the tip moved less than 3 mm in 0.3 s) where it came to rest, the
+        # in-motion error beside it: at rest, the error is the rest point's
+        for c in control:
+            self.assertIn(c['at_rest'], ('0', '1'))
+            self.assertTrue(math.isfinite(float(c['in_motion_error_m'])))
+            if c['at_rest'] == '0':
+                self.assertEqual(c['error_m'], c['in_motion_error_m'])
+        at_rest = sum(c['at_rest'] == '1' for c in control)
+        self.assertGreaterEqual(at_rest, rospy.get_param('~min_at_rest', 1), '%d of %d targets at rest' % (
+            at_rest, len(control)))
         with open(os.path.join(out, 'estimation.csv')) as f:
             # the PR2: at least 5 s of the 10 Hz estimates (the learning node starts last: it loads
             # the model); the MusashiLarm: one per target
@@ -65,6 +76,8 @@ class DemoOutputs(unittest.TestCase):
         with open(os.path.join(out, 'pb.csv')) as f:
             self.assertGreater(len(list(csv.DictReader(f))), 1)
         self.assertIn('| estimation |', text)
+        self.assertIn('| control, at rest |', text)
+        self.assertIn('| control, in motion |', text)
 
 
 if __name__ == '__main__':

@@ -1,4 +1,5 @@
 """The ROS side of an experiment: recorders of the graph's topics and the calls that drive it."""
+import bisect
 import math
 import threading
 
@@ -40,6 +41,12 @@ class TipHistory:
         with self.lock:
             return (self.t[-1], self.x[-1]) if self.t else None
 
+    def between(self, t0, t1):
+        """(times, points) stamped within [t0, t1], copies."""
+        with self.lock:
+            i, j = bisect.bisect_left(self.t, t0), bisect.bisect_right(self.t, t1)
+            return self.t[i:j], self.x[i:j]
+
 
 class Session:
     """Drives the graph of tbnpb_graph.launch and records what an experiment plots."""
@@ -63,9 +70,11 @@ class Session:
         self.estimation = Series(['t', 'error_m'])
         # every reach(): the target, the model's tip h(u, p) for the command u it sent, the true
         # and the perceived tip once arrived (NaN when unseen), the controller's verdict and u
+        # (true: at rest, timeseries.at_rest; in_motion_error: |true tip - target| when the action returned)
         self.reaches = Series(['t', 'target_x', 'target_y', 'target_z', 'model_x', 'model_y', 'model_z',
                                'true_x', 'true_y', 'true_z', 'seen_x', 'seen_y', 'seen_z', 'success', 'message',
-                               'command'])
+                               'command', 'at_rest', 'in_motion_error_m'])
+        self.in_motion_error = None  # |true tip - target| [m] when the last reach() returned
         rospy.Subscriber('/tbnpb/grasping_state', GraspingState, self.on_state, queue_size=50)
         rospy.Subscriber('/tbnpb/estimated_tool_tip', PointStamped, self.on_estimate, queue_size=50)
 
@@ -125,12 +134,31 @@ class Session:
         return task_targets(self.profile['task'], cycles=cycles)
 
     def reach(self, target, settle=0.3):
-        """Send one target and wait; then (actionlib state, result, |true tip - target| [m] or None)."""
+        """Send one target and wait; then (actionlib state, result, |true tip - target| [m] or None).
+
+        settle > 0: the error is scored with the tool at rest (launch_scripts.timeseries: the first
+        time after the action returned that the true tip moved less than 3 mm in 0.3 s), waiting
+        for it at most max(settle, timeseries.REST_MAX_WAIT) seconds (unsettled: the tip
+        then); the error when the action returned is kept as in_motion_error. settle 0: at once
+        (the tasks that only keep the arm moving)."""
         state, res = self.task.reach(target)
         t_arrived = rospy.Time.now().to_sec()
-        rospy.sleep(settle)
+        at_rest = False
         latest = self.truth.latest()
+        if settle > 0:
+            deadline = t_arrived + max(settle, timeseries.REST_MAX_WAIT)
+            while rospy.Time.now().to_sec() < deadline and not rospy.is_shutdown():
+                rospy.sleep(0.05)
+                times, points = self.truth.between(t_arrived - timeseries.REST_WINDOW - 0.1, rospy.Time.now().to_sec())
+                i = timeseries.first_rest(times, points, t_arrived, times[-1]) if times else None
+                if i is not None:
+                    latest, at_rest = (times[i], points[i]), True
+                    break
+            else:
+                latest = self.truth.latest()
         err = math.dist(latest[1], target) if latest else None
+        motion = self.truth.at(t_arrived, tolerance=0.1)
+        self.in_motion_error = math.dist(motion, target) if motion else None
         seen = self.perceived.latest()
         # a tip measured once the arm had arrived, or none
         seen = seen[1] if seen and seen[0] >= t_arrived else None
@@ -139,7 +167,8 @@ class Session:
         est = (res.estimated_tip.point.x, res.estimated_tip.point.y, res.estimated_tip.point.z) if res else nan3
         self.reaches.add(rospy.Time.now().to_sec(), *target, *est, *(latest[1] if latest else nan3),
                          *(seen or nan3), bool(res and res.success), res.message if res else 'no result',
-                         ' '.join('%.5f' % v for v in res.command) if res else '')
+                         ' '.join('%.5f' % v for v in res.command) if res else '', at_rest,
+                         self.in_motion_error if self.in_motion_error is not None else float('nan'))
         return state, res, err
 
     def succeeded(self, state):
