@@ -15,7 +15,8 @@ from tbnpb_msgs.msg import ReachToolTipAction, ReachToolTipGoal
 
 
 # The duster task's parameters (config/duster_task.yaml) and their defaults.
-TASK_DEFAULTS = dict(reference=[0.8, 0.15, 1.6], dy=0.1, dxz=[0.2, -0.2], y_span=0.5, y_direction=-1.0, alpha=0.3)
+TASK_DEFAULTS = dict(reference=[0.8, 0.15, 1.6], dy=0.1, dxz=[0.2, -0.2], y_span=0.5, y_direction=-1.0, alpha=0.3,
+                     dwell=0.0)
 
 
 def task_parameters(task):
@@ -26,8 +27,10 @@ def task_parameters(task):
     if len(t['reference']) != 3:
         raise ValueError('the duster task\'s reference needs 3 values (x, y, z) [m]')
     t['dxz'] = [float(v) for v in t['dxz']]
-    for k in ('dy', 'y_span', 'y_direction', 'alpha'):
+    for k in ('dy', 'y_span', 'y_direction', 'alpha', 'dwell'):
         t[k] = float(t[k])
+    if not (0.0 <= t['dwell'] <= 60.0):
+        raise ValueError('the duster task\'s dwell must lie within [0, 60] s')
     if t.get('reference_posture') is not None:
         t['reference_posture'] = [float(v) for v in t['reference_posture']]
         if not t['reference_posture'] or not all(math.isfinite(v) for v in t['reference_posture']):
