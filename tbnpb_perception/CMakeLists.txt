@@ -77,7 +77,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
-  add_rostest(test/tool_tip_rate.test DEPENDENCIES synthetic_cloud_publisher tbnpb_perception_nodelets)
+  # test/tool_tip_rate.test (the output rates) runs in launch_scripts/timing_tests
   add_rostest(test/tool_tip_perception.test DEPENDENCIES synthetic_cloud_publisher tbnpb_perception_nodelets)
   add_rostest(test/bad_input.test DEPENDENCIES tbnpb_perception_nodelets)
 endif()

@@ -32,9 +32,11 @@ class FastSim(unittest.TestCase):
         t0, w0 = self.clock, time.time()
         time.sleep(2.0)
         rate = (self.clock - t0) / (time.time() - w0)
-        # physics alone runs at ~90x real time on this machine (tbnpb_sim bench); the node's
-        # publishing costs some of that: 5x is a floor with margin for a loaded CI machine
-        self.assertGreater(rate, 5.0, 'simulated time ran at only %.1fx the wall clock' % rate)
+        # ~min_real_time_factor: 1 in the default tests (simulated time runs ahead of the wall
+        # clock at all); 5 in the timing tests (pr2_sim_fast_rate.test: physics alone runs at
+        # ~90x on this machine, tbnpb_sim bench, publishing costs some of it)
+        floor = rospy.get_param('~min_real_time_factor', 1.0)
+        self.assertGreater(rate, floor, 'simulated time ran at only %.1fx the wall clock' % rate)
 
     def test_move_and_settle(self):
         joints = ['r_shoulder_pan_joint', 'r_shoulder_lift_joint', 'r_upper_arm_roll_joint', 'r_elbow_flex_joint',
