@@ -184,7 +184,6 @@ void LearningNode::installModel(std::shared_ptr<const TbnpbModel> model, const V
   if (updater_ && updater_->model().dimU() == model->dimU()) {
     for (size_t i = 0; i < updater_->bufferU().size(); ++i) next->add(updater_->bufferU()[i], updater_->bufferX()[i]);
   }
-  if (updater_) collected_before_swap_ += updater_->collectedCount();  // the count goes on across a swap
   model_ = std::move(model);
   updater_ = std::move(next);
   publishState();
@@ -336,6 +335,7 @@ void LearningNode::onTip(const geometry_msgs::PointStamped::ConstPtr& msg) {
                      1e3 * out.prediction_error, out.dropped, updater_->buffered());
     }
     if (out.collected) {
+      ++samples_collected_;
       ROS_DEBUG_NAMED("tbnpb_learning", "sample %d collected%s: residual %.1f -> %.1f mm", updater_->buffered(),
                       out.updated ? ", p updated" : "", 1e3 * out.loss_before, 1e3 * out.loss_after);
       publishState();
@@ -362,9 +362,9 @@ void LearningNode::publishState() {
   s.update_count = static_cast<uint32_t>(updater_->updateCount());
   s.mean_residual = updater_->meanResidual();
   s.grasp_changes = static_cast<uint32_t>(updater_->changesDetected());
-  s.samples_collected = static_cast<uint32_t>(collected_before_swap_ + updater_->collectedCount());
-  const MatrixD& cov = updater_->pCovariance();
-  if (updater_->config().mode == UpdateMode::kGaussNewton && cov.size() > 0) {
+  s.samples_collected = samples_collected_;
+  const MatrixD& cov = updater_->pCovariance();  // empty unless the last fit was gauss_newton's
+  if (cov.size() > 0) {
     s.p_covariance.assign(cov.data(), cov.data() + cov.size());  // symmetric: either order
   }
   state_pub_.publish(s);

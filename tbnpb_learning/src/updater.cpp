@@ -131,7 +131,6 @@ GraspingStateUpdater::Outcome GraspingStateUpdater::offer(const VectorD& u, cons
   if (config_.change_detection && buffered() > 0) out.prediction_error = (model_.estimate(u, p_) - x).norm();
   push(u, x);
   out.collected = true;
-  ++collected_count_;
   if (config_.change_detection && std::isfinite(out.prediction_error)) {
     out.change_detected = detectChange(out.prediction_error, &out.dropped);
   }
@@ -238,17 +237,20 @@ VectorD GraspingStateUpdater::pGradient(const Matrix& in, const Matrix& y, const
   return g.rowwise().sum();
 }
 
-void GraspingStateUpdater::residuals(const MatrixD& U, const MatrixD& X, const VectorD& p, VectorD* r, MatrixD* J) {
+void GraspingStateUpdater::residuals(const MatrixD& U, const MatrixD& X, const VectorD& p, VectorD* r) {
   const Eigen::Index n = U.cols();
-  const int dim_p = model_.dimP();
-  const Mlp& net = model_.network();
-  net.forward(model_.networkInput(U, p.replicate(1, n)), ws_);
+  model_.network().forward(model_.networkInput(U, p.replicate(1, n)), ws_);
   const MatrixD tips = model_.denormalizeOutput(ws_.activations.back());
   r->resize(3 * n);
   for (Eigen::Index i = 0; i < n; ++i) r->segment<3>(3 * i) = tips.col(i) - X.col(i);
-  if (!J) return;
+}
+
+void GraspingStateUpdater::jacobianP(MatrixD* J) {
   // d tip_k / d p for every sample: a backward pass seeded with output k (the tip is
   // output * output_std + mean, the network's p input (p - mean) / std)
+  const Mlp& net = model_.network();
+  const Eigen::Index n = ws_.activations.back().cols();
+  const int dim_p = model_.dimP();
   J->resize(3 * n, dim_p);
   Matrix dy(3, n), dx;
   const VectorD& out_std = model_.normalization().output_std;
@@ -273,7 +275,8 @@ GraspingStateUpdater::Outcome GraspingStateUpdater::gaussNewton(const MatrixD& U
   const int dim_p = model_.dimP();
   VectorD r, r_new;
   MatrixD J;
-  residuals(U, X, p_, &r, &J);
+  residuals(U, X, p_, &r);
+  jacobianP(&J);
   auto meanNorm = [n](const VectorD& res) {
     double s = 0;
     for (Eigen::Index i = 0; i < n; ++i) s += res.segment<3>(3 * i).norm();
@@ -296,14 +299,15 @@ GraspingStateUpdater::Outcome GraspingStateUpdater::gaussNewton(const MatrixD& U
       }
       if (step.norm() > max_step) step *= max_step / step.norm();
       const VectorD p_new = (p_ + step).cwiseMax(p_lo_).cwiseMin(p_hi_);
-      residuals(U, X, p_new, &r_new, nullptr);
+      residuals(U, X, p_new, &r_new);
       const double cost_new = r_new.squaredNorm();
       if (cost_new < cost) {
         accepted = true;
         p_ = p_new;
         cost = cost_new;
+        r.swap(r_new);
         damping_ = std::max(damping_ / 10, 1e-9);
-        residuals(U, X, p_, &r, &J);  // the same forward pass again, then J at the new p
+        jacobianP(&J);  // from the forward pass at p_new just run
       } else {
         damping_ = std::min(damping_ * 10, 1e9);
       }
@@ -333,28 +337,27 @@ GraspingStateUpdater::Outcome GraspingStateUpdater::gaussNewton(const MatrixD& U
 // buffered (at the start and after an alarm), so that it tests against a fit.
 bool GraspingStateUpdater::detectChange(double error, int* dropped) {
   *dropped = 0;
+  auto remember = [&] {
+    recent_errors_.push_back(error);
+    while (static_cast<int>(recent_errors_.size()) > config_.change_window) recent_errors_.pop_front();
+  };
+  if (buffered() - 1 < config_.change_window) {
+    // too few samples for a fit to test against (the start, or just after an alarm): the error
+    // only feeds the scale
+    remember();
+    return false;
+  }
   double scale = config_.change_floor;
   if (!recent_errors_.empty()) {
     std::vector<double> v(recent_errors_.begin(), recent_errors_.end());
     std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
     scale = std::max(scale, v[v.size() / 2]);
   }
-  if (buffered() - 1 < config_.change_window) {
-    // too few samples for a fit to test against (the start, or just after an alarm): the error
-    // only feeds the scale
-    recent_errors_.push_back(error);
-    while (static_cast<int>(recent_errors_.size()) > config_.change_window) recent_errors_.pop_front();
-    return false;
-  }
   const double before = cusum_;
   cusum_ = std::max(0.0, cusum_ + error / scale - config_.change_drift);
   if (cusum_ > 0.0) cusum_start_ = before == 0.0 ? 1 : cusum_start_ + 1;  // samples since the rise began
   if (cusum_ <= config_.change_threshold) {
-    if (cusum_ == 0.0) {
-      // only errors of the current grasp set the scale
-      recent_errors_.push_back(error);
-      while (static_cast<int>(recent_errors_.size()) > config_.change_window) recent_errors_.pop_front();
-    }
+    if (cusum_ == 0.0) remember();  // only errors of the current grasp set the scale
     return false;
   }
   const int keep = std::min(cusum_start_, buffered());
@@ -419,6 +422,7 @@ void GraspingStateUpdater::setConfig(const UpdaterConfig& config) {
   if (!why.empty()) throw std::invalid_argument("updater configuration: " + why);
   if (config.mode != config_.mode) {
     damping_ = config.gn_damping;
+    covariance_.resize(0, 0);  // a covariance of p exists only from a gauss_newton fit
     velocity_p_.setZero();
     for (auto& v : velocity_w_) v.setZero();
     for (auto& v : velocity_b_) v.setZero();

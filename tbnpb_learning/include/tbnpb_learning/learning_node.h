@@ -88,7 +88,7 @@ class LearningNode {
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
-  long collected_before_swap_ = 0;  // samples the updaters before the last model swap collected
+  uint32_t samples_collected_ = 0;  // by the updater since the node started (GraspingState)
   ros::Subscriber command_sub_, tip_sub_;
   tbnpb_msgs::LockStepAcker joint_state_ack_, tip_ack_;  // lock-step simulation (/tbnpb/lock_step)
   ros::Publisher state_pub_, estimate_pub_, marker_pub_;

@@ -95,8 +95,6 @@ class GraspingStateUpdater {
                                                                         : buffered() > config_.n_thre);
   }
   int changesDetected() const { return changes_; }
-  // Samples collected by offer() since construction (not lowered by clears, alarms or reset()).
-  long collectedCount() const { return collected_count_; }
   double changeStatistic() const { return cusum_; }
   const std::deque<VectorD>& bufferU() const { return buffer_u_; }
   const std::deque<VectorD>& bufferX() const { return buffer_x_; }
@@ -121,9 +119,10 @@ class GraspingStateUpdater {
   void push(const VectorD& u, const VectorD& x);
   VectorD pGradient(const Matrix& in, const Matrix& y, const Eigen::Array<Scalar, 3, 1>& out_std, double* loss);
   Outcome gaussNewton(const MatrixD& U, const MatrixD& X);
-  // Residuals h(u_i, p) - x_i stacked (3n) [m] at p, by one forward pass into ws_; with J, also
-  // their Jacobian d/dp (3n x dim_p) by three backward passes.
-  void residuals(const MatrixD& U, const MatrixD& X, const VectorD& p, VectorD* r, MatrixD* J);
+  // Residuals h(u_i, p) - x_i stacked (3n) [m] at p, by one forward pass into ws_.
+  void residuals(const MatrixD& U, const MatrixD& X, const VectorD& p, VectorD* r);
+  // Their Jacobian d/dp (3n x dim_p) at the p of the last residuals(), by three backward passes.
+  void jacobianP(MatrixD* J);
   void setPBox();
   // The grasp-change test on a collected sample's prediction error; true on an alarm.
   bool detectChange(double error, int* dropped);
@@ -139,7 +138,6 @@ class GraspingStateUpdater {
   double cusum_ = 0;
   int cusum_start_ = 0;  // samples in the buffer since S was last 0
   int changes_ = 0;
-  long collected_count_ = 0;
   std::vector<Matrix> velocity_w_;
   std::vector<Vector> velocity_b_;
   std::deque<VectorD> buffer_u_, buffer_x_;
