@@ -36,28 +36,25 @@ int main(int argc, char** argv) {
   oc.constraint = Constraint::kNearReference;
   oc.alpha = 0.3;
   oc.reference = data.U.col(0);
-  std::vector<double> ms;
   double sink = 0;
-  for (int i = 0; i < solves; ++i) {
-    const tbnpb::VectorD u = data.U.col(i % data.size());
-    const Eigen::Vector3d target = data.X.col((i * 7 + 3) % data.size());
-    const auto t = Clock::now();
-    const OptimizerResult r = opt.solve(u, model.pbTable().values.col(4), target, oc);
-    ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - t).count());
-    sink += r.loss;
-  }
-  // The same solves along the Gauss-Newton direction (one dx/du Jacobian more per iteration).
+  // Milliseconds per solve over the same commands and targets.
+  auto timeSolves = [&](const OptimizerConfig& config) {
+    std::vector<double> ms;
+    for (int i = 0; i < solves; ++i) {
+      const tbnpb::VectorD u = data.U.col(i % data.size());
+      const Eigen::Vector3d target = data.X.col((i * 7 + 3) % data.size());
+      const auto t = Clock::now();
+      const OptimizerResult r = opt.solve(u, model.pbTable().values.col(4), target, config);
+      ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - t).count());
+      sink += r.loss;
+    }
+    return ms;
+  };
+  const std::vector<double> ms = timeSolves(oc);
+  // The same solves along the Gauss-Newton direction.
   OptimizerConfig gn = oc;
   gn.direction = Direction::kGaussNewton;
-  std::vector<double> gn_ms;
-  for (int i = 0; i < solves; ++i) {
-    const tbnpb::VectorD u = data.U.col(i % data.size());
-    const Eigen::Vector3d target = data.X.col((i * 7 + 3) % data.size());
-    const auto t = Clock::now();
-    const OptimizerResult r = opt.solve(u, model.pbTable().values.col(4), target, gn);
-    gn_ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - t).count());
-    sink += r.loss;
-  }
+  const std::vector<double> gn_ms = timeSolves(gn);
   auto pct = [](std::vector<double> v, double q) {
     std::sort(v.begin(), v.end());
     return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5))];

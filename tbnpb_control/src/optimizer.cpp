@@ -153,34 +153,35 @@ OptimizerResult ToolTipOptimizer::solve(const VectorD& u_cur, const VectorD& p, 
   };
   OptimizerResult res;
   res.u = project(u_cur);
-  VectorD g, tip;
-  double loss = lossAndGradient(res.u, p, x_ref, u_cur, c, &g, &tip);
-  res.loss_history.push_back(loss);
-  res.stop_reason = "iterations";
-  MatrixD candidates(n, c.line_search);
   const bool gauss_newton = c.direction == Direction::kGaussNewton;
-  double range = gauss_newton ? c.gn_gamma_max : c.gamma_max;
-  const double range_max = range;
-  // the search direction at res.u: -g (the paper's) or the Gauss-Newton step
-  VectorD dir;
-  auto direction = [&]() {
+  // L, the tip and the search direction at res.u: -dL/du (the paper's) or the Gauss-Newton step
+  VectorD tip, dir;
+  auto evaluate = [&]() {
     if (!gauss_newton) {
+      VectorD g;
+      const double l = lossAndGradient(res.u, p, x_ref, u_cur, c, &g, &tip);
       dir = -g;
-      return;
+      return l;
     }
     MatrixD J;
-    const VectorD x = model_.estimate(res.u, p, &J);
+    tip = model_.estimate(res.u, p, &J);
+    VectorD gc;
+    const double l = (tip - x_ref).norm() + c.alpha * constraintTerm(res.u, u_cur, c, &gc);
     const Eigen::Matrix3d JJt = J * J.transpose() + c.damping * c.damping * Eigen::Matrix3d::Identity();
     const Eigen::LDLT<Eigen::Matrix3d> ldlt(JJt);
-    dir = -J.transpose() * ldlt.solve(x - x_ref);
+    dir = -J.transpose() * ldlt.solve(tip - x_ref);
     if (c.constraint != Constraint::kNone && c.alpha > 0) {
-      VectorD gc;
-      constraintTerm(res.u, u_cur, c, &gc);
       const VectorD gc_task = J.transpose() * ldlt.solve(J * gc);  // the part of gc the task sees
       dir -= c.alpha * (gc - gc_task);
     }
+    return l;
   };
-  direction();
+  double loss = evaluate();
+  res.loss_history.push_back(loss);
+  res.stop_reason = "iterations";
+  MatrixD candidates(n, c.line_search);
+  double range = gauss_newton ? c.gn_gamma_max : c.gamma_max;
+  const double range_max = range;
   for (int it = 0; it < c.iterations; ++it) {
     if (c.tolerance > 0 && (tip - x_ref).norm() < c.tolerance) {
       res.stop_reason = "tolerance";
@@ -222,8 +223,7 @@ OptimizerResult ToolTipOptimizer::solve(const VectorD& u_cur, const VectorD& p, 
       if (best == c.line_search - 1) range = std::min(range_max, 2 * range);
     }
     res.u = candidates.col(best);
-    loss = lossAndGradient(res.u, p, x_ref, u_cur, c, &g, &tip);
-    direction();
+    loss = evaluate();
     res.loss_history.push_back(loss);
     if (callback && !callback({res.iterations, loss, (tip - x_ref).norm(), tip})) {
       res.stop_reason = "preempted";

@@ -182,10 +182,15 @@ class ToolTipController {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto& names = model_->joint_names;
     VectorD u(static_cast<Eigen::Index>(names.size()));
+    // the joints' largest speed, for arrival at rest (-1 when the joint states carry no velocities)
+    const bool with_velocity = msg->velocity.size() == msg->name.size();
+    double speed = with_velocity ? 0.0 : -1.0;
     for (size_t j = 0; j < names.size(); ++j) {
       const auto it = std::find(msg->name.begin(), msg->name.end(), names[j]);
       if (it == msg->name.end() || msg->position.size() != msg->name.size()) return;  // another joint group
-      u[static_cast<Eigen::Index>(j)] = msg->position[static_cast<size_t>(it - msg->name.begin())];
+      const size_t k = static_cast<size_t>(it - msg->name.begin());
+      u[static_cast<Eigen::Index>(j)] = msg->position[k];
+      if (with_velocity) speed = std::max(speed, std::abs(msg->velocity[k]));
     }
     if (!u.allFinite()) {
       ROS_WARN_THROTTLE(5.0, "tool_tip_controller: NaN in the joint states; ignored");
@@ -193,15 +198,7 @@ class ToolTipController {
     }
     u_cur_ = u;
     have_u_ = true;
-    // the joints' speed, for arrival at rest (none when the joint states carry no velocities)
-    speed_ = -1;
-    if (msg->velocity.size() == msg->name.size()) {
-      speed_ = 0;
-      for (const auto& n : names) {
-        const auto it = std::find(msg->name.begin(), msg->name.end(), n);
-        speed_ = std::max(speed_, std::abs(msg->velocity[static_cast<size_t>(it - msg->name.begin())]));
-      }
-    }
+    speed_ = speed;
     if (geometric_) {
       for (const auto& held : geometric_->heldJoints()) {
         if (fixed_joints_.count(held)) continue;  // held where ~geometric_fixed_joints says

@@ -77,31 +77,24 @@ int main(int argc, char** argv) {
   }
 
   // The same as samples arrive online: one new sample (the oldest dropped) before each update,
-  // timed without the add.
-  GraspingStateUpdater online(r.model, VectorD::Zero(2));
-  for (int i = 0; i < 20; ++i) online.add(data.U.col(i * 450), data.X.col(i * 450));
-  std::vector<double> online_s;
-  for (int i = 0; i < updates; ++i) {
-    const int j = (20 + i) * 450 % data.size() + i % 450;
-    online.add(data.U.col(j), data.X.col(j));
-    const auto t = Clock::now();
-    online.update();
-    online_s.push_back(since(t));
-  }
-
-  // Mode gauss_newton as samples arrive online (its default iterations), timed without the add.
+  // timed without the add; for the paper's mode and for gauss_newton (its default iterations).
+  auto timeOnline = [&](const UpdaterConfig& config) {
+    GraspingStateUpdater online(r.model, VectorD::Zero(2), config);
+    for (int i = 0; i < 20; ++i) online.add(data.U.col(i * 450), data.X.col(i * 450));
+    std::vector<double> s;
+    for (int i = 0; i < updates; ++i) {
+      const int j = (20 + i) * 450 % data.size() + i % 450;
+      online.add(data.U.col(j), data.X.col(j));
+      const auto t = Clock::now();
+      online.update();
+      s.push_back(since(t));
+    }
+    return s;
+  };
+  const std::vector<double> online_s = timeOnline(UpdaterConfig());
   UpdaterConfig gn_cfg;
   gn_cfg.mode = UpdateMode::kGaussNewton;
-  GraspingStateUpdater gn(r.model, VectorD::Zero(2), gn_cfg);
-  for (int i = 0; i < 20; ++i) gn.add(data.U.col(i * 450), data.X.col(i * 450));
-  std::vector<double> gn_s;
-  for (int i = 0; i < updates; ++i) {
-    const int j = (20 + i) * 450 % data.size() + i % 450;
-    gn.add(data.U.col(j), data.X.col(j));
-    const auto t = Clock::now();
-    gn.update();
-    gn_s.push_back(since(t));
-  }
+  const std::vector<double> gn_s = timeOnline(gn_cfg);
 
   // Estimate h(u, p) of one command, and with dx/du.
   std::vector<double> est_s, jac_s;
