@@ -35,47 +35,35 @@ void LockStepGate::published(const std::string& input, double stamp) {
   pending_[input] = {{input, stamp}};
 }
 
-std::vector<std::string> LockStepGate::behindLocked(const std::string& input) const {
+std::vector<std::string> LockStepGate::behindLocked(const std::string& input, bool give_up) {
   std::vector<std::string> out;
   const auto p = pending_.find(input);
   if (p == pending_.end()) return out;
   for (const auto& need : p->second) {
     const auto n = nodes_.find(need.first);
     if (n == nodes_.end()) continue;
-    for (const auto& kv : n->second) {
-      if (kv.second.active && kv.second.acked < need.second - kStampEps)
-        out.push_back(kv.first + " (" + need.first + ")");
+    for (auto& kv : n->second) {
+      if (!kv.second.active || kv.second.acked >= need.second - kStampEps) continue;
+      out.push_back(kv.first + " (" + need.first + ")");
+      if (give_up) kv.second.active = false;  // until it acknowledges again
     }
   }
   return out;
 }
 
-std::vector<std::string> LockStepGate::behind(const std::string& input) const {
+std::vector<std::string> LockStepGate::behind(const std::string& input) {
   std::lock_guard<std::mutex> lock(mutex_);
-  return behindLocked(input);
+  return behindLocked(input, false);
 }
 
 std::vector<std::string> LockStepGate::wait(const std::string& input) {
   std::unique_lock<std::mutex> lock(mutex_);
   const Clock::time_point deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_));
-  while (true) {
-    if (behindLocked(input).empty()) return {};
-    if (cv_.wait_until(lock, deadline) == std::cv_status::timeout) break;
+  while (!behindLocked(input, false).empty()) {
+    if (cv_.wait_until(lock, deadline) == std::cv_status::timeout) return behindLocked(input, true);
   }
-  std::vector<std::string> late = behindLocked(input);
-  // give up on them until they acknowledge again
-  const auto p = pending_.find(input);
-  if (p != pending_.end()) {
-    for (const auto& need : p->second) {
-      auto n = nodes_.find(need.first);
-      if (n == nodes_.end()) continue;
-      for (auto& kv : n->second) {
-        if (kv.second.acked < need.second - kStampEps) kv.second.active = false;
-      }
-    }
-  }
-  return late;
+  return {};
 }
 
 void LockStepGate::reset() {

@@ -22,9 +22,8 @@ TEST(LockStepGate, RefusesABadTimeout) {
 TEST(LockStepGate, NobodyToWaitForBeforeTheFirstAcknowledgement) {
   LockStepGate g(1.0);
   g.published("joint_states", 1.0);
-  const auto t0 = Clock::now();
+  EXPECT_TRUE(g.behind("joint_states").empty());
   EXPECT_TRUE(g.wait("joint_states").empty());
-  EXPECT_LT(secondsSince(t0), 0.05);
 }
 
 TEST(LockStepGate, WaitsForEveryNodeOfTheInputOnly) {
@@ -47,8 +46,8 @@ TEST(LockStepGate, WaitsForEveryNodeOfTheInputOnly) {
   EXPECT_TRUE(g.wait("joint_states").empty());
   const double waited = secondsSince(t0);
   late.join();
-  EXPECT_GT(waited, 0.05);
-  EXPECT_LT(waited, 2.0);
+  EXPECT_GT(waited, 0.05);               // it waited for the acknowledgement sent after 0.1 s
+  EXPECT_LT(waited, 0.5 * g.timeout());  // and was released by it, not by the timeout
 }
 
 TEST(LockStepGate, WaitsForWhatWasPassedOn) {
@@ -72,17 +71,16 @@ TEST(LockStepGate, GivesUpOnASilentNodeOnceUntilItComesBack) {
   LockStepGate g(0.2);
   g.ack("/detector", "cloud", 1.0);
   g.published("cloud", 2.0);
-  auto t0 = Clock::now();
+  const auto t0 = Clock::now();
   const auto late = g.wait("cloud");
   EXPECT_GE(secondsSince(t0), 0.19);
   ASSERT_EQ(late.size(), 1u);
   EXPECT_EQ(late[0], "/detector (cloud)");
   EXPECT_TRUE(g.nodes("cloud").empty());
-  // given up: the next frames go out at once
+  // given up: nobody holds the next frames
   g.published("cloud", 3.0);
-  t0 = Clock::now();
+  EXPECT_TRUE(g.behind("cloud").empty());
   EXPECT_TRUE(g.wait("cloud").empty());
-  EXPECT_LT(secondsSince(t0), 0.05);
   // it acknowledges again (a restarted detector): waited for again
   g.ack("/detector", "cloud", 3.0);
   EXPECT_EQ(g.nodes("cloud").size(), 1u);

@@ -42,10 +42,10 @@ std::unique_ptr<TipOutput> TipOutput::fromParams(const ros::NodeHandle& pnh, con
   return out;
 }
 
-bool TipOutput::transform(const geometry_msgs::PointStamped& in, geometry_msgs::PointStamped* out) {
+void TipOutput::transform(const geometry_msgs::PointStamped& in, geometry_msgs::PointStamped* out) {
   if (wall_timeout_ <= 0.0) {
     *out = buffer_->transform(in, target_frame_, timeout_);
-    return true;
+    return;
   }
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(wall_timeout_);
   while (!buffer_->canTransform(target_frame_, in.header.frame_id, in.header.stamp, ros::Duration(0)) &&
@@ -53,7 +53,6 @@ bool TipOutput::transform(const geometry_msgs::PointStamped& in, geometry_msgs::
     ros::WallDuration(0.0005).sleep();
   }
   *out = buffer_->transform(in, target_frame_, ros::Duration(0));  // throws with the reason if it never came
-  return true;
 }
 
 bool TipOutput::publish(const std_msgs::Header& cloud_header, const TipResult& result, const ros::Publisher& tip_pub,

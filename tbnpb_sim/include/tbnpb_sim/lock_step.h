@@ -33,7 +33,7 @@ class LockStepGate {
   // nodes given up on after the timeout ("node (input)"), empty when all caught up.
   std::vector<std::string> wait(const std::string& input);
   // The same test without waiting: the nodes still behind.
-  std::vector<std::string> behind(const std::string& input) const;
+  std::vector<std::string> behind(const std::string& input);
   // The simulation restarted at an earlier time: every node's acknowledgement is forgotten
   // (the nodes are still waited for) and nothing is pending.
   void reset();
@@ -47,7 +47,8 @@ class LockStepGate {
     double acked;
     bool active;
   };
-  std::vector<std::string> behindLocked(const std::string& input) const;
+  // The nodes behind on `input`; with give_up, they are no longer waited for.
+  std::vector<std::string> behindLocked(const std::string& input, bool give_up);
 
   double timeout_;
   mutable std::mutex mutex_;

@@ -143,19 +143,16 @@ class Session:
         (the tasks that only keep the arm moving)."""
         state, res = self.task.reach(target)
         t_arrived = rospy.Time.now().to_sec()
-        at_rest = False
-        latest = self.truth.latest()
+        i = None
         if settle > 0:
             deadline = t_arrived + max(settle, timeseries.REST_MAX_WAIT)
-            while rospy.Time.now().to_sec() < deadline and not rospy.is_shutdown():
+            while i is None and rospy.Time.now().to_sec() < deadline and not rospy.is_shutdown():
                 rospy.sleep(0.05)
-                times, points = self.truth.between(t_arrived - timeseries.REST_WINDOW - 0.1, rospy.Time.now().to_sec())
-                i = timeseries.first_rest(times, points, t_arrived, times[-1]) if times else None
-                if i is not None:
-                    latest, at_rest = (times[i], points[i]), True
-                    break
-            else:
-                latest = self.truth.latest()
+                now = rospy.Time.now().to_sec()
+                times, points = self.truth.between(t_arrived - timeseries.REST_WINDOW - 0.1, now)
+                i = timeseries.first_rest(times, points, t_arrived, now)
+        at_rest = i is not None
+        latest = (times[i], points[i]) if at_rest else self.truth.latest()
         err = math.dist(latest[1], target) if latest else None
         motion = self.truth.at(t_arrived, tolerance=0.1)
         self.in_motion_error = math.dist(motion, target) if motion else None

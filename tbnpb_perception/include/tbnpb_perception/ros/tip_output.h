@@ -45,7 +45,8 @@ class TipOutput {
   void waitInWallTime(double seconds) { wall_timeout_ = seconds; }
 
  private:
-  bool transform(const geometry_msgs::PointStamped& in, geometry_msgs::PointStamped* out);
+  // In target_frame_, waiting as configured; throws tf2::TransformException.
+  void transform(const geometry_msgs::PointStamped& in, geometry_msgs::PointStamped* out);
 
   std::string target_frame_;
   ros::Duration timeout_;
