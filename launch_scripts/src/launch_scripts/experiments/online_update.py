@@ -21,7 +21,7 @@ SCENARIOS = (('l500_phi60', 'l500_phi0', 52.2, 30.0), ('l700_phi30', 'l300_phi30
 
 
 def graph_args(args, profile):
-    updater = getattr(args, 'updater', 'p')
+    updater = args.updater
     return dict(model_path=common.model_path(profile, 'sim'), initial_label=SCENARIOS[0][0], mode=updater,
                 change_detection='true' if updater == 'gauss_newton' else 'false', l_tool=0.5, phi_tool=1.0472,
                 seed=args.seed)
@@ -82,7 +82,7 @@ def run(session, args, out):
             r['first'], r['second'], r['n'], r['after20_mm'], r['paper'], r['target'], common.verdict(good),
             r['t_under_50mm_s']))
     text = '\n'.join(lines) + '\n\nUpdater: %s. The estimation error before the change (last 5 s): %s.\n' % (
-        getattr(args, 'updater', 'p'), ', '.join('%.1f mm' % r['before_mm'] for r in results))
+        args.updater, ', '.join('%.1f mm' % r['before_mm'] for r in results))
     return ok, text
 
 
