@@ -75,3 +75,11 @@ def test_the_last_rest_before_the_next_target():
     assert timeseries.first_rest(times, points, -0.5, 6.0) is not None
     assert times[timeseries.first_rest(times, points, -0.5, 6.0)] < 0.0
     assert not timeseries.at_rest(times, points, 5)  # 0.1 s in: the window is not yet spanned
+
+
+def test_at_rest_at_a_time():
+    # what the estimation figures are scored by: the point nearest to a time, at rest or not
+    times, points, _ = swinging(t_stop=1.0)
+    assert not timeseries.at_rest_at(times, points, 1.3)  # swinging just after the stop
+    assert timeseries.at_rest_at(times, points, 5.0)  # long settled
+    assert not timeseries.at_rest_at(times, points, 99.0)  # no point near that time

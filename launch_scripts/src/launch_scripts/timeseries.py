@@ -31,6 +31,12 @@ def at_rest(times, points, i, window=REST_WINDOW, speed=REST_SPEED):
     return all(_dist(points[k], points[i]) <= speed * window for k in range(j, i))
 
 
+def at_rest_at(times, points, t, tolerance=0.05, **kw):
+    """Whether the point nearest to time t (within tolerance [s]) was at rest (at_rest)."""
+    i = nearest(times, t, tolerance)
+    return i is not None and at_rest(times, points, i, **kw)
+
+
 def first_rest(times, points, t0, t1, **kw):
     """The index of the first sample in [t0, t1] at rest, or None."""
     for i in range(bisect.bisect_left(times, t0), bisect.bisect_right(times, t1)):

@@ -6,7 +6,10 @@ stage-1 model, the tip through perception): (500 mm, 60 deg) -> (500 mm, 0 deg) 
 the grasp there, runs the duster task, changes the grasp, and goes on until `after` samples were
 collected after the change. The figure of the paper: the mean estimation error |h(u, p) - x|
 once at least 20 samples were collected after the change (52.2 and 25.9 mm); ours must be at
-most 30 and 20 mm.
+most 30 and 20 mm with the paper's updater, 10 mm with the Gauss-Newton one. Scored with the tool
+at rest (the duster task holds each target for its `dwell`, as in the demo; an estimate counts
+at rest when the true tip moved less than 3 mm in the 0.3 s before it, launch_scripts.timeseries),
+the in-motion figure (every other estimate) beside it.
 """
 import os
 import threading
@@ -18,6 +21,7 @@ from . import common, plots
 
 TITLE = 'online_update: the estimation error after a grasp change'
 SCENARIOS = (('l500_phi60', 'l500_phi0', 52.2, 30.0), ('l700_phi30', 'l300_phi30', 25.9, 20.0))
+PRECISE_TARGET = 10.0  # [mm] at rest, the Gauss-Newton updater's, in both scenarios
 
 
 def graph_args(args, profile):
@@ -32,12 +36,15 @@ def run(session, args, out):
     results = []
     stop = threading.Event()
     targets = session.targets(cycles=100)
+    dwell = float(session.profile['task'].get('dwell', 0.0))
 
     def motion():
         i = 0
         try:
             while not stop.is_set() and not rospy.is_shutdown():
                 session.reach(targets[i % len(targets)], settle=0.0)
+                if dwell > 0:
+                    rospy.sleep(dwell)  # the tool held there, as the duster task does
                 i += 1
         except rospy.ROSInterruptException:
             pass
@@ -60,30 +67,37 @@ def run(session, args, out):
         t20 = rows[0][0] if rows else t_end
         err = np.array([r for r in session.estimation.snapshot() if t_change - 5 <= r[0] <= t_end])
         before = err[err[:, 0] < t_change, 1] if len(err) else np.array([])
-        late = err[err[:, 0] >= t20, 1] if len(err) else np.array([])
+        late = err[err[:, 0] >= t20] if len(err) else np.zeros((0, 3))
+        rest, moving = late[late[:, 2] > 0, 1], late[late[:, 2] == 0, 1]
         # the time from the change until the error stays under 50 mm
         above = err[(err[:, 0] >= t_change) & (err[:, 1] >= 0.050), 0] if len(err) else np.array([])
         t50 = (float(above.max()) if len(above) else t_change) - t_change
         results.append(dict(first=first, second=second, paper=paper, target=target, t_change=t_change, t20=t20,
-                            t_end=t_end, n=session.collected - n0, before_mm=1000 * float(np.mean(before)) if len(
-                                before) else float('nan'), after20_mm=1000 * float(np.mean(late)) if len(late) else
-                            float('nan'), t_under_50mm_s=t50, series=err))
+                            t_end=t_end, n=session.collected - n0, before_mm=mean_mm(before),
+                            after20_mm=mean_mm(rest), in_motion_mm=mean_mm(moving), at_rest=len(rest),
+                            estimates=len(late), t_under_50mm_s=t50, series=err))
     stop.set()
     session.estimation.write_csv(os.path.join(out, 'estimation_error.csv'))
     session.states.write_csv(os.path.join(out, 'grasping_state.csv'))
     plots.online_update(results, session.states.snapshot(), os.path.join(out, 'online_update.png'))
-    lines = ['| change | samples after | mean error after >= 20 samples | paper | target | | under 50 mm from |',
-             '|---|---|---|---|---|---|---|']
+    lines = ['| change | samples after | mean error after >= 20 samples, at rest | in motion | paper | target | '
+             '| under 50 mm from |', '|---|---|---|---|---|---|---|---|']
     ok = True
     for r in results:
-        good = r['after20_mm'] <= r['target']
+        target = PRECISE_TARGET if args.updater == 'gauss_newton' else r['target']
+        good = r['after20_mm'] <= target
         ok &= good
-        lines.append('| %s -> %s | %d | %.1f mm | %.1f mm | <= %.0f mm | %s | %.0f s after the change |' % (
-            r['first'], r['second'], r['n'], r['after20_mm'], r['paper'], r['target'], common.verdict(good),
-            r['t_under_50mm_s']))
+        lines.append('| %s -> %s | %d | %.1f mm (%d of %d estimates) | %.1f mm | %.1f mm | <= %.0f mm | %s | '
+                     '%.0f s after the change |' % (
+                         r['first'], r['second'], r['n'], r['after20_mm'], r['at_rest'], r['estimates'],
+                         r['in_motion_mm'], r['paper'], target, common.verdict(good), r['t_under_50mm_s']))
     text = '\n'.join(lines) + '\n\nUpdater: %s. The estimation error before the change (last 5 s): %s.\n' % (
         args.updater, ', '.join('%.1f mm' % r['before_mm'] for r in results))
     return ok, text
+
+
+def mean_mm(errors):
+    return 1000 * float(np.mean(errors)) if len(errors) else float('nan')
 
 
 def wait_samples(session, n, timeout=600.0):

@@ -67,7 +67,9 @@ class Session:
         # samples the learning node collected (GraspingState.samples_collected; the node also
         # publishes the state on set_parametric_bias, reconfigure and model swaps)
         self.collected = 0
-        self.estimation = Series(['t', 'error_m'])
+        # |estimate - true tip| at every estimate, and whether the true tip was at rest then
+        # (timeseries.at_rest: the one rule the control figures are scored by)
+        self.estimation = Series(['t', 'error_m', 'at_rest'])
         # every reach(): the target, the model's tip h(u, p) for the command u it sent, the true
         # and the perceived tip once arrived (NaN when unseen), the controller's verdict and u
         # (true: at rest, timeseries.at_rest; in_motion_error: |true tip - target| when the action returned)
@@ -95,7 +97,8 @@ class Session:
         t = msg.header.stamp.to_sec()
         truth = self.truth.at(t)
         if truth is not None:
-            self.estimation.add(t, math.dist(truth, (msg.point.x, msg.point.y, msg.point.z)))
+            rest = timeseries.at_rest_at(*self.truth.between(t - timeseries.REST_WINDOW - 0.05, t + 0.05), t)
+            self.estimation.add(t, math.dist(truth, (msg.point.x, msg.point.y, msg.point.z)), int(rest))
 
     def wait_ready(self, timeout=90.0):
         for srv in (self.sim + '/set_grasp_state', '/tbnpb/learning/set_parametric_bias'):
