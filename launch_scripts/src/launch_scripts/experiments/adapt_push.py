@@ -63,6 +63,16 @@ def figures(rows, column=1):
                 pushed=first_mm('pushed'), readapted=mean_mm(lambda r: r[2] == 'pushed' and r[3] >= 20))
 
 
+def samples_until_under(rows, bound=0.050, phase='pushed'):
+    """The samples collected in a phase when its control error fell under `bound` [m] for good (the
+    samples of its first reach from which every later one is under it), or None if it never did."""
+    errors = [(r[3], r[1]) for r in rows if r[2] == phase]
+    for k, (n, _) in enumerate(errors):
+        if all(e < bound for _, e in errors[k:]):
+            return n
+    return None
+
+
 def phase_marks(rows):
     return [(0, 'adapting'), (sum(1 for r in rows if r[2] == 'adapt'), 'pushed')]
 

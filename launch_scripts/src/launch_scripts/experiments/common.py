@@ -181,6 +181,12 @@ def write_control_errors(path, rows):
     write_atomically(path, write)
 
 
+def updater_args(args):
+    """The learning node's updater of a run (--updater): the paper's momentum SGD on p, or
+    Gauss-Newton on p with grasp-change detection."""
+    return dict(mode=args.updater, change_detection='true' if args.updater == 'gauss_newton' else 'false')
+
+
 def summary_header(title, seed, extra=''):
     return ('# %s\n\nseed %s, commit %s, %s UTC%s\n\n' %
             (title, seed, commit(), datetime.datetime.utcnow().strftime('%Y-%m-%d %H:%M'), extra))

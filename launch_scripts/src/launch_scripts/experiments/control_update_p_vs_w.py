@@ -8,7 +8,9 @@ trajectory is run from a very different posture (the task stays near the profile
 other_posture). The control error is |true tip - target| when the arm has arrived.
 The paper: about 240 mm at first; 31.5 mm (p) and 19.2 mm (W) after 20 samples; 22.6 mm (p)
 and 207 mm (W, over-fitted) from the other posture. Targets: p at most 25 mm at both postures,
-and W at the other posture at least 3x worse than p.
+and W at the other posture at least 3x worse than p; with the precise modes (--updater or
+--controller gauss_newton) p at most 12 mm adapted and 15 mm at the other posture. Scored with
+the tool at rest (Session.reach).
 """
 import math
 import os
@@ -26,13 +28,18 @@ START, TRUTH = 'l500_phi30', 'l500_phi60'
 PAPER = {'initial': 240.0, ('p', 'adapted'): 31.5, ('W', 'adapted'): 19.2, ('p', 'other'): 22.6,
          ('W', 'other'): 207.0}
 TARGET_P = 25.0  # [mm]
+# with the precise modes (--updater or --controller gauss_newton): at rest, the trained posture's
+# and the other one's [mm]
+PRECISE_P = (12.0, 15.0)
 TARGET_RATIO = 3.0
 
 
 def graph_args(args, profile, run):
     model = common.model_path(profile, 'sim')
     out = args.out
-    a = dict(model_path=model, initial_label=START, mode=run, l_tool=0.5, phi_tool=math.radians(60), seed=args.seed)
+    # the run on p with the updater asked for (--updater), the baseline on W as the paper's
+    a = dict(common.updater_args(args) if run == 'p' else dict(mode='W'), model_path=model, initial_label=START,
+             l_tool=0.5, phi_tool=math.radians(60), seed=args.seed)
     if run == 'W':
         adapted = os.path.join(out, 'adapted.tbnpb')
         shutil.copyfile(model, adapted)
@@ -91,7 +98,9 @@ def aggregate(results, args, out):
                          [(0, 'adapting'), (n_adapt, 'updaters stopped, other posture')])
     common.write_control_errors(os.path.join(out, 'control_error.csv'), {k: v['rows'] for k, v in results.items()})
     p, w = results['p'], results['W']
-    ok_p = p['adapted_mm'] <= TARGET_P and p['other_mm'] <= TARGET_P
+    precise = args.updater == 'gauss_newton' or args.controller == 'gauss_newton'
+    t_adapted, t_other = PRECISE_P if precise else (TARGET_P, TARGET_P)
+    ok_p = p['adapted_mm'] <= t_adapted and p['other_mm'] <= t_other
     ratio = w['other_mm'] / p['other_mm'] if p['other_mm'] > 0 else float('nan')
     ok_ratio = ratio >= TARGET_RATIO
     text = ('| | update p | update W | paper (p / W) | target |\n|---|---|---|---|---|\n'
@@ -100,9 +109,9 @@ def aggregate(results, args, out):
             '| updaters stopped, other posture (mean) | %.1f mm | %.1f mm | %.1f / %.1f mm | p <= %.0f mm: %s |\n'
             '| W / p at the other posture | | %.1fx | %.1fx | >= %.0fx: %s |\n\n' % (
                 p['initial_mm'], w['initial_mm'], PAPER['initial'], p['adapted_mm'], w['adapted_mm'],
-                PAPER[('p', 'adapted')], PAPER[('W', 'adapted')], TARGET_P,
-                common.verdict(p['adapted_mm'] <= TARGET_P), p['other_mm'], w['other_mm'], PAPER[('p', 'other')],
-                PAPER[('W', 'other')], TARGET_P, common.verdict(p['other_mm'] <= TARGET_P), ratio,
+                PAPER[('p', 'adapted')], PAPER[('W', 'adapted')], t_adapted,
+                common.verdict(p['adapted_mm'] <= t_adapted), p['other_mm'], w['other_mm'], PAPER[('p', 'other')],
+                PAPER[('W', 'other')], t_other, common.verdict(p['other_mm'] <= t_other), ratio,
                 PAPER[('W', 'other')] / PAPER[('p', 'other')], TARGET_RATIO, common.verdict(ok_ratio)))
     text += ('PB started at %s, the true grasp was %s; samples collected while adapting: p %d, W %d.\n' %
              (START, TRUTH, p['samples'], w['samples']))

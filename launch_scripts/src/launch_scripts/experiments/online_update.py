@@ -25,10 +25,8 @@ PRECISE_TARGET = 10.0  # [mm] at rest, the Gauss-Newton updater's, in both scena
 
 
 def graph_args(args, profile):
-    updater = args.updater
-    return dict(model_path=common.model_path(profile, 'sim'), initial_label=SCENARIOS[0][0], mode=updater,
-                change_detection='true' if updater == 'gauss_newton' else 'false', l_tool=0.5, phi_tool=1.0472,
-                seed=args.seed)
+    return dict(common.updater_args(args), model_path=common.model_path(profile, 'sim'),
+                initial_label=SCENARIOS[0][0], l_tool=0.5, phi_tool=1.0472, seed=args.seed)
 
 
 def run(session, args, out):
