@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 set(ROS_DEPS roscpp rosbag actionlib dynamic_reconfigure tf2_ros tf2_geometry_msgs geometry_msgs sensor_msgs
-             trajectory_msgs visualization_msgs std_srvs tbnpb_msgs)
+             trajectory_msgs visualization_msgs std_srvs diagnostic_updater tbnpb_msgs)
 find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Eigen3 REQUIRED)
@@ -42,7 +42,8 @@ catkin_package(
   CFG_EXTRAS tbnpb_learning-extras.cmake)
 
 set(CORE_SOURCES src/mlp.cpp src/model.cpp src/model_io.cpp src/dataset.cpp src/trainer.cpp src/updater.cpp
-                 src/pb_sgd.cpp src/panel_gemm.cpp src/pca.cpp src/kinematic_duster.cpp)
+                 src/pb_sgd.cpp src/panel_gemm.cpp src/pca.cpp src/kinematic_duster.cpp src/tip_pairing.cpp
+                 src/state_file.cpp)
 
 # The online update's AVX-512 kernel: one translation unit built with -mavx512f whatever the
 # machine, called only when the CPU has AVX-512F (checked at run time), so the library still
@@ -118,6 +119,11 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(tbnpb_core_test PRIVATE ${TBNPB_CORE_FLAGS})
   target_compile_definitions(tbnpb_core_test PRIVATE TBNPB_TEST_DATA="${PROJECT_SOURCE_DIR}/test/data")
 
+  # The learning node's ROS-free parts: tip/command pairing and the state file.
+  catkin_add_gtest(tbnpb_learning_node_core_test test/node_core_test.cpp)
+  target_link_libraries(tbnpb_learning_node_core_test tbnpb_core)
+  target_compile_options(tbnpb_learning_node_core_test PRIVATE ${TBNPB_CORE_FLAGS})
+
   catkin_add_gtest(tbnpb_learning_bag_io_test test/bag_io_test.cpp)
   target_link_libraries(tbnpb_learning_bag_io_test tbnpb_learning_ros)
   target_compile_options(tbnpb_learning_bag_io_test PRIVATE ${TBNPB_CORE_FLAGS})
@@ -141,6 +147,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
   add_rostest(test/learning_node.test ARGS test_data:=${TD} DEPENDENCIES tbnpb_learning_test_data)
+  add_rostest(test/learning_node_diagnostics.test ARGS test_data:=${TD} DEPENDENCIES tbnpb_learning_test_data)
 
   catkin_add_gtest(tbnpb_core_training_test test/training_test.cpp)
   target_link_libraries(tbnpb_core_training_test tbnpb_core)

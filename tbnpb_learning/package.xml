@@ -19,6 +19,7 @@
   <depend>trajectory_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>std_srvs</depend>
+  <depend>diagnostic_updater</depend>
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
   <test_depend>rostest</test_depend>

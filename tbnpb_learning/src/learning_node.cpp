@@ -1,10 +1,10 @@
 #include "tbnpb_learning/learning_node.h"
 
+#include <sys/stat.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "tbnpb_learning/bag_io.h"
@@ -23,52 +23,41 @@ VectorD toVector(const std::vector<double>& v) {
 
 std::vector<double> toStd(const VectorD& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
-// Reads "p: [a, b, ...]" from a state file; false when absent or unreadable.
-bool readStateFile(const std::string& path, VectorD& p, std::string& model) {
-  std::ifstream in(path);
-  if (!in) return false;
-  std::string line;
-  bool have_p = false;
-  while (std::getline(in, line)) {
-    if (line.rfind("model_path:", 0) == 0) model = line.substr(line.find(':') + 1);
-    if (line.rfind("p:", 0) != 0) continue;
-    const size_t a = line.find('['), b = line.find(']');
-    if (a == std::string::npos || b == std::string::npos || b < a) return false;
-    std::stringstream s(line.substr(a + 1, b - a - 1));
-    std::vector<double> v;
-    std::string item;
-    while (std::getline(s, item, ',')) {
-      char* end = nullptr;
-      const double d = std::strtod(item.c_str(), &end);
-      if (end == item.c_str() || !std::isfinite(d)) return false;
-      v.push_back(d);
-    }
-    p = toVector(v);
-    have_p = true;
-  }
-  while (!model.empty() && model.front() == ' ') model.erase(0, 1);
-  return have_p;
+double seconds(std::chrono::steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+// The modification time of a file [s since the epoch], or -1 when it cannot be read.
+int64_t modificationTime(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 ? static_cast<int64_t>(st.st_mtime) : -1;
 }
 
 }  // namespace
 
-LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_) {
+LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), pnh_(pnh), diag_(nh, pnh), tf_listener_(tf_buffer_) {
   if (!pnh_.getParam("model_path", model_path_) || model_path_.empty()) {
     throw std::runtime_error("need a '~model_path' parameter (a model file written by `rosrun tbnpb_learning train`)");
   }
   pnh_.param<std::string>("state_path", state_path_, "");
   pnh_.param<std::string>("adapted_model_path", adapted_model_path_, "");
-  pnh_.param<std::string>("command_source", command_source_, "joint_states");
-  pnh_.param("pairing_tolerance", pairing_tolerance_, 0.1);
-  pnh_.param("max_tip_age", max_tip_age_, 1.0);
-  double estimate_rate = 10.0;
+  std::string command_source;
+  double pairing_tolerance = 0.1, max_tip_age = 1.0;
+  pnh_.param<std::string>("command_source", command_source, "joint_states");
+  pnh_.param("pairing_tolerance", pairing_tolerance, 0.1);
+  pnh_.param("max_tip_age", max_tip_age, 1.0);
+  double estimate_rate = 10.0, diagnostic_period = 1.0;
   pnh_.param("estimate_rate", estimate_rate, 10.0);
-  if (command_source_ != "joint_states" && command_source_ != "command") {
-    throw std::runtime_error("'~command_source' must be joint_states or command, not '" + command_source_ + "'");
+  pnh_.param("diagnostic_period", diagnostic_period, 1.0);
+  try {
+    command_source_ = commandSourceFromName(command_source);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(e.what());
   }
-  if (!(pairing_tolerance_ > 0) || !(max_tip_age_ > 0) || !(estimate_rate > 0)) {
-    throw std::runtime_error("'~pairing_tolerance', '~max_tip_age' and '~estimate_rate' must be > 0");
+  if (!(pairing_tolerance > 0) || !(max_tip_age > 0) || !(estimate_rate > 0) || !(diagnostic_period > 0)) {
+    throw std::runtime_error(
+        "'~pairing_tolerance', '~max_tip_age', '~estimate_rate' and '~diagnostic_period' must be > 0");
   }
+  pairing_ = std::make_unique<TipPairing>(command_source_, pairing_tolerance, max_tip_age);
   estimate_period_ = 1.0 / estimate_rate;
 
   // The updater's values: the ~parameters of the dynamic_reconfigure config (cfg/Updater.cfg
@@ -102,17 +91,21 @@ LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
                              " has no joint names: set '~joint_names' (or train with --joint-names)");
   }
   VectorD p0 = initialP(*model);
-  if (!state_path_.empty()) {
-    VectorD saved;
-    std::string saved_model;
-    if (readStateFile(state_path_, saved, saved_model)) {
-      if (saved.size() == model->dimP()) {
-        p0 = saved;
-        ROS_INFO_NAMED("tbnpb_learning", "resuming p from %s", state_path_.c_str());
-      } else {
-        ROS_WARN_NAMED("tbnpb_learning", "state file %s has %ld values of p, the model %d: starting afresh",
-                       state_path_.c_str(), static_cast<long>(saved.size()), model->dimP());
-      }
+  model_mtime_ = modificationTime(model_path_);
+  if (state_path_.empty()) {
+    state_file_status_ = "no ~state_path: p is not kept across restarts";
+  } else {
+    const StateFile::Loaded saved = StateFile(state_path_).load(model->dimP());
+    if (saved.status == StateFile::Status::kLoaded) {
+      p0 = saved.record.p;
+      state_file_status_ = "p resumed from " + state_path_;
+      ROS_INFO_NAMED("tbnpb_learning", "resuming p from %s", state_path_.c_str());
+    } else if (saved.status == StateFile::Status::kAbsent) {
+      state_file_status_ = "no state file yet at " + state_path_ + ": p started afresh";
+    } else {
+      state_file_refused_ = true;
+      state_file_status_ = "refused at start-up (" + saved.why + "): p started afresh";
+      ROS_WARN_NAMED("tbnpb_learning", "ignoring the state file: %s; starting afresh", saved.why.c_str());
     }
   }
   state_pub_ = nh_.advertise<tbnpb_msgs::GraspingState>("grasping_state", 1, true);
@@ -133,7 +126,7 @@ LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
 
   joint_state_ack_ = tbnpb_msgs::LockStepAcker(nh_, "joint_states");
   tip_ack_ = tbnpb_msgs::LockStepAcker(nh_, "tip");
-  if (command_source_ == "joint_states") {
+  if (command_source_ == CommandSource::kJointStates) {
     // no Nagle delay: in lock step the simulator waits for each joint state and tip to be processed
     command_sub_ =
         nh_.subscribe("joint_states", 10, &LearningNode::onJointState, this, ros::TransportHints().tcpNoDelay());
@@ -149,8 +142,19 @@ LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   train_server_ = std::make_unique<actionlib::SimpleActionServer<tbnpb_msgs::TrainAction>>(
       pnh_, "train", [this](const tbnpb_msgs::TrainGoalConstPtr& g) { train(g); }, false);
   train_server_->start();
+
+  diag_.setHardwareID(ros::this_node::getName());
+  diag_.add("tool tips", this, &LearningNode::diagnoseTips);
+  diag_.add(command_source_ == CommandSource::kJointStates ? "joint states" : "commands", this,
+            &LearningNode::diagnoseCommands);
+  diag_.add("model and grasping state", this, &LearningNode::diagnoseModel);
+  diag_last_ = Clock::now();
+  // forced on a wall timer: the updater's own schedule is in ROS time, which stops with /clock
+  diag_timer_ = nh_.createWallTimer(ros::WallDuration(diagnostic_period),
+                                    [this](const ros::WallTimerEvent&) { diag_.force_update(); });
   ROS_INFO_NAMED("tbnpb_learning", "model %s: dim(u) %d, dim(p) %d, %d trained states; pairing tips with %s",
-                 model_path_.c_str(), model->dimU(), model->dimP(), model->pbTable().size(), command_source_.c_str());
+                 model_path_.c_str(), model->dimU(), model->dimP(), model->pbTable().size(),
+                 commandSourceName(command_source_));
 }
 
 LearningNode::~LearningNode() {
@@ -190,26 +194,49 @@ void LearningNode::installModel(std::shared_ptr<const TbnpbModel> model, const V
 }
 
 bool LearningNode::commandFromNames(const std::vector<std::string>& names, const std::vector<double>& positions,
-                                    VectorD& u, std::string& why) const {
+                                    VectorD& u, std::string& why, InputError* error) const {
+  InputError e = InputError::kNone;
   if (names.size() != positions.size()) {
     why = std::to_string(names.size()) + " names for " + std::to_string(positions.size()) + " positions";
-    return false;
+    e = InputError::kSize;
   }
   const auto& want = model_->joint_names;
   u.resize(static_cast<Eigen::Index>(want.size()));
-  for (size_t j = 0; j < want.size(); ++j) {
+  for (size_t j = 0; e == InputError::kNone && j < want.size(); ++j) {
     const auto it = std::find(names.begin(), names.end(), want[j]);
     if (it == names.end()) {
       why = "no joint " + want[j];
-      return false;
+      e = InputError::kMissingJoint;
+    } else {
+      u[static_cast<Eigen::Index>(j)] = positions[static_cast<size_t>(it - names.begin())];
     }
-    u[static_cast<Eigen::Index>(j)] = positions[static_cast<size_t>(it - names.begin())];
   }
-  if (!u.allFinite()) {
+  if (e == InputError::kNone && !u.allFinite()) {
     why = "NaN or Inf in the joint positions";
-    return false;
+    e = InputError::kNonFinite;
   }
-  return true;
+  if (error) *error = e;
+  return e == InputError::kNone;
+}
+
+void LearningNode::refuseCommand(InputError error, const std::string& why) {
+  ++commands_.refused;
+  commands_.last_refusal = why;
+  if (error == InputError::kSize) ++commands_size_;
+  if (error == InputError::kMissingJoint) ++commands_missing_joint_;
+  if (error == InputError::kNonFinite) ++commands_non_finite_;
+}
+
+void LearningNode::refuseTip(uint64_t& counter, const std::string& why) {
+  ++counter;
+  ++tips_.refused;
+  tips_.last_refusal = why;
+  ROS_WARN_THROTTLE_NAMED(5.0, "tbnpb_learning", "ignoring a tip: %s", why.c_str());
+}
+
+void LearningNode::refuseCall(const char* service, const std::string& why) {
+  ++refused_calls_;
+  last_refused_call_ = std::string(service) + ": " + why;
 }
 
 void LearningNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
@@ -217,28 +244,43 @@ void LearningNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
   VectorD u;
   std::string why;
-  if (!commandFromNames(msg->name, msg->position, u, why)) {
+  InputError error;
+  if (!commandFromNames(msg->name, msg->position, u, why, &error)) {
     // Joint states from other sources (grippers, head) may come without the arm: only complain
     // about messages that name some of our joints.
-    if (why.rfind("no joint", 0) != 0 ||
+    if (error != InputError::kMissingJoint ||
         std::find_first_of(msg->name.begin(), msg->name.end(), model_->joint_names.begin(),
                            model_->joint_names.end()) != msg->name.end()) {
+      ++commands_.received;
+      commands_.last = Clock::now();
+      refuseCommand(error, why);
       ROS_WARN_THROTTLE_NAMED(5.0, "tbnpb_learning", "ignoring a joint state: %s", why.c_str());
+    } else {
+      ++joint_states_foreign_;
     }
     return;
   }
+  ++commands_.received;
+  commands_.last = Clock::now();
   onCommandVector(msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp, u);
 }
 
 void LearningNode::onCommand(const trajectory_msgs::JointTrajectory::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
+  ++commands_.received;
+  commands_.last = Clock::now();
   if (msg->points.empty()) {
+    ++commands_empty_;
+    ++commands_.refused;
+    commands_.last_refusal = "a trajectory without points";
     ROS_WARN_THROTTLE_NAMED(5.0, "tbnpb_learning", "ignoring a trajectory without points");
     return;
   }
   VectorD u;
   std::string why;
-  if (!commandFromNames(msg->joint_names, msg->points.back().positions, u, why)) {
+  InputError error;
+  if (!commandFromNames(msg->joint_names, msg->points.back().positions, u, why, &error)) {
+    refuseCommand(error, why);
     ROS_WARN_THROTTLE_NAMED(5.0, "tbnpb_learning", "ignoring a command: %s", why.c_str());
     return;
   }
@@ -247,11 +289,8 @@ void LearningNode::onCommand(const trajectory_msgs::JointTrajectory::ConstPtr& m
 }
 
 void LearningNode::onCommandVector(const ros::Time& stamp, const VectorD& u) {
-  commands_.push_back({stamp, u});
-  while (commands_.size() > 2 && (stamp - commands_.front().stamp).toSec() > 10.0) commands_.pop_front();
-  while (commands_.size() > 2000) commands_.pop_front();
-  last_u_ = u;
-  have_u_ = true;
+  pairing_->addCommand(stamp.toSec(), u);
+  ++commands_.used;
   const ros::Time now = ros::Time::now();
   if ((now - last_estimate_pub_).toSec() < estimate_period_ && !last_estimate_pub_.isZero()) return;
   last_estimate_pub_ = now;
@@ -292,42 +331,31 @@ void LearningNode::onTip(const geometry_msgs::PointStamped::ConstPtr& msg) {
   std::string why;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const ros::Time stamp = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
-    if (!last_tip_stamp_.isZero() && stamp <= last_tip_stamp_) {
-      ROS_WARN_THROTTLE_NAMED(5.0, "tbnpb_learning", "ignoring a tip stamped %.3f: not newer than the last (%.3f)",
-                              stamp.toSec(), last_tip_stamp_.toSec());
-      return;
+    ++tips_.received;
+    tips_.last = Clock::now();
+    if (!std::isfinite(msg->point.x) || !std::isfinite(msg->point.y) || !std::isfinite(msg->point.z)) {
+      return refuseTip(tips_non_finite_, "the tip contains NaN or Inf");
     }
-    if ((ros::Time::now() - stamp).toSec() > max_tip_age_) {
-      ROS_WARN_THROTTLE_NAMED(5.0, "tbnpb_learning", "ignoring a stale tip: %.2f s old (~max_tip_age %.2f s)",
-                              (ros::Time::now() - stamp).toSec(), max_tip_age_);
-      return;
+    const ros::Time stamp = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
+    const TipPairing::Result paired = pairing_->pair(stamp.toSec(), ros::Time::now().toSec());
+    switch (paired.refusal) {
+      case TipPairing::Refusal::kNone:
+        break;
+      case TipPairing::Refusal::kNotNewer:
+        return refuseTip(tips_not_newer_, paired.why);
+      case TipPairing::Refusal::kStale:
+        return refuseTip(tips_stale_, paired.why);
+      case TipPairing::Refusal::kUnpaired:
+        return refuseTip(tips_unpaired_, paired.why);
     }
     if (!toModelFrame(*msg, x, why)) {
-      ROS_WARN_THROTTLE_NAMED(5.0, "tbnpb_learning", "ignoring a tip: %s", why.c_str());
-      return;
+      return refuseTip(tips_tf_, why);
     }
-    // The command in effect when the tip was seen: the nearest joint state, or for trajectory
-    // commands the latest one due before the tip.
-    const TimedCommand* best = nullptr;
-    double best_dt = 1e9;
-    for (const auto& c : commands_) {
-      const double dt = (stamp - c.stamp).toSec();
-      const double cost = command_source_ == "joint_states" ? std::abs(dt) : (dt >= -pairing_tolerance_ ? dt : 1e9);
-      if (cost < best_dt) {
-        best_dt = cost;
-        best = &c;
-      }
-    }
-    if (!best || (command_source_ == "joint_states" && best_dt > pairing_tolerance_)) {
-      ROS_WARN_THROTTLE_NAMED(5.0, "tbnpb_learning", "ignoring a tip: no command within %.3f s of its stamp %.3f",
-                              pairing_tolerance_, stamp.toSec());
-      return;
-    }
-    last_tip_stamp_ = stamp;
+    pairing_->accept(stamp.toSec());
+    ++tips_.used;
     last_measured_ = x;
     have_measured_ = true;
-    const GraspingStateUpdater::Outcome out = updater_->offer(best->u, x);
+    const GraspingStateUpdater::Outcome out = updater_->offer(paired.u, x);
     if (out.change_detected) {
       ROS_INFO_NAMED("tbnpb_learning",
                      "grasp change detected: the new tip is %.0f mm from the estimate; %d samples of the old grasp "
@@ -370,17 +398,17 @@ void LearningNode::publishState() {
   state_pub_.publish(s);
 }
 
-void LearningNode::persistState() {
-  if (state_path_.empty() || !updater_) return;
-  std::ostringstream out;
-  out.precision(17);
-  out << "# tbnpb learning node state (written atomically; read at start-up)\nmodel_path: " << model_path_ << "\np: [";
-  for (Eigen::Index i = 0; i < updater_->p().size(); ++i) out << (i ? ", " : "") << updater_->p()[i];
-  out << "]\n";
+bool LearningNode::persistState() {
+  if (state_path_.empty() || !updater_) return true;
   try {
-    writeFileAtomically(state_path_, out.str());
+    StateFile(state_path_).save({model_path_, updater_->p()});
+    state_save_error_.clear();
+    state_file_refused_ = false;  // written over with a good one
+    return true;
   } catch (const std::exception& e) {
+    state_save_error_ = e.what();
     ROS_WARN_THROTTLE_NAMED(10.0, "tbnpb_learning", "cannot save the state: %s", e.what());
+    return false;
   }
 }
 
@@ -461,6 +489,7 @@ bool LearningNode::estimate(tbnpb_msgs::EstimateToolTip::Request& req, tbnpb_msg
   } catch (const std::invalid_argument& e) {
     res.success = false;
     res.message = e.what();
+    refuseCall("estimate", res.message);
   }
   return true;
 }
@@ -495,6 +524,7 @@ bool LearningNode::update(tbnpb_msgs::UpdateGraspingState::Request& req,
     if (!why.empty()) {
       res.success = false;
       res.message = "sample " + std::to_string(i) + ": " + why + " (nothing was changed)";
+      refuseCall("update", res.message);
       res.p = toStd(updater_->p());
       res.loss_before = res.loss_after = updater_->meanResidual();
       res.buffered_samples = static_cast<uint32_t>(updater_->buffered());
@@ -508,6 +538,7 @@ bool LearningNode::update(tbnpb_msgs::UpdateGraspingState::Request& req,
     if (updater_->buffered() == 0) {
       res.success = false;
       res.message = "no update: the buffer is empty";
+      refuseCall("update", res.message);
     } else {
       const auto out = updater_->update();
       res.loss_before = out.loss_before;
@@ -542,6 +573,7 @@ bool LearningNode::setParametricBias(tbnpb_msgs::SetParametricBias::Request& req
       std::string known;
       for (const auto& l : model_->pbTable().labels) known += (known.empty() ? "" : ", ") + l;
       res.message = "unknown label '" + req.label + "' (trained: " + known + ")";
+      refuseCall("set_parametric_bias", res.message);
       res.p = toStd(updater_->p());
       return true;
     }
@@ -549,6 +581,7 @@ bool LearningNode::setParametricBias(tbnpb_msgs::SetParametricBias::Request& req
   } else {
     res.success = false;
     res.message = "give p or a label";
+    refuseCall("set_parametric_bias", res.message);
     res.p = toStd(updater_->p());
     return true;
   }
@@ -557,6 +590,7 @@ bool LearningNode::setParametricBias(tbnpb_msgs::SetParametricBias::Request& req
   } catch (const std::invalid_argument& e) {
     res.success = false;
     res.message = e.what();
+    refuseCall("set_parametric_bias", res.message);
     res.p = toStd(updater_->p());
     return true;
   }
@@ -595,11 +629,12 @@ bool LearningNode::saveState(std_srvs::Trigger::Request&, std_srvs::Trigger::Res
   if (state_path_.empty()) {
     res.success = false;
     res.message = "no '~state_path' parameter: nowhere to save";
+    refuseCall("save_state", res.message);
     return true;
   }
-  persistState();
-  res.success = true;
-  res.message = "state saved to " + state_path_;
+  res.success = persistState();
+  res.message = res.success ? "state saved to " + state_path_ : "cannot save the state: " + state_save_error_;
+  if (!res.success) refuseCall("save_state", state_save_error_);
   return true;
 }
 
@@ -609,6 +644,10 @@ void LearningNode::train(const tbnpb_msgs::TrainGoalConstPtr& goal) {
     result.success = false;
     result.message = why;
     ROS_WARN_NAMED("tbnpb_learning", "training aborted: %s", why.c_str());
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      refuseCall("train", why);
+    }
     train_server_->setAborted(result, why);
   };
   if (goal->dataset_paths.empty()) return abort("no dataset_paths");
@@ -661,6 +700,7 @@ void LearningNode::train(const tbnpb_msgs::TrainGoalConstPtr& goal) {
       std::lock_guard<std::mutex> lock(mutex_);
       const VectorD p = updater_->p().size() == next->dimP() ? updater_->p() : initialP(*next);
       installModel(next, p);
+      model_mtime_ = modificationTime(model_path_);
       swapped = "; now in use";
     }
     result.success = true;
@@ -708,6 +748,134 @@ void LearningNode::reconfigure(tbnpb_learning::UpdaterConfig& c, uint32_t) {
   } catch (const std::invalid_argument& e) {
     ROS_WARN_NAMED("tbnpb_learning", "rejected updater configuration: %s", e.what());
   }
+}
+
+// ---- diagnostics ----
+
+void LearningNode::diagnoseTips(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto now = Clock::now();
+  const double period = std::max(1e-3, seconds(now - diag_last_));
+  const uint64_t received = tips_.received - tips_.reported_received, used = tips_.used - tips_.reported_used,
+                 refused = tips_.refused - tips_.reported_refused;
+  const double age = tips_.received > 0 ? seconds(now - tips_.last) : -1;
+  using diagnostic_msgs::DiagnosticStatus;
+  if (tips_.received == 0) {
+    stat.summary(DiagnosticStatus::WARN, "no tool tip received yet");
+  } else if (received > 0 && used == 0) {
+    stat.summaryf(DiagnosticStatus::ERROR, "all %llu tips since the last report refused (last: %s)",
+                  static_cast<unsigned long long>(received), tips_.last_refusal.c_str());
+  } else if (refused > 0) {
+    stat.summaryf(DiagnosticStatus::WARN, "%llu of %llu tips since the last report refused (last: %s)",
+                  static_cast<unsigned long long>(refused), static_cast<unsigned long long>(received),
+                  tips_.last_refusal.c_str());
+  } else if (received == 0) {
+    stat.summaryf(DiagnosticStatus::OK, "no tip since the last report; the last %.1f s ago", age);
+  } else {
+    stat.summaryf(DiagnosticStatus::OK, "pairing tips at %.1f Hz", static_cast<double>(used) / period);
+  }
+  stat.add("rate [Hz]", static_cast<double>(received) / period);
+  stat.add("age of the last tip [s]", age);
+  stat.add("received", tips_.received);
+  stat.add("paired", tips_.used);
+  stat.add("refused", tips_.refused);
+  stat.add("refused: not newer than the last", tips_not_newer_);
+  stat.add("refused: stale", tips_stale_);
+  stat.add("refused: unpaired", tips_unpaired_);
+  stat.add("refused: NaN or Inf", tips_non_finite_);
+  stat.add("refused: tf", tips_tf_);
+  stat.add("last refusal", tips_.last_refusal);
+  stat.add("samples collected", samples_collected_);
+  tips_.reported_received = tips_.received;
+  tips_.reported_used = tips_.used;
+  tips_.reported_refused = tips_.refused;
+  // the rate window: this is the first task of each report
+  diag_last_ = now;
+  diag_period_ = period;
+}
+
+void LearningNode::diagnoseCommands(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto now = Clock::now();
+  const double period = diag_period_;
+  const uint64_t received = commands_.received - commands_.reported_received,
+                 refused = commands_.refused - commands_.reported_refused;
+  const double age = commands_.received > 0 ? seconds(now - commands_.last) : -1;
+  const bool joint_states = command_source_ == CommandSource::kJointStates;
+  const char* what = joint_states ? "joint state" : "command";
+  using diagnostic_msgs::DiagnosticStatus;
+  if (commands_.received == 0) {
+    stat.summaryf(DiagnosticStatus::WARN, "no %s naming the model's joints received yet", what);
+  } else if (refused > 0) {
+    stat.summaryf(DiagnosticStatus::WARN, "%llu of %llu %ss since the last report refused (last: %s)",
+                  static_cast<unsigned long long>(refused), static_cast<unsigned long long>(received), what,
+                  commands_.last_refusal.c_str());
+  } else if (joint_states && age > pairing_->maxTipAge()) {
+    // tips are paired with joint states within ~pairing_tolerance: none can be now
+    stat.summaryf(DiagnosticStatus::WARN, "the last joint state is %.1f s old", age);
+  } else {
+    stat.summaryf(DiagnosticStatus::OK, "receiving %ss at %.1f Hz", what, static_cast<double>(received) / period);
+  }
+  stat.add("source", commandSourceName(command_source_));
+  stat.add("rate [Hz]", static_cast<double>(received) / period);
+  stat.add(std::string("age of the last ") + what + " [s]", age);
+  stat.add("received", commands_.received);
+  stat.add("used", commands_.used);
+  stat.add("refused", commands_.refused);
+  stat.add("refused: wrong sizes", commands_size_);
+  stat.add("refused: a joint missing", commands_missing_joint_);
+  stat.add("refused: NaN or Inf", commands_non_finite_);
+  if (!joint_states) stat.add("refused: no points", commands_empty_);
+  if (joint_states) stat.add("ignored: none of the model's joints", joint_states_foreign_);
+  stat.add("last refusal", commands_.last_refusal);
+  stat.add("kept for pairing", pairing_->commands());
+  commands_.reported_received = commands_.received;
+  commands_.reported_refused = commands_.refused;
+}
+
+void LearningNode::diagnoseModel(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const int64_t mtime = modificationTime(model_path_);
+  const double file_age = mtime < 0 ? -1
+                                    : static_cast<double>(std::chrono::duration_cast<std::chrono::seconds>(
+                                                              std::chrono::system_clock::now().time_since_epoch())
+                                                              .count() -
+                                                          mtime);
+  const uint64_t refused = refused_calls_ - reported_refused_calls_;
+  using diagnostic_msgs::DiagnosticStatus;
+  if (mtime < 0) {
+    stat.summaryf(DiagnosticStatus::WARN, "the model file %s is gone (the loaded model is still in use)",
+                  model_path_.c_str());
+  } else if (mtime != model_mtime_) {
+    stat.summaryf(DiagnosticStatus::WARN, "the model file %s changed since it was loaded (the loaded one is in use)",
+                  model_path_.c_str());
+  } else if (!state_save_error_.empty()) {
+    stat.summaryf(DiagnosticStatus::WARN, "cannot save the state: %s", state_save_error_.c_str());
+  } else if (state_file_refused_) {
+    stat.summaryf(DiagnosticStatus::WARN, "state file %s", state_file_status_.c_str());
+  } else if (refused > 0) {
+    stat.summaryf(DiagnosticStatus::WARN, "%llu service calls refused since the last report (last: %s)",
+                  static_cast<unsigned long long>(refused), last_refused_call_.c_str());
+  } else {
+    stat.summaryf(DiagnosticStatus::OK, "mode %s, %d samples buffered, %d updates",
+                  updateModeName(updater_->config().mode).c_str(), updater_->buffered(), updater_->updateCount());
+  }
+  stat.add("model file", model_path_);
+  stat.add("age of the model file [s]", file_age);
+  stat.add("dim(u)", model_->dimU());
+  stat.add("dim(p)", model_->dimP());
+  stat.add("mode", updateModeName(updater_->config().mode));
+  stat.add("updater enabled", updater_->config().enabled);
+  stat.add("buffered samples", updater_->buffered());
+  stat.add("updates", updater_->updateCount());
+  stat.add("grasp changes detected", updater_->changesDetected());
+  stat.add("mean residual [m]", updater_->meanResidual());
+  stat.add("state file", state_path_);
+  stat.add("state file at start-up", state_file_status_);
+  stat.add("last state save error", state_save_error_);
+  stat.add("refused service calls", refused_calls_);
+  stat.add("last refused call", last_refused_call_);
+  reported_refused_calls_ = refused_calls_;
 }
 
 }  // namespace tbnpb

@@ -1,9 +1,11 @@
 // The learning node: a thin ROS shell over libtbnpb_core. Pairs measured tips with the joint
-// commands that produced them, feeds the online updater, publishes the grasping state and the
-// estimated tip, and serves estimates, updates and training.
+// commands that produced them (TipPairing), feeds the online updater, keeps p in the state file
+// (StateFile), publishes the grasping state and the estimated tip, serves estimates, updates and
+// training, and reports its inputs and refusals on /diagnostics.
 #pragma once
 
 #include <actionlib/server/simple_action_server.h>
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PointStamped.h>
 #include <ros/ros.h>
@@ -21,12 +23,15 @@
 #include <trajectory_msgs/JointTrajectory.h>
 
 #include <boost/thread/recursive_mutex.hpp>
-#include <deque>
+#include <chrono>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <string>
 
 #include "tbnpb_learning/model.h"
+#include "tbnpb_learning/state_file.h"
+#include "tbnpb_learning/tip_pairing.h"
 #include "tbnpb_learning/updater.h"
 
 namespace tbnpb {
@@ -39,9 +44,17 @@ class LearningNode {
   ~LearningNode();
 
  private:
-  struct TimedCommand {
-    ros::Time stamp;
-    VectorD u;
+  using Clock = std::chrono::steady_clock;  // ages and rates on /diagnostics: runs when /clock stops
+
+  // Why a joint state, command or sample was refused.
+  enum class InputError { kNone, kSize, kMissingJoint, kNonFinite };
+
+  // Counts for /diagnostics of one input stream (guarded by mutex_).
+  struct InputCounts {
+    uint64_t received = 0, used = 0, refused = 0;
+    uint64_t reported_received = 0, reported_used = 0, reported_refused = 0;  // at the last report
+    Clock::time_point last;                                                   // of the last received
+    std::string last_refusal;
   };
 
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg);
@@ -58,30 +71,38 @@ class LearningNode {
   // The updater's values from their dynamic_reconfigure form; throws std::invalid_argument.
   static UpdaterConfig fromReconfigure(const tbnpb_learning::UpdaterConfig& c);
 
-  // Maps named joint positions onto the model's u; false (and why) when a joint is missing.
+  // Maps named joint positions onto the model's u; false (and why, and what kind of error)
+  // when a joint is missing, the sizes differ or a position is NaN.
   bool commandFromNames(const std::vector<std::string>& names, const std::vector<double>& positions, VectorD& u,
-                        std::string& why) const;
+                        std::string& why, InputError* error = nullptr) const;
   // A point in the model frame (tf2 at its stamp); false and why on a tf failure.
   bool toModelFrame(const geometry_msgs::PointStamped& in, VectorD& x, std::string& why) const;
   void installModel(std::shared_ptr<const TbnpbModel> model, const VectorD& p0);
   VectorD initialP(const TbnpbModel& model) const;
-  void publishState();                                                     // caller holds mutex_
-  void persistState();                                                     // caller holds mutex_
-  void saveAdaptedModel();                                                 // caller holds mutex_
+  void publishState();      // caller holds mutex_
+  bool persistState();      // caller holds mutex_; false (state_save_error_ says why) when the write failed
+  void saveAdaptedModel();  // caller holds mutex_
   void publishMarkers(const VectorD& estimated, const VectorD* measured);  // caller holds mutex_
+  void refuseCommand(InputError error, const std::string& why);            // caller holds mutex_
+  void refuseTip(uint64_t& counter, const std::string& why);               // caller holds mutex_
+  void refuseCall(const char* service, const std::string& why);            // caller holds mutex_
+
+  // /diagnostics (ros::spin's thread, on a wall timer)
+  void diagnoseTips(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void diagnoseCommands(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void diagnoseModel(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   ros::NodeHandle nh_, pnh_;
-  std::string model_path_, state_path_, adapted_model_path_, command_source_;
-  double pairing_tolerance_ = 0.1, max_tip_age_ = 1.0;
+  diagnostic_updater::Updater diag_;
+  std::string model_path_, state_path_, adapted_model_path_;
+  CommandSource command_source_ = CommandSource::kJointStates;
 
   mutable std::mutex mutex_;  // guards everything below, and the model swap
   std::shared_ptr<const TbnpbModel> model_;
   std::unique_ptr<GraspingStateUpdater> updater_;
   UpdaterConfig updater_config_;
-  std::deque<TimedCommand> commands_;
-  VectorD last_u_;
-  bool have_u_ = false;
-  ros::Time last_tip_stamp_, last_estimate_pub_;
+  std::unique_ptr<TipPairing> pairing_;  // tips with the commands or joint states (ROS time [s])
+  ros::Time last_estimate_pub_;
   double estimate_period_ = 0.1;
   VectorD last_measured_;
   bool have_measured_ = false;
@@ -89,7 +110,22 @@ class LearningNode {
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   uint32_t samples_collected_ = 0;  // by the updater since the node started (GraspingState)
+
+  // diagnostics (mutex_)
+  InputCounts tips_, commands_;
+  uint64_t tips_not_newer_ = 0, tips_stale_ = 0, tips_unpaired_ = 0, tips_non_finite_ = 0, tips_tf_ = 0;
+  uint64_t commands_size_ = 0, commands_missing_joint_ = 0, commands_non_finite_ = 0, commands_empty_ = 0;
+  uint64_t joint_states_foreign_ = 0;  // naming none of the model's joints (grippers, head): ignored, not refused
+  uint64_t refused_calls_ = 0, reported_refused_calls_ = 0;
+  std::string last_refused_call_;
+  std::string state_file_status_;  // how p started: "resumed from ...", "refused: ...", ...
+  bool state_file_refused_ = false;
+  std::string state_save_error_;  // of the last save, empty when it went through
+  Clock::time_point diag_last_;   // of the last report
+  double diag_period_ = 1.0;      // [s] between the last two reports (wall)
+  int64_t model_mtime_ = 0;       // [s] of the model file when it was loaded
   ros::Subscriber command_sub_, tip_sub_;
+  ros::WallTimer diag_timer_;
   tbnpb_msgs::LockStepAcker joint_state_ack_, tip_ack_;  // lock-step simulation (/tbnpb/lock_step)
   ros::Publisher state_pub_, estimate_pub_, marker_pub_;
   ros::ServiceServer estimate_srv_, update_srv_, set_pb_srv_, info_srv_, save_srv_;

@@ -1,0 +1,309 @@
+#!/usr/bin/python3
+"""The learning node with ~command_source: command (learning_node_diagnostics.test), and its
+/diagnostics.
+
+1. A tip is paired with the command in effect when it was seen (the one due last before it, or
+   due within ~pairing_tolerance after it), not with the command nearest in time: a tip placed
+   exactly where the model puts the command in effect leaves a residual of zero.
+2. Tips are refused and counted: NaN, not newer than the last paired one, and with no command due
+   before them; each refusal raises its counter and the report that shows it is WARN or ERROR.
+3. Commands are refused and counted: no points, NaN, a joint missing, sizes that differ.
+4. Service calls refused (save_state without ~state_path, an unknown label) are counted and
+   reported WARN; the model's status names the model file and its age.
+5. With no refusal in a report's window the statuses go back to OK.
+
+Each test starts from an empty buffer (set_parametric_bias with clear_buffer) and stamps its
+tips after every tip sent before (the node refuses a tip not newer than the last paired one).
+"""
+import math
+import os
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import PointStamped
+from std_srvs.srv import Trigger
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from tbnpb_msgs.msg import GraspingState
+from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, SetParametricBias
+
+WAIT = 10.0  # [s] wall, per wait: reports come every ~diagnostic_period (0.25 s)
+INITIAL_LABEL = 'l500_phi0'
+# the node's float32 network against the same network evaluated at the same input: rounding only
+RESIDUAL_TOLERANCE = 1e-5  # [m]
+OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
+
+
+class LearningNodeDiagnostics(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('test_learning_node_diagnostics')
+        node = rospy.get_param('~node')
+        cls.ns = node + '/'
+        prefix = node.lstrip('/') + ': '
+        cls.TIPS, cls.COMMANDS, cls.MODEL = (prefix + 'tool tips', prefix + 'commands',
+                                             prefix + 'model and grasping state')
+        cls.lock = threading.Lock()
+        cls.reports = {}  # status name -> list of (arrival, DiagnosticStatus)
+        cls.state = None
+        rospy.Subscriber('/diagnostics', DiagnosticArray, cls.on_diagnostics, queue_size=50)
+        rospy.Subscriber('/tbnpb/grasping_state', GraspingState, cls.on_state, queue_size=50)
+        cls.command_pub = rospy.Publisher('/tbnpb/command', JointTrajectory, queue_size=50)
+        cls.tip_pub = rospy.Publisher('/tbnpb/tool_tip/measured', PointStamped, queue_size=50)
+        for s in ('estimate', 'set_parametric_bias', 'get_model_info', 'save_state'):
+            rospy.wait_for_service(cls.ns + s, timeout=WAIT)
+        cls.estimate = rospy.ServiceProxy(cls.ns + 'estimate', EstimateToolTip)
+        cls.set_pb = rospy.ServiceProxy(cls.ns + 'set_parametric_bias', SetParametricBias)
+        cls.save_state = rospy.ServiceProxy(cls.ns + 'save_state', Trigger)
+        cls.info = rospy.ServiceProxy(cls.ns + 'get_model_info', GetModelInfo)()
+        cls.joints = list(cls.info.joint_names)
+        cls.frame = cls.info.frame_id
+        cls.next_stamp = 0.0  # every tip is stamped after this [s, ROS time]
+        deadline = time.monotonic() + WAIT
+        while time.monotonic() < deadline and (cls.command_pub.get_num_connections() == 0 or
+                                               cls.tip_pub.get_num_connections() == 0):
+            time.sleep(0.05)
+
+    @classmethod
+    def on_diagnostics(cls, msg):
+        with cls.lock:
+            for s in msg.status:
+                cls.reports.setdefault(s.name, []).append((time.monotonic(), s))
+
+    @classmethod
+    def on_state(cls, msg):
+        with cls.lock:
+            cls.state = msg
+
+    def setUp(self):
+        r = self.set_pb(p=[], label=INITIAL_LABEL, clear_buffer=True)
+        self.assertTrue(r.success, r.message)
+        self.p = list(r.p)
+        # stamps of this test's tips and commands: after every tip sent so far
+        self.t0 = max(rospy.get_time(), self.next_stamp) + 1.0
+        type(self).next_stamp = self.t0 + 10.0
+
+    # ---- helpers ----
+
+    def latest(self, name, after=0.0):
+        with self.lock:
+            for arrival, s in reversed(self.reports.get(name, [])):
+                if arrival > after:
+                    return s
+        return None
+
+    def wait_status(self, name, predicate, what, after=0.0):
+        """The first report of `name` arriving after `after` (time.monotonic()) that satisfies
+        predicate(status); fails after WAIT with the last one seen."""
+        deadline = time.monotonic() + WAIT
+        seen = 0
+        while time.monotonic() < deadline:
+            with self.lock:
+                fresh = [s for arrival, s in self.reports.get(name, []) if arrival > after][seen:]
+            for s in fresh:
+                seen += 1
+                if predicate(s):
+                    return s
+            time.sleep(0.02)
+        self.fail('no report of %r with %s within %.0f s; the last: %s' % (name, what, WAIT, self.latest(name)))
+
+    @staticmethod
+    def value(status, key):
+        for kv in status.values:
+            if kv.key == key:
+                return kv.value
+        raise AssertionError('no %r in %r: %s' % (key, status.name, [kv.key for kv in status.values]))
+
+    def count(self, name, key):
+        """The counter `key` in the latest report of `name` (waiting for the first one)."""
+        s = self.latest(name) or self.wait_status(name, lambda s: True, 'any report')
+        return int(self.value(s, key))
+
+    def expect_counted(self, name, key, action, levels=(WARN, ERROR), by=1):
+        """Runs action(); the counter `key` of `name` must rise by `by`, and the first report that
+        shows it must have one of `levels`."""
+        before = self.count(name, key)
+        start = time.monotonic()
+        action()
+        s = self.wait_status(name, lambda s: int(self.value(s, key)) >= before + by,
+                             '%r risen from %d by %d' % (key, before, by), after=start)
+        self.assertEqual(int(self.value(s, key)), before + by, '%s: %r rose by more than %d' % (name, key, by))
+        self.assertIn(s.level, levels, '%s: level %d (%s) with %r risen' % (name, s.level, s.message, key))
+        return s
+
+    def command(self, positions, due, stamp=None):
+        """A trajectory whose last point is `positions`, due at `due` [s] (header + time_from_start)."""
+        t = JointTrajectory()
+        t.header.stamp = rospy.Time.from_sec(due if stamp is None else stamp)
+        t.joint_names = self.joints
+        pt = JointTrajectoryPoint(positions=list(positions))
+        pt.time_from_start = rospy.Duration.from_sec(0.0 if stamp is None else due - stamp)
+        t.points = [pt]
+        self.command_pub.publish(t)
+
+    def tip(self, x, stamp):
+        m = PointStamped()
+        m.header.stamp = rospy.Time.from_sec(stamp)
+        m.header.frame_id = self.frame
+        m.point.x, m.point.y, m.point.z = x
+        self.tip_pub.publish(m)
+
+    def model_tip(self, u):
+        r = self.estimate(u=list(u), p=self.p)
+        self.assertTrue(r.success, r.message)
+        return (r.tip.x, r.tip.y, r.tip.z)
+
+    def wait_buffered(self, n):
+        deadline = time.monotonic() + WAIT
+        while time.monotonic() < deadline:
+            with self.lock:
+                s = self.state
+            if s is not None and s.buffered_samples == n:
+                return s
+            time.sleep(0.02)
+        self.fail('the buffer did not reach %d samples within %.0f s: %s' % (n, WAIT, self.state))
+
+    def posture(self, k):
+        """A posture of the model's joints, different for every k (the collection rule needs it)."""
+        return [0.1 * k + 0.05 * j for j in range(len(self.joints))]
+
+    # ---- 1. pairing with the command in effect ----
+
+    def test_tip_paired_with_the_command_in_effect(self):
+        a, b = self.posture(1), self.posture(4)
+        x_a, x_b = self.model_tip(a), self.model_tip(b)
+        self.assertGreater(math.dist(x_a, x_b), 0.05, 'the two postures must put the tip apart')
+        self.command(a, due=self.t0)
+        self.command(b, due=self.t0 + 3.0, stamp=self.t0)  # sent at t0, due 3 s later
+        time.sleep(0.3)  # the commands arrive before the tips (separate connections)
+        # 2 s after a: b is nearer in time (1 s) but not yet due: a is in effect
+        self.tip(x_a, self.t0 + 2.0)
+        s = self.wait_buffered(1)
+        self.assertLess(s.mean_residual, RESIDUAL_TOLERANCE,
+                        'the tip was not paired with the command in effect (residual %.4f m; %.4f m to b)' %
+                        (s.mean_residual, math.dist(x_a, x_b)))
+        # 0.05 s before b is due (within ~pairing_tolerance): b
+        self.tip(x_b, self.t0 + 2.95)
+        s = self.wait_buffered(2)
+        self.assertLess(s.mean_residual, RESIDUAL_TOLERANCE,
+                        'the second tip was not paired with b (residual %.4f m)' % s.mean_residual)
+        # both counted as paired on /diagnostics, their age fresh
+        r = self.wait_status(self.TIPS, lambda r: int(self.value(r, 'paired')) >= 2, '2 paired tips')
+        self.assertGreaterEqual(float(self.value(r, 'age of the last tip [s]')), 0.0)
+        self.assertLess(float(self.value(r, 'age of the last tip [s]')), WAIT)
+        c = self.wait_status(self.COMMANDS, lambda c: int(self.value(c, 'used')) >= 2, '2 used commands')
+        self.assertEqual(self.value(c, 'source'), 'command')
+        self.assertLess(float(self.value(c, 'age of the last command [s]')), WAIT)
+
+    # ---- 2. refused tips ----
+
+    def test_nan_tip_refused_and_counted(self):
+        self.command(self.posture(2), due=self.t0)
+        s = self.expect_counted(self.TIPS, 'refused: NaN or Inf',
+                                lambda: self.tip((float('nan'), 0.5, 0.8), self.t0 + 0.5))
+        self.assertIn('NaN', self.value(s, 'last refusal'))
+
+    def test_tip_not_newer_refused_and_counted(self):
+        u = self.posture(3)
+        self.command(u, due=self.t0)
+        time.sleep(0.3)
+        self.tip(self.model_tip(u), self.t0 + 0.5)
+        self.wait_buffered(1)
+        s = self.expect_counted(self.TIPS, 'refused: not newer than the last',
+                                lambda: self.tip(self.model_tip(u), self.t0 + 0.2))
+        self.assertIn('not newer', self.value(s, 'last refusal'))
+        time.sleep(0.5)
+        with self.lock:
+            self.assertEqual(self.state.buffered_samples, 1, 'the refused tip went into the buffer')
+
+    def test_tip_before_every_command_refused_as_unpaired(self):
+        # the only commands kept are due long after the tip (older ones are dropped 10 s behind
+        # the newest, keeping two): nothing was in effect when it was seen
+        far = self.t0 + 1000.0
+        self.command(self.posture(5), due=far)
+        self.command(self.posture(6), due=far + 1.0)
+        self.command(self.posture(7), due=far + 2.0)
+        time.sleep(0.3)
+        s = self.expect_counted(self.TIPS, 'refused: unpaired',
+                                lambda: self.tip(self.model_tip(self.posture(5)), self.t0 + 0.5))
+        self.assertIn('no command within 0.100 s', self.value(s, 'last refusal'))
+
+    # ---- 3. refused commands ----
+
+    def test_bad_commands_refused_and_counted(self):
+        def empty():
+            t = JointTrajectory()
+            t.header.stamp = rospy.Time.from_sec(self.t0)
+            t.joint_names = self.joints
+            self.command_pub.publish(t)
+
+        def nan():
+            self.command([float('nan')] + self.posture(1)[1:], due=self.t0)
+
+        def missing():
+            t = JointTrajectory()
+            t.joint_names = self.joints[1:]
+            t.points = [JointTrajectoryPoint(positions=self.posture(1)[1:])]
+            self.command_pub.publish(t)
+
+        def sizes():
+            t = JointTrajectory()
+            t.joint_names = self.joints
+            t.points = [JointTrajectoryPoint(positions=self.posture(1)[1:])]
+            self.command_pub.publish(t)
+
+        for key, action in (('refused: no points', empty), ('refused: NaN or Inf', nan),
+                            ('refused: a joint missing', missing), ('refused: wrong sizes', sizes)):
+            before = self.count(self.COMMANDS, 'refused')
+            s = self.expect_counted(self.COMMANDS, key, action, levels=(WARN,))
+            self.assertEqual(int(self.value(s, 'refused')), before + 1, key)
+
+    # ---- 4. refused service calls, the model file ----
+
+    def test_refused_service_calls_counted(self):
+        def save():
+            r = self.save_state()
+            self.assertFalse(r.success, 'save_state without ~state_path succeeded')
+            self.assertIn('state_path', r.message)
+
+        s = self.expect_counted(self.MODEL, 'refused service calls', save, levels=(WARN,))
+        self.assertIn('save_state', self.value(s, 'last refused call'))
+
+        def unknown_label():
+            r = self.set_pb(p=[], label='no_such_grasp', clear_buffer=False)
+            self.assertFalse(r.success)
+
+        s = self.expect_counted(self.MODEL, 'refused service calls', unknown_label, levels=(WARN,))
+        self.assertIn('set_parametric_bias', self.value(s, 'last refused call'))
+
+    def test_model_status_names_the_file_and_its_age(self):
+        s = self.wait_status(self.MODEL, lambda s: True, 'any report')
+        path = self.value(s, 'model file')
+        self.assertEqual(path, self.info.model_path)
+        age = float(self.value(s, 'age of the model file [s]'))
+        self.assertAlmostEqual(age, time.time() - os.path.getmtime(path), delta=3.0)
+        self.assertEqual(int(self.value(s, 'dim(u)')), len(self.joints))
+        self.assertEqual(self.value(s, 'state file at start-up'), 'no ~state_path: p is not kept across restarts')
+        self.assertEqual(s.hardware_id, self.ns.rstrip('/'), 'hardware id = node name')
+
+    # ---- 5. back to OK ----
+
+    def test_statuses_return_to_ok(self):
+        u = self.posture(8)
+        self.command(u, due=self.t0)
+        time.sleep(0.3)
+        self.tip(self.model_tip(u), self.t0 + 0.5)
+        self.wait_buffered(1)
+        start = time.monotonic() + 0.3  # after the window holding the tip's report
+        for name in (self.TIPS, self.COMMANDS, self.MODEL):
+            s = self.wait_status(name, lambda s: s.level == OK, 'level OK', after=start)
+            self.assertTrue(s.message, name)
+
+
+if __name__ == '__main__':
+    rostest.rosrun('tbnpb_learning', 'learning_node_diagnostics', LearningNodeDiagnostics)
