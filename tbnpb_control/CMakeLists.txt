@@ -4,39 +4,57 @@ project(tbnpb_control)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-set(ROS_DEPS roscpp actionlib tf2_ros tf2_geometry_msgs geometry_msgs sensor_msgs trajectory_msgs tbnpb_learning
-             tbnpb_msgs)
+set(ROS_DEPS roscpp actionlib tf2_ros tf2_geometry_msgs geometry_msgs sensor_msgs trajectory_msgs diagnostic_updater
+             tbnpb_learning tbnpb_msgs)
 find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED urdfdom)
 find_package(OpenMP REQUIRED)
+find_package(Eigen3 REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES tbnpb_control_core
+  LIBRARIES tbnpb_control_core tbnpb_control_ros
   CATKIN_DEPENDS ${ROS_DEPS})
 
-# libtbnpb_control_core: the tool-tip optimiser over a TBNPB model (libtbnpb_core), no ROS.
-# and the geometric baseline (urdfdom).
+# The learning core alone (libtbnpb_core: Eigen, no ROS) out of tbnpb_learning's libraries, which
+# also hold its ROS library: a target name in this workspace, a file path when installed.
+set(TBNPB_LEARNING_CORE ${tbnpb_learning_LIBRARIES})
+list(FILTER TBNPB_LEARNING_CORE INCLUDE REGEX "(^|/)(lib)?tbnpb_core(\\.[a-z]+)?$")
+if(NOT TBNPB_LEARNING_CORE)
+  message(FATAL_ERROR "tbnpb_control: no tbnpb_core among tbnpb_learning's libraries (${tbnpb_learning_LIBRARIES})")
+endif()
+
+# libtbnpb_control_core: the tool-tip optimiser over a TBNPB model (libtbnpb_core) and the
+# geometric baseline (urdfdom); no ROS: it links the learning core, urdfdom and OpenMP only.
 add_library(tbnpb_control_core src/optimizer.cpp src/geometric_model.cpp)
 target_include_directories(tbnpb_control_core PUBLIC include)
-target_include_directories(tbnpb_control_core SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS})
-target_link_libraries(tbnpb_control_core ${catkin_LIBRARIES} ${URDFDOM_LIBRARIES} OpenMP::OpenMP_CXX)
+target_include_directories(tbnpb_control_core SYSTEM PUBLIC ${URDFDOM_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+if(NOT TARGET tbnpb_core)
+  target_include_directories(tbnpb_control_core SYSTEM PUBLIC ${tbnpb_learning_INCLUDE_DIRS})
+endif()
+target_link_libraries(tbnpb_control_core PUBLIC ${TBNPB_LEARNING_CORE} ${URDFDOM_LIBRARIES} OpenMP::OpenMP_CXX)
 target_compile_options(tbnpb_control_core PRIVATE -Wall -Wextra)
-add_dependencies(tbnpb_control_core ${catkin_EXPORTED_TARGETS})
 
-# The ReachToolTip action server.
-add_executable(tool_tip_controller src/tool_tip_controller_node.cpp)
-target_include_directories(tool_tip_controller SYSTEM PRIVATE ${URDFDOM_INCLUDE_DIRS})
-target_link_libraries(tool_tip_controller tbnpb_control_core ${catkin_LIBRARIES} ${URDFDOM_LIBRARIES})
+# libtbnpb_control_ros: the ReachToolTip action server (ToolTipController), and its 18-line main.
+# ROS's libraries, not the learning node's (the model file is read by the learning core).
+set(CONTROL_ROS_LIBRARIES ${catkin_LIBRARIES})
+list(FILTER CONTROL_ROS_LIBRARIES EXCLUDE REGEX "(^|/)(lib)?tbnpb_learning_ros(\\.[a-z]+)?$")
+add_library(tbnpb_control_ros src/tool_tip_controller.cpp)
+target_include_directories(tbnpb_control_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS})
+target_link_libraries(tbnpb_control_ros PUBLIC tbnpb_control_core ${CONTROL_ROS_LIBRARIES} ${URDFDOM_LIBRARIES})
+target_compile_options(tbnpb_control_ros PRIVATE -Wall -Wextra)
+add_dependencies(tbnpb_control_ros ${catkin_EXPORTED_TARGETS})
+
+add_executable(tool_tip_controller src/tool_tip_controller_main.cpp)
+target_link_libraries(tool_tip_controller tbnpb_control_ros)
 target_compile_options(tool_tip_controller PRIVATE -Wall -Wextra)
-add_dependencies(tool_tip_controller ${catkin_EXPORTED_TARGETS})
 
 add_executable(bench_control bench/bench_control.cpp)
 target_link_libraries(bench_control tbnpb_control_core)
 target_compile_options(bench_control PRIVATE -Wall -Wextra)
 
-install(TARGETS tbnpb_control_core tool_tip_controller bench_control
+install(TARGETS tbnpb_control_core tbnpb_control_ros tool_tip_controller bench_control
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

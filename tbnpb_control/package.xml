@@ -16,6 +16,7 @@
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>trajectory_msgs</depend>
+  <depend>diagnostic_updater</depend>
   <depend>liburdfdom-dev</depend>
   <depend>eigen</depend>
   <exec_depend>rospy</exec_depend>
@@ -23,4 +24,5 @@
   <test_depend>tbnpb_sim</test_depend>
   <test_depend>liborocos-kdl-dev</test_depend>
   <test_depend>actionlib</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
 </package>

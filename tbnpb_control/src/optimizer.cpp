@@ -53,6 +53,20 @@ std::string constraintName(Constraint c) {
   return "none";
 }
 
+std::string stopReasonName(StopReason r) {
+  switch (r) {
+    case StopReason::kIterations:
+      return "iterations";
+    case StopReason::kTolerance:
+      return "tolerance";
+    case StopReason::kNoDescent:
+      return "no descent";
+    case StopReason::kPreempted:
+      return "preempted";
+  }
+  return "iterations";
+}
+
 std::string directionName(Direction d) { return d == Direction::kGaussNewton ? "gauss_newton" : "gradient"; }
 
 Direction directionFromName(const std::string& name) {
@@ -178,13 +192,13 @@ OptimizerResult ToolTipOptimizer::solve(const VectorD& u_cur, const VectorD& p, 
   };
   double loss = evaluate();
   res.loss_history.push_back(loss);
-  res.stop_reason = "iterations";
+  res.stop_reason = StopReason::kIterations;
   MatrixD candidates(n, c.line_search);
   double range = gauss_newton ? c.gn_gamma_max : c.gamma_max;
   const double range_max = range;
   for (int it = 0; it < c.iterations; ++it) {
     if (c.tolerance > 0 && (tip - x_ref).norm() < c.tolerance) {
-      res.stop_reason = "tolerance";
+      res.stop_reason = StopReason::kTolerance;
       break;
     }
     for (int k = 0; k < c.line_search; ++k) {
@@ -206,7 +220,7 @@ OptimizerResult ToolTipOptimizer::solve(const VectorD& u_cur, const VectorD& p, 
       range *= 0.25;
       res.loss_history.push_back(loss);
       if (callback && !callback({res.iterations, loss, (tip - x_ref).norm(), tip})) {
-        res.stop_reason = "preempted";
+        res.stop_reason = StopReason::kPreempted;
         break;
       }
       continue;
@@ -214,7 +228,7 @@ OptimizerResult ToolTipOptimizer::solve(const VectorD& u_cur, const VectorD& p, 
     if (best == 0) {
       // gamma = 0 is best: no step along -g lowers L; stay.
       res.loss_history.push_back(loss);
-      res.stop_reason = "no descent";
+      res.stop_reason = StopReason::kNoDescent;
       if (callback) callback({res.iterations, loss, (tip - x_ref).norm(), tip});
       break;
     }
@@ -226,7 +240,7 @@ OptimizerResult ToolTipOptimizer::solve(const VectorD& u_cur, const VectorD& p, 
     loss = evaluate();
     res.loss_history.push_back(loss);
     if (callback && !callback({res.iterations, loss, (tip - x_ref).norm(), tip})) {
-      res.stop_reason = "preempted";
+      res.stop_reason = StopReason::kPreempted;
       break;
     }
   }

@@ -199,17 +199,22 @@ TEST(Optimizer, StopsAndPreempts) {
   int calls = 0;
   const OptimizerResult r =
       opt.solve(u0, pOf(), target, OptimizerConfig(), [&](const IterationReport&) { return ++calls < 3; });
-  EXPECT_EQ(r.stop_reason, "preempted");
+  EXPECT_EQ(r.stop_reason, StopReason::kPreempted);
   EXPECT_EQ(r.iterations, 3);
   OptimizerConfig tol;
   tol.tolerance = 0.05;
   tol.iterations = 100;
   const OptimizerResult t = opt.solve(u0, pOf(), target, tol);
-  EXPECT_EQ(t.stop_reason, "tolerance");
+  EXPECT_EQ(t.stop_reason, StopReason::kTolerance);
   EXPECT_LT(t.tip_error, 0.05);
   // already at the target: no descent, the command is kept
   const OptimizerResult z = opt.solve(u0, pOf(), model().estimate(u0, pOf()), OptimizerConfig());
   EXPECT_NEAR((z.u - u0).norm(), 0.0, 1e-3);
+  // the text logs and the action's messages carry
+  EXPECT_EQ(stopReasonName(StopReason::kIterations), "iterations");
+  EXPECT_EQ(stopReasonName(StopReason::kTolerance), "tolerance");
+  EXPECT_EQ(stopReasonName(StopReason::kNoDescent), "no descent");
+  EXPECT_EQ(stopReasonName(StopReason::kPreempted), "preempted");
 }
 
 TEST(Optimizer, RefusesBadInput) {

@@ -27,6 +27,12 @@ Direction directionFromName(const std::string& name);  // "gradient" or "gauss_n
 std::string constraintName(Constraint c);
 Constraint constraintFromName(const std::string& name);  // "" -> none; throws std::invalid_argument
 
+// Why solve() stopped: every iteration done, within tolerance, no step along the direction lowered
+// L, or the callback asked to stop (preemption).
+enum class StopReason { kIterations, kTolerance, kNoDescent, kPreempted };
+// "iterations", "tolerance", "no descent", "preempted": the text logs and messages carry.
+std::string stopReasonName(StopReason r);
+
 struct OptimizerConfig {
   int iterations = 10;     // N_control_epoch
   int line_search = 30;    // N_control_batch
@@ -68,7 +74,7 @@ struct OptimizerResult {
   double tip_error = 0;              // [m]
   std::vector<double> loss_history;  // loss before the first iteration, then after each
   int iterations = 0;
-  std::string stop_reason;  // "iterations", "tolerance", "no descent", "preempted"
+  StopReason stop_reason = StopReason::kIterations;
 };
 
 // Return false to stop (preemption); called after every iteration.

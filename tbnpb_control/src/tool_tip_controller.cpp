@@ -1,0 +1,577 @@
+#include "tbnpb_control/tool_tip_controller.h"
+
+#include <sys/stat.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <trajectory_msgs/JointTrajectory.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "tbnpb_learning/model_io.h"
+
+namespace tbnpb_control {
+namespace {
+
+using diagnostic_msgs::DiagnosticStatus;
+
+// Seconds since `t` on the wall clock; -1 when `t` is zero (never).
+double wallAge(const ros::WallTime& t) { return t.isZero() ? -1.0 : (ros::WallTime::now() - t).toSec(); }
+
+// A modification time [ns since the epoch] as seconds before now.
+double fileAge(int64_t mtime_ns) {
+  const int64_t now =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return 1e-9 * static_cast<double>(now - mtime_ns);
+}
+
+}  // namespace
+
+ToolTipController::ToolTipController(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), pnh_(pnh), tf_listener_(tf_), diag_(nh, pnh, ros::this_node::getName()) {
+  if (!pnh_.getParam("model_path", model_path_) || model_path_.empty()) {
+    throw std::runtime_error("need a '~model_path' parameter (the model file of the learning node)");
+  }
+  pnh_.param("trajectory_duration", trajectory_duration_, 2.0);
+  pnh_.param("goal_tolerance", goal_tolerance_, 0.03);
+  pnh_.param("arrival_tolerance", arrival_tolerance_, 0.01);
+  pnh_.param("arrival_timeout", arrival_timeout_, 5.0);
+  pnh_.param("rest_velocity", rest_velocity_, 0.02);
+  pnh_.param("iterations", defaults_.iterations, defaults_.iterations);
+  pnh_.param("line_search_size", defaults_.line_search, defaults_.line_search);
+  pnh_.param("gamma_max", defaults_.gamma_max, defaults_.gamma_max);
+  pnh_.param("alpha", defaults_.alpha, 0.0);
+  pnh_.param("refine", defaults_.refine, false);
+  std::string direction;
+  pnh_.param<std::string>("direction", direction, "gradient");
+  pnh_.param("damping", defaults_.damping, defaults_.damping);
+  try {
+    defaults_.direction = directionFromName(direction);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("'~direction': ") + e.what());
+  }
+  pnh_.param<std::string>("mode", mode_, "tbnpb");
+  pnh_.param<std::string>("tool_frame", tool_frame_, "r_gripper_tool_frame");
+  pnh_.param("geometric_l_tool", tool_.l_tool, 0.5);
+  pnh_.param("geometric_phi_tool", tool_.phi_tool, 0.0);
+  pnh_.param("geometric_psi_tool", tool_.psi_tool, 0.0);
+  if (mode_ != "tbnpb" && mode_ != "geometric") throw std::runtime_error("'~mode' must be tbnpb or geometric");
+  double stream_rate = 5.0;
+  pnh_.param("stream_rate", stream_rate, 5.0);
+  if (!(trajectory_duration_ > 0 && goal_tolerance_ > 0 && arrival_tolerance_ > 0 && arrival_timeout_ > 0 &&
+        stream_rate > 0 && rest_velocity_ >= 0 && std::isfinite(rest_velocity_))) {
+    throw std::runtime_error("durations, tolerances and ~stream_rate must be > 0, ~rest_velocity >= 0");
+  }
+  if (!pnh_.getParam("geometric_fixed_joints", fixed_joints_) && pnh_.hasParam("geometric_fixed_joints")) {
+    throw std::runtime_error("'~geometric_fixed_joints' must map joint names to positions [rad]");
+  }
+  pnh_.param("diagnostic_stale_after", stale_after_, 1.0);
+  if (!(diag_.getPeriod() > 0) || !(stale_after_ > 0)) {
+    throw std::runtime_error("'~diagnostic_period' and '~diagnostic_stale_after' must be > 0 [s]");
+  }
+  std::string error;
+  if (!reloadModel(error)) throw std::runtime_error(error);
+  // The optimiser's settings against the model's dim(u); goals bring their own reference.
+  const std::string why = defaults_.validate(model_->dimU());
+  if (!why.empty() && why.find("reference") == std::string::npos) throw std::runtime_error(why);
+  readLimits();
+
+  command_pub_ = nh_.advertise<trajectory_msgs::JointTrajectory>("command", 1);
+  joint_state_ack_ = tbnpb_msgs::LockStepAcker(nh_, "joint_states");
+  // no Nagle delay: in lock step the simulator waits for each joint state to be processed
+  js_sub_ =
+      nh_.subscribe("joint_states", 10, &ToolTipController::onJointState, this, ros::TransportHints().tcpNoDelay());
+  state_sub_ = nh_.subscribe("grasping_state", 1, &ToolTipController::onGraspingState, this);
+  target_sub_ = pnh_.subscribe("target", 1, &ToolTipController::onTarget, this);
+  double check_period = 1.0;
+  pnh_.param("model_check_period", check_period, 1.0);
+  if (!(check_period > 0)) throw std::runtime_error("'~model_check_period' must be > 0 [s]");
+  reload_timer_ = nh_.createWallTimer(ros::WallDuration(check_period), [this](const ros::WallTimerEvent&) {
+    std::string e;
+    if (!reloadModel(e)) ROS_WARN_THROTTLE(10.0, "tool_tip_controller: keeping the current model: %s", e.c_str());
+  });
+  stream_timer_ = nh_.createTimer(ros::Duration(1.0 / stream_rate), &ToolTipController::onStream, this);
+
+  diag_.setHardwareID(ros::this_node::getName());
+  diag_.add("goals", this, &ToolTipController::diagnoseGoals);
+  diag_.add("inputs", this, &ToolTipController::diagnoseInputs);
+  diag_.add("model", this, &ToolTipController::diagnoseModel);
+  diag_last_ = ros::WallTime::now();
+  diag_timer_ = nh_.createWallTimer(ros::WallDuration(diag_.getPeriod()),
+                                    [this](const ros::WallTimerEvent&) { diag_.force_update(); });
+
+  server_ = std::make_unique<actionlib::SimpleActionServer<tbnpb_msgs::ReachToolTipAction>>(
+      pnh_, "reach", [this](const tbnpb_msgs::ReachToolTipGoalConstPtr& g) { execute(g); }, false);
+  server_->start();
+  ROS_INFO("tool_tip_controller: model %s, %zu joints, frame %s, mode %s%s", model_path_.c_str(),
+           model_->joint_names.size(), model_->frame_id.c_str(), mode_.c_str(),
+           geometric_ ? (", tool frame " + tool_frame_).c_str() : "");
+}
+
+void ToolTipController::readLimits() {
+  std::string xml;
+  if (!nh_.getParam("robot_description", xml)) {
+    if (mode_ == "geometric") throw std::runtime_error("the geometric mode needs robot_description");
+    ROS_WARN("tool_tip_controller: no robot_description: commands are not bounded by joint limits");
+    return;
+  }
+  if (mode_ == "geometric") {
+    geometric_ = std::make_unique<GeometricModel>(xml, model_->frame_id, tool_frame_, model_->joint_names);
+    for (const auto& [name, position] : fixed_joints_) {
+      if (!std::isfinite(position) || !geometric_->setHeldJoint(name, position)) {
+        throw std::runtime_error("'~geometric_fixed_joints': " + name + " is not a joint of the chain " +
+                                 model_->frame_id + " -> " + tool_frame_ + " outside u, or its position is not finite");
+      }
+    }
+  } else if (!fixed_joints_.empty()) {
+    ROS_WARN("tool_tip_controller: '~geometric_fixed_joints' is ignored outside the geometric mode");
+  }
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
+  if (!urdf) throw std::runtime_error("robot_description is not a valid URDF");
+  const auto& names = model_->joint_names;
+  lower_.resize(static_cast<Eigen::Index>(names.size()));
+  upper_.resize(lower_.size());
+  for (size_t j = 0; j < names.size(); ++j) {
+    const urdf::JointConstSharedPtr joint = urdf->getJoint(names[j]);
+    if (!joint) throw std::runtime_error("the model's joint " + names[j] + " is not in robot_description");
+    const bool bounded = joint->type != urdf::Joint::CONTINUOUS && joint->limits;
+    lower_[static_cast<Eigen::Index>(j)] = bounded ? joint->limits->lower : -INFINITY;
+    upper_[static_cast<Eigen::Index>(j)] = bounded ? joint->limits->upper : INFINITY;
+  }
+}
+
+bool ToolTipController::reloadModel(std::string& error) {
+  auto failed = [&](const std::string& why) {
+    error = why;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (why != reload_error_) ++reload_failures_;  // counted once per new problem, not per check
+    reload_error_ = why;
+    return false;
+  };
+  struct stat st {};
+  if (stat(model_path_.c_str(), &st) != 0) return failed("cannot read " + model_path_);
+  const int64_t mtime = int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (model_ && mtime == model_mtime_ns_) {
+      reload_error_.clear();
+      return true;
+    }
+  }
+  try {
+    auto m = std::make_shared<const tbnpb::TbnpbModel>(tbnpb::loadModel(model_path_));
+    if (m->joint_names.empty()) return failed("model " + model_path_ + " has no joint names");
+    std::lock_guard<std::mutex> lock(mutex_);
+    // The limits, the geometric chain and the commands were set up for the first model's
+    // joints and frame: a model of another robot needs a restart.
+    if (model_ && (m->joint_names != model_->joint_names || m->frame_id != model_->frame_id)) {
+      const std::string why = "model " + model_path_ + " names other joints or another frame than the loaded one";
+      if (why != reload_error_) ++reload_failures_;
+      reload_error_ = error = why;
+      return false;
+    }
+    if (model_) {
+      ROS_INFO_THROTTLE(10.0, "tool_tip_controller: reloaded %s", model_path_.c_str());
+      ++reloads_;
+    }
+    model_ = m;
+    model_mtime_ns_ = mtime;
+    reload_error_.clear();
+    return true;
+  } catch (const std::exception& e) {
+    return failed(e.what());
+  }
+}
+
+void ToolTipController::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
+  tbnpb_msgs::LockStepAcker::Scope processed(joint_state_ack_, msg->header.stamp);
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto& names = model_->joint_names;
+  VectorD u(static_cast<Eigen::Index>(names.size()));
+  // the joints' largest speed, for arrival at rest (-1 when the joint states carry no velocities)
+  const bool with_velocity = msg->velocity.size() == msg->name.size();
+  double speed = with_velocity ? 0.0 : -1.0;
+  for (size_t j = 0; j < names.size(); ++j) {
+    const auto it = std::find(msg->name.begin(), msg->name.end(), names[j]);
+    if (it == msg->name.end() || msg->position.size() != msg->name.size()) {  // another joint group
+      ++inputs_.joint_states_other;
+      return;
+    }
+    const size_t k = static_cast<size_t>(it - msg->name.begin());
+    u[static_cast<Eigen::Index>(j)] = msg->position[k];
+    if (with_velocity) speed = std::max(speed, std::abs(msg->velocity[k]));
+  }
+  if (!u.allFinite()) {
+    ++inputs_.joint_states_nan;
+    ROS_WARN_THROTTLE(5.0, "tool_tip_controller: NaN in the joint states; ignored");
+    return;
+  }
+  ++inputs_.joint_states;
+  last_joint_state_wall_ = ros::WallTime::now();
+  u_cur_ = u;
+  have_u_ = true;
+  speed_ = speed;
+  if (geometric_) {
+    for (const auto& held : geometric_->heldJoints()) {
+      if (fixed_joints_.count(held)) continue;  // held where ~geometric_fixed_joints says
+      const auto it = std::find(msg->name.begin(), msg->name.end(), held);
+      if (it != msg->name.end())
+        geometric_->setHeldJoint(held, msg->position[static_cast<size_t>(it - msg->name.begin())]);
+    }
+  }
+}
+
+void ToolTipController::onGraspingState(const tbnpb_msgs::GraspingState::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  VectorD p = Eigen::Map<const VectorD>(msg->p.data(), static_cast<Eigen::Index>(msg->p.size()));
+  if (p.size() != model_->dimP() || !p.allFinite()) {
+    ++inputs_.grasping_states_refused;
+    ROS_WARN_THROTTLE(5.0, "tool_tip_controller: a grasping state with %zu values (the model takes %d); ignored",
+                      msg->p.size(), model_->dimP());
+    return;
+  }
+  ++inputs_.grasping_states;
+  last_grasping_state_wall_ = ros::WallTime::now();
+  p_ = p;
+  have_p_ = true;
+}
+
+void ToolTipController::onTarget(const geometry_msgs::PointStamped::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++inputs_.targets;
+  stream_target_ = *msg;
+  have_stream_target_ = true;
+}
+
+bool ToolTipController::configure(const tbnpb_msgs::ReachToolTipGoal& g, int dim_u, OptimizerConfig& c,
+                                  std::string& why) const {
+  c = defaults_;
+  try {
+    c.constraint = constraintFromName(g.constraint);
+  } catch (const std::invalid_argument& e) {
+    why = e.what();
+    return false;
+  }
+  if (g.alpha >= 0) c.alpha = g.alpha;
+  if (g.gamma_max > 0) c.gamma_max = g.gamma_max;
+  if (g.line_search_size > 0) c.line_search = static_cast<int>(g.line_search_size);
+  if (g.iterations > 0) c.iterations = static_cast<int>(g.iterations);
+  c.reference =
+      Eigen::Map<const VectorD>(g.reference_command.data(), static_cast<Eigen::Index>(g.reference_command.size()));
+  c.joint_weights =
+      Eigen::Map<const VectorD>(g.joint_weights.data(), static_cast<Eigen::Index>(g.joint_weights.size()));
+  c.lower = lower_;
+  c.upper = upper_;
+  if (c.lower.size() != dim_u) c.lower = c.upper = VectorD();
+  why = c.validate(dim_u);
+  if (!why.empty()) why += " (the model's dim(u) is " + std::to_string(dim_u) + ")";
+  return why.empty();
+}
+
+void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal) {
+  Result res;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++goals_.received;
+  }
+  // aborted with `why`, counted under `counter` of the diagnostics
+  auto fail = [&](int code, const std::string& why, uint64_t GoalCounts::*counter) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++(goals_.*counter);
+      last_refusal_ = why;
+    }
+    res.success = false;
+    res.error_code = code;
+    res.message = why;
+    ROS_WARN("tool_tip_controller: goal aborted: %s", why.c_str());
+    server_->setAborted(res, why);
+  };
+  const auto& t = goal->target;
+  if (!std::isfinite(t.point.x) || !std::isfinite(t.point.y) || !std::isfinite(t.point.z)) {
+    return fail(Result::INVALID_GOAL, "the target contains NaN or Inf", &GoalCounts::nan_target);
+  }
+  std::shared_ptr<const tbnpb::TbnpbModel> model;
+  std::unique_ptr<GeometricModel> geometric;  // a copy: joint states update the held joints
+  VectorD u_cur, p;
+  bool have_u, have_p;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    model = model_;
+    if (geometric_) geometric = std::make_unique<GeometricModel>(*geometric_);
+    have_u = have_u_;
+    have_p = have_p_;
+    u_cur = u_cur_;
+    if (model) p = have_p_ ? p_ : VectorD::Zero(model->dimP());
+  }
+  if (!have_u) return fail(Result::INVALID_GOAL, "no joint states of the model's joints yet", &GoalCounts::no_input);
+  if (!have_p && !geometric) {
+    return fail(Result::NO_GRASPING_STATE, "no grasping state yet (is the learning node running?)",
+                &GoalCounts::no_input);
+  }
+  if (!model) return fail(Result::NO_MODEL, "no model", &GoalCounts::no_input);
+  OptimizerConfig cfg;
+  std::string why;
+  if (!configure(*goal, model->dimU(), cfg, why)) return fail(Result::INVALID_GOAL, why, &GoalCounts::bad_settings);
+  geometry_msgs::PointStamped target;
+  try {
+    target = t.header.frame_id.empty() || t.header.frame_id == model->frame_id
+                 ? t
+                 : tf_.transform(t, model->frame_id, ros::Duration(0.5));
+  } catch (const tf2::TransformException& e) {
+    return fail(
+        Result::TF_ERROR,
+        "cannot transform the target from '" + t.header.frame_id + "' to '" + model->frame_id + "': " + e.what(),
+        &GoalCounts::unknown_frame);
+  }
+  const Eigen::Vector3d x_ref(target.point.x, target.point.y, target.point.z);
+  ToolTipOptimizer opt(*model);
+  OptimizerResult r;
+  std::string stopped;  // why the solver stopped, for the result's message
+  try {
+    if (geometric) {
+      // The baseline: a rigid tool on the URDF's kinematics, numerical IK.
+      const IkResult ik = geometric->solve(u_cur, x_ref, tool_);
+      r.u = ik.u;
+      r.tip = ik.tip;
+      r.tip_error = ik.tip_error;
+      r.loss = ik.tip_error;
+      r.iterations = ik.iterations;
+      stopped = "geometric IK";
+    } else {
+      r = opt.solve(u_cur, p, x_ref, cfg, [&](const IterationReport& it) {
+        tbnpb_msgs::ReachToolTipFeedback fb;
+        fb.iteration = static_cast<uint32_t>(it.iteration);
+        fb.loss = it.loss;
+        fb.estimated_tip.header.frame_id = model->frame_id;
+        fb.estimated_tip.header.stamp = ros::Time::now();
+        fb.estimated_tip.point.x = it.tip[0];
+        fb.estimated_tip.point.y = it.tip[1];
+        fb.estimated_tip.point.z = it.tip[2];
+        server_->publishFeedback(fb);
+        return !server_->isPreemptRequested() && ros::ok();
+      });
+      stopped = stopReasonName(r.stop_reason);
+    }
+  } catch (const std::invalid_argument& e) {
+    return fail(Result::INVALID_GOAL, e.what(), &GoalCounts::bad_settings);
+  }
+  res.joint_names = model->joint_names;
+  res.command.assign(r.u.data(), r.u.data() + r.u.size());
+  res.estimated_tip.header.frame_id = model->frame_id;
+  res.estimated_tip.header.stamp = ros::Time::now();
+  res.estimated_tip.point.x = r.tip[0];
+  res.estimated_tip.point.y = r.tip[1];
+  res.estimated_tip.point.z = r.tip[2];
+  res.final_loss = r.loss;
+  res.tip_error = r.tip_error;
+  res.iterations = static_cast<uint32_t>(r.iterations);
+  if (!geometric && r.stop_reason == StopReason::kPreempted) {
+    res.success = false;
+    res.error_code = Result::PREEMPTED;
+    res.message = "preempted after " + std::to_string(r.iterations) + " iterations";
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++goals_.preempted;
+    }
+    server_->setPreempted(res, res.message);
+    return;
+  }
+  const bool reached = r.tip_error <= goal_tolerance_;
+  if (goal->execute) {
+    send(model->joint_names, r.u, u_cur);
+    if (!waitArrival(r.u, res)) return;
+  }
+  res.success = reached;
+  res.error_code = reached ? Result::SUCCESS : Result::UNREACHABLE;
+  char msg[160];
+  std::snprintf(msg, sizeof(msg), "%s: estimated tip error %.1f mm after %d iterations (%s)%s",
+                reached ? "reached" : "best effort", 1e3 * r.tip_error, r.iterations, stopped.c_str(),
+                goal->execute ? ", executed" : "");
+  res.message = msg;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++(reached ? goals_.succeeded : goals_.unreachable);
+  }
+  if (reached) {
+    server_->setSucceeded(res, res.message);
+  } else {
+    server_->setAborted(res, res.message);
+  }
+}
+
+void ToolTipController::send(const std::vector<std::string>& names, const VectorD& u, const VectorD& from) {
+  trajectory_msgs::JointTrajectory traj;
+  traj.joint_names = names;
+  trajectory_msgs::JointTrajectoryPoint pt;
+  pt.positions.assign(u.data(), u.data() + u.size());
+  // at least ~trajectory_duration, and slow enough for 1 rad/s on every joint
+  const double d = std::max(trajectory_duration_, (u - from).cwiseAbs().maxCoeff() / 1.0);
+  pt.time_from_start = ros::Duration(d);
+  traj.points.push_back(pt);
+  command_pub_.publish(traj);
+  last_duration_ = d;
+  last_sent_ = ros::Time::now();
+}
+
+bool ToolTipController::waitArrival(const VectorD& u, Result& res) {
+  const ros::Time deadline = ros::Time::now() + ros::Duration(last_duration_ + arrival_timeout_);
+  ros::Rate rate(50);
+  while (ros::ok() && ros::Time::now() < deadline) {
+    if (server_->isPreemptRequested()) {
+      res.success = false;
+      res.error_code = Result::PREEMPTED;
+      res.message = "preempted while the arm was moving";
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++goals_.preempted;
+      }
+      server_->setPreempted(res, res.message);
+      return false;
+    }
+    {
+      // arrived: the trajectory's time is over, every joint is within arrival_tolerance of the
+      // command and, where the joint states give velocities, the arm is at rest (slower than
+      // rest_velocity on every joint; 0 turns that test off)
+      std::lock_guard<std::mutex> lock(mutex_);
+      const bool at_rest = rest_velocity_ <= 0 || speed_ < 0 || speed_ < rest_velocity_;
+      if (have_u_ && ros::Time::now() >= last_sent_ + ros::Duration(last_duration_) &&
+          (u_cur_ - u).cwiseAbs().maxCoeff() < arrival_tolerance_ && at_rest)
+        return true;
+    }
+    rate.sleep();
+  }
+  res.success = false;
+  res.error_code = Result::EXECUTION_FAILED;
+  res.message = "the arm did not reach the command within " + std::to_string(last_duration_ + arrival_timeout_) + " s";
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++goals_.execution_failed;
+    last_refusal_ = res.message;
+  }
+  server_->setAborted(res, res.message);
+  return false;
+}
+
+void ToolTipController::onStream(const ros::TimerEvent&) {
+  geometry_msgs::PointStamped target;
+  std::shared_ptr<const tbnpb::TbnpbModel> model;
+  VectorD u_cur, p;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!have_stream_target_ || !have_u_ || !have_p_ || server_->isActive()) return;
+    target = stream_target_;
+    model = model_;
+    u_cur = u_cur_;
+    p = p_;
+  }
+  try {
+    if (!target.header.frame_id.empty() && target.header.frame_id != model->frame_id) {
+      target = tf_.transform(target, model->frame_id, ros::Duration(0.05));
+    }
+    OptimizerConfig c = defaults_;
+    c.constraint = Constraint::kNone;
+    const OptimizerResult r =
+        ToolTipOptimizer(*model).solve(u_cur, p, Eigen::Vector3d(target.point.x, target.point.y, target.point.z), c);
+    send(model->joint_names, r.u, u_cur);
+  } catch (const std::exception& e) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++inputs_.targets_refused;
+    }
+    ROS_WARN_THROTTLE(5.0, "tool_tip_controller: streaming target ignored: %s", e.what());
+  }
+}
+
+// ---- diagnostics (the wall timer's thread) ----
+
+void ToolTipController::diagnoseGoals(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const GoalCounts& g = goals_;
+  const uint64_t refused = g.refused() - goals_reported_.refused();
+  const uint64_t failed = g.execution_failed - goals_reported_.execution_failed;
+  if (refused > 0 || failed > 0) {
+    stat.summaryf(DiagnosticStatus::WARN, "%llu goals refused, %llu not executed since the last report (last: %s)",
+                  static_cast<unsigned long long>(refused), static_cast<unsigned long long>(failed),
+                  last_refusal_.c_str());
+  } else {
+    stat.summaryf(DiagnosticStatus::OK, "%s; %llu goals, %llu reached",
+                  server_ && server_->isActive() ? "busy" : "idle", static_cast<unsigned long long>(g.received),
+                  static_cast<unsigned long long>(g.succeeded));
+  }
+  stat.add("goals received", g.received);
+  stat.add("reached", g.succeeded);
+  stat.add("refused: NaN target", g.nan_target);
+  stat.add("refused: bad settings or sizes", g.bad_settings);
+  stat.add("refused: unknown frame", g.unknown_frame);
+  stat.add("refused: no joint or grasping state", g.no_input);
+  stat.add("best effort (unreachable)", g.unreachable);
+  stat.add("preempted", g.preempted);
+  stat.add("execution failed", g.execution_failed);
+  stat.add("last refusal", last_refusal_);
+  goals_reported_ = goals_;
+}
+
+void ToolTipController::diagnoseInputs(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const ros::WallTime now = ros::WallTime::now();
+  const double period = std::max(1e-3, (now - diag_last_).toSec());
+  const double js_rate = static_cast<double>(inputs_.joint_states - inputs_reported_.joint_states) / period;
+  const double js_age = wallAge(last_joint_state_wall_), gs_age = wallAge(last_grasping_state_wall_);
+  const uint64_t nan = inputs_.joint_states_nan - inputs_reported_.joint_states_nan;
+  const uint64_t refused_gs = inputs_.grasping_states_refused - inputs_reported_.grasping_states_refused;
+  const uint64_t refused_targets = inputs_.targets_refused - inputs_reported_.targets_refused;
+  if (!have_u_) {
+    stat.summaryf(DiagnosticStatus::ERROR, "no joint states with the model's %zu joints yet",
+                  model_ ? model_->joint_names.size() : size_t{0});
+  } else if (js_age > stale_after_) {
+    stat.summaryf(DiagnosticStatus::ERROR, "stale: the last joint state is %.2f s old", js_age);
+  } else if (!have_p_ && !geometric_) {
+    stat.summary(DiagnosticStatus::WARN, "no grasping state yet (is the learning node running?)");
+  } else if (nan + refused_gs + refused_targets > 0) {
+    stat.summaryf(DiagnosticStatus::WARN,
+                  "refused since the last report: %llu joint states with NaN, %llu grasping states of the wrong size "
+                  "or with NaN, %llu streaming targets",
+                  static_cast<unsigned long long>(nan), static_cast<unsigned long long>(refused_gs),
+                  static_cast<unsigned long long>(refused_targets));
+  } else {
+    stat.summaryf(DiagnosticStatus::OK, "joint states at %.0f Hz", js_rate);
+  }
+  stat.add("joint states rate [Hz, wall clock]", js_rate);
+  stat.add("joint state age [s]", js_age);
+  stat.add("joint states used", inputs_.joint_states);
+  stat.add("joint states without the model's joints", inputs_.joint_states_other);
+  stat.add("joint states refused (NaN)", inputs_.joint_states_nan);
+  stat.add("grasping state age [s]", gs_age);
+  stat.add("grasping states used", inputs_.grasping_states);
+  stat.add("grasping states refused (size, NaN)", inputs_.grasping_states_refused);
+  stat.add("streaming targets received", inputs_.targets);
+  stat.add("streaming targets refused", inputs_.targets_refused);
+  inputs_reported_ = inputs_;
+  diag_last_ = now;
+}
+
+void ToolTipController::diagnoseModel(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double age = model_ ? fileAge(model_mtime_ns_) : -1.0;
+  if (!model_) {
+    stat.summaryf(DiagnosticStatus::ERROR, "no model loaded from %s", model_path_.c_str());
+  } else if (!reload_error_.empty()) {
+    stat.summaryf(DiagnosticStatus::WARN, "keeping the loaded model: %s", reload_error_.c_str());
+  } else {
+    stat.summaryf(DiagnosticStatus::OK, "%s loaded, the file is %.0f s old", model_path_.c_str(), age);
+  }
+  stat.add("path", model_path_);
+  stat.add("file age [s]", age);
+  stat.add("dim(u)", model_ ? model_->dimU() : 0);
+  stat.add("dim(p)", model_ ? model_->dimP() : 0);
+  stat.add("frame", model_ ? model_->frame_id : std::string());
+  stat.add("mode", mode_);
+  stat.add("reloads", reloads_);
+  stat.add("reload failures", reload_failures_);
+  stat.add("last reload error", reload_error_);
+}
+
+}  // namespace tbnpb_control
