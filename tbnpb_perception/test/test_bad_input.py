@@ -68,6 +68,7 @@ class TestBadInput(unittest.TestCase):
         cls.broadcaster.sendTransform(t)
 
     def send(self, points, fields=XYZRGB, frame=CAMERA, stamp=None, width=None, height=1):
+        """Publish a cloud (the tips received so far forgotten); its stamp."""
         header = Header(frame_id=frame, stamp=stamp or rospy.Time.now())
         msg = point_cloud2.create_cloud(header, fields, points)
         if width is not None:
@@ -76,6 +77,7 @@ class TestBadInput(unittest.TestCase):
         with self.lock:
             del self.received[:]
         self.pub.publish(msg)
+        return header.stamp
 
     def tips_within(self, seconds):
         deadline = time.time() + seconds
@@ -93,8 +95,27 @@ class TestBadInput(unittest.TestCase):
         self.assertEqual(tips[0].header.frame_id, 'base_link')
         return tips[0]
 
-    def expect_nothing(self, what):
-        self.assertEqual(self.tips_within(1.5), [], 'a tip was published for %s' % what)
+    def expect_nothing(self, what, stamp, restore=None):
+        """No tip for the bad cloud sent with `stamp`, with the detector shown to be alive: a good
+        cloud sent after it gives a tip. (The detector takes each cloud in milliseconds and keeps
+        one: the good cloud goes 1.5 s after the bad one, so it does not take the bad one's place.)
+        `restore()` makes the parameters valid again before the good cloud, where they were not."""
+        quiet = self.tips_within(1.5)
+        self.assertEqual(quiet, [], 'a tip was published for %s' % what)
+        if restore:
+            restore()
+        control = self.send(blob(seed=3))
+        deadline = time.time() + self.timeout
+        while time.time() < deadline:
+            with self.lock:
+                got = list(self.received)
+            if any(t.header.stamp == control for t in got):
+                break
+            time.sleep(0.05)
+        self.assertTrue(any(t.header.stamp == control for t in got),
+                        'no tip for a good cloud after %s: the detector did not take it in' % what)
+        if not restore:  # (after a restore the bad cloud's parameters are gone: only `quiet` counts)
+            self.assertFalse(any(t.header.stamp == stamp for t in got), 'a tip was published for %s' % what)
 
     def test_bad_inputs(self):
         self.assertGreater(self.pub.get_num_connections(), 0, 'the detector never subscribed to /bad/points')
@@ -102,30 +123,28 @@ class TestBadInput(unittest.TestCase):
         tip = self.expect_tip('a good red blob')
         self.assertAlmostEqual(tip.point.z, 1.3 + 1.0, delta=0.01)  # camera 1.3 m above base_link, blob 1 m out
 
-        self.send([], width=0, height=0)
-        self.expect_nothing('an empty cloud')
-        self.send([p[:3] for p in blob()], fields=XYZ)
-        self.expect_nothing('a cloud without rgb')
+        self.expect_nothing('an empty cloud', self.send([], width=0, height=0))
+        self.expect_nothing('a cloud without rgb', self.send([p[:3] for p in blob()], fields=XYZ))
         nan = float('nan')
-        self.send([(nan, nan, nan, RED)] * 640, width=32, height=20)
-        self.expect_nothing('an all-NaN cloud')
-        self.send([(0.0, 0.0, 1.0, struct.unpack('f', struct.pack('I', 0xff808080))[0])] * 200)
-        self.expect_nothing('a grey cloud (no colour match)')
-        self.send(blob(), frame='no_such_frame')
-        self.expect_nothing('an unknown frame')
-        self.send(blob(), frame='moving_frame', stamp=rospy.Time.now() + rospy.Duration(30.0))
-        self.expect_nothing('a stamp 30 s after the last transform (extrapolation)')
+        self.expect_nothing('an all-NaN cloud', self.send([(nan, nan, nan, RED)] * 640, width=32, height=20))
+        self.expect_nothing('a grey cloud (no colour match)',
+                            self.send([(0.0, 0.0, 1.0, struct.unpack('f', struct.pack('I', 0xff808080))[0])] * 200))
+        self.expect_nothing('an unknown frame', self.send(blob(), frame='no_such_frame'))
+        self.expect_nothing('a stamp 30 s after the last transform (extrapolation)',
+                            self.send(blob(), frame='moving_frame', stamp=rospy.Time.now() + rospy.Duration(30.0)))
         self.send(blob(), frame='moving_frame')
         self.expect_tip('a good cloud in the moving frame')
 
         client = dynamic_reconfigure.client.Client('/tool_tip/detector', timeout=self.timeout)
+        valid = {'s_min': 0.5, 's_max': 1.0, 'min_cluster_size': 30, 'max_cluster_size': 100000}
+        # each refused set of parameters: nothing for a good blob while they are in force, a tip
+        # for the next one once they are valid again
         client.update_configuration({'s_min': 0.9, 's_max': 0.1})
-        self.send(blob())
-        self.expect_nothing('saturation bounds min 0.9 > max 0.1')
-        client.update_configuration({'min_cluster_size': 500, 'max_cluster_size': 100, 's_min': 0.5, 's_max': 1.0})
-        self.send(blob())
-        self.expect_nothing('cluster sizes min 500 > max 100')
-        client.update_configuration({'min_cluster_size': 30, 'max_cluster_size': 100000})
+        self.expect_nothing('saturation bounds min 0.9 > max 0.1', self.send(blob()),
+                            restore=lambda: client.update_configuration(valid))
+        client.update_configuration({'min_cluster_size': 500, 'max_cluster_size': 100})
+        self.expect_nothing('cluster sizes min 500 > max 100', self.send(blob()),
+                            restore=lambda: client.update_configuration(valid))
         self.send(blob(seed=2))
         self.expect_tip('a good cloud after the parameters were fixed')
 

@@ -74,6 +74,20 @@ class TestToolTipPerception(unittest.TestCase):
         cls.tf_buffer = tf2_ros.Buffer()
         cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
 
+    def listen_then_leave(self, output, upstream):
+        """A listener on `output` makes its nodelet subscribe to `upstream` within the timeout; once
+        it leaves, the nodelet unsubscribes again within the timeout."""
+        listener = rospy.Subscriber(output, rospy.AnyMsg, lambda _: None)  # clouds and points alike
+        try:
+            self.assertTrue(wait_for(lambda: subscribers_of(upstream), self.timeout),
+                            'nobody subscribed to %s within %.0f s of a listener on %s' % (upstream, self.timeout,
+                                                                                           output))
+        finally:
+            listener.unregister()
+        self.assertTrue(wait_for(lambda: not subscribers_of(upstream), self.timeout),
+                        'still subscribed to %s %.0f s after the last listener of %s left: %s' %
+                        (upstream, self.timeout, output, subscribers_of(upstream)))
+
     def test_1_lazy_without_listeners(self):
         for topic in (INPUT, '/tool_tip/measured', '/tool_tip/filtered', '/tool_tip/cluster',
                       '/tool_tip/chain/measured'):
@@ -83,6 +97,11 @@ class TestToolTipPerception(unittest.TestCase):
         self.assertEqual(subscribers_of(INPUT), [], 'the camera has subscribers although nobody listens to the tip')
         self.assertEqual(subscribers_of('/tool_tip/filtered'), [],
                          'the chain subscribed to the colour filter although nobody listens to it')
+        # the nodelets are up and would have been seen subscribing: a listener makes them (the
+        # fused detector on the camera, the chain down to the colour filter's output), and the
+        # graph is lazy again for the next test
+        self.listen_then_leave('/tool_tip/measured', INPUT)
+        self.listen_then_leave('/tool_tip/chain/measured', '/tool_tip/filtered')
 
     def test_2_measured_in_base_link(self):
         truth = Recorder('/camera/tip_truth')
@@ -125,9 +144,11 @@ class TestToolTipPerception(unittest.TestCase):
             chain.sub.unregister()
 
     def test_4_lazy_again_after_listeners_leave(self):
-        self.assertTrue(wait_for(lambda: not subscribers_of(INPUT), self.timeout),
-                        'still subscribed to the camera %.0f s after the last listener left: %s' %
-                        (self.timeout, subscribers_of(INPUT)))
+        # its own listeners (not those of the tests before it): each nodelet of the chain, and the
+        # fused detector, subscribes while listened to and unsubscribes once they leave
+        for output, upstream in (('/tool_tip/measured', INPUT), ('/tool_tip/chain/measured', '/tool_tip/cluster'),
+                                 ('/tool_tip/cluster', '/tool_tip/filtered'), ('/tool_tip/filtered', INPUT)):
+            self.listen_then_leave(output, upstream)
 
 
 if __name__ == '__main__':
