@@ -38,7 +38,8 @@ add_custom_target(${PROJECT_NAME}_lcm ALL DEPENDS ${LCM_OUTPUTS})
 # Dependents that use ${catkin_EXPORTED_TARGETS} wait for the LCM headers too.
 list(APPEND ${PROJECT_NAME}_EXPORTED_TARGETS ${PROJECT_NAME}_lcm)
 
-# include/tbnpb_msgs/lock_step.h: the acknowledgement helper of lock-step simulation (roscpp).
+# include/tbnpb_msgs/lock_step.h: the acknowledgement helper of lock-step simulation (roscpp);
+# include/tbnpb_msgs/grasp_label.h: the grasp label (l500_phi30), STL only (src/tbnpb_msgs/grasp_label.py in Python).
 catkin_package(INCLUDE_DIRS include CATKIN_DEPENDS message_runtime std_msgs geometry_msgs actionlib_msgs roscpp)
 
 install(DIRECTORY ${LCM_CPP_DIR}/tbnpb_lcm DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
@@ -70,4 +71,13 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_lcm_types.py \
 --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-lcm_types.xml"
     DEPENDENCIES ${PROJECT_NAME}_lcm)
+
+  # The grasp label: the C++ header and the Python module on one file of vectors.
+  catkin_add_gtest(${PROJECT_NAME}_grasp_label_test test/grasp_label_test.cpp)
+  target_compile_options(${PROJECT_NAME}_grasp_label_test PRIVATE -Wall -Wextra)
+  target_include_directories(${PROJECT_NAME}_grasp_label_test PRIVATE include)
+  target_compile_definitions(${PROJECT_NAME}_grasp_label_test PRIVATE TBNPB_MSGS_TEST_DIR="${PROJECT_SOURCE_DIR}/test")
+  catkin_run_tests_target("pytest" grasp_label "pytest-grasp_label.xml"
+    COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_grasp_label.py \
+--junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-grasp_label.xml")
 endif()
