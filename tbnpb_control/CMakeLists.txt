@@ -11,6 +11,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED urdfdom)
 find_package(OpenMP REQUIRED)
 find_package(Eigen3 REQUIRED)
+# the shared URDF kinematics (KDL), ROS-free, for the geometric baseline
+find_package(tbnpb_kinematics REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -26,14 +28,14 @@ if(NOT TBNPB_LEARNING_CORE)
 endif()
 
 # libtbnpb_control_core: the tool-tip optimiser over a TBNPB model (libtbnpb_core) and the
-# geometric baseline (urdfdom); no ROS: it links the learning core, urdfdom and OpenMP only.
+# geometric baseline (tbnpb_kinematics); no ROS: it links the learning core, tbnpb_kinematics and OpenMP only.
 add_library(tbnpb_control_core src/optimizer.cpp src/geometric_model.cpp)
 target_include_directories(tbnpb_control_core PUBLIC include)
-target_include_directories(tbnpb_control_core SYSTEM PUBLIC ${URDFDOM_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+target_include_directories(tbnpb_control_core SYSTEM PUBLIC ${tbnpb_kinematics_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 if(NOT TARGET tbnpb_core)
   target_include_directories(tbnpb_control_core SYSTEM PUBLIC ${tbnpb_learning_INCLUDE_DIRS})
 endif()
-target_link_libraries(tbnpb_control_core PUBLIC ${TBNPB_LEARNING_CORE} ${URDFDOM_LIBRARIES} OpenMP::OpenMP_CXX)
+target_link_libraries(tbnpb_control_core PUBLIC ${TBNPB_LEARNING_CORE} ${tbnpb_kinematics_LIBRARIES} OpenMP::OpenMP_CXX)
 target_compile_options(tbnpb_control_core PRIVATE -Wall -Wextra)
 
 # libtbnpb_control_ros: the ReachToolTip action server (ToolTipController), and its 18-line main.
@@ -67,14 +69,14 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(tbnpb_control_optimizer_test test/optimizer_test.cpp)
   target_link_libraries(tbnpb_control_optimizer_test tbnpb_control_core)
   target_compile_options(tbnpb_control_optimizer_test PRIVATE -Wall -Wextra)
-  # The geometric model's test checks the MusashiLarm against tbnpb_sim's KDL tree kinematics
-  # (tbnpb_sim is a test dependency: its URDFs and libtbnpb_sim_core).
+  # The geometric model's test checks the PR2 against the analytic arm (tbnpb_kinematics' test
+  # support, header only) and the MusashiLarm against the KDL tree kinematics, on tbnpb_sim's
+  # URDFs (tbnpb_sim is a test dependency).
   find_package(tbnpb_sim REQUIRED)
-  find_package(orocos_kdl REQUIRED)
   catkin_add_gtest(tbnpb_control_geometric_test test/geometric_model_test.cpp)
-  target_include_directories(tbnpb_control_geometric_test SYSTEM PRIVATE ${tbnpb_sim_INCLUDE_DIRS}
-                             ${orocos_kdl_INCLUDE_DIRS})
-  target_link_libraries(tbnpb_control_geometric_test tbnpb_control_core ${tbnpb_sim_LIBRARIES})
+  target_include_directories(tbnpb_control_geometric_test SYSTEM PRIVATE
+                             ${tbnpb_kinematics_SOURCE_PREFIX}/test/include)
+  target_link_libraries(tbnpb_control_geometric_test tbnpb_control_core)
   target_compile_options(tbnpb_control_geometric_test PRIVATE -Wall -Wextra)
   target_compile_definitions(tbnpb_control_geometric_test PRIVATE
                              TBNPB_TEST_URDF="${tbnpb_sim_SOURCE_PREFIX}/urdf/pr2_arm.urdf"

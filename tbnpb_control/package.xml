@@ -18,11 +18,11 @@
   <depend>trajectory_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>liburdfdom-dev</depend>
+  <depend>tbnpb_kinematics</depend>
   <depend>eigen</depend>
   <exec_depend>rospy</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>tbnpb_sim</test_depend>
-  <test_depend>liborocos-kdl-dev</test_depend>
   <test_depend>actionlib</test_depend>
   <test_depend>diagnostic_msgs</test_depend>
 </package>

@@ -13,26 +13,26 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED ode)
 pkg_check_modules(URDFDOM REQUIRED urdfdom)
 pkg_check_modules(LCM REQUIRED lcm)
-find_package(orocos_kdl REQUIRED)
-find_package(kdl_parser REQUIRED)
+# the shared URDF kinematics (KDL), ROS-free: linked into the core without catkin's ROS libraries
+find_package(tbnpb_kinematics REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES tbnpb_sim_core
-  CATKIN_DEPENDS ${ROS_DEPS}
+  CATKIN_DEPENDS ${ROS_DEPS} tbnpb_kinematics
   DEPENDS EIGEN3)
 
-# libtbnpb_sim_core: robot model (urdfdom), KDL tree kinematics, ODE duster, ray-cast depth camera,
-# the PR2 simulator, the MusashiLarm (muscles, joint-muscle mapping, ODE arm), the lock-step gate. No ROS (kdl_parser
-# itself links rosconsole, not roscpp).
+# libtbnpb_sim_core: robot model (urdfdom, its kinematics through tbnpb_kinematics), ODE duster, ray-cast
+# depth camera, the PR2 simulator, the MusashiLarm (muscles, joint-muscle mapping, ODE arm), the lock-step gate.
+# No ROS (kdl_parser, under tbnpb_kinematics, links rosconsole, not roscpp).
 add_library(tbnpb_sim_core src/robot_model.cpp src/duster.cpp src/camera.cpp src/pr2_sim.cpp
-                           src/scene.cpp src/tree_kinematics.cpp src/kinematic_tool.cpp src/musashi_muscles.cpp src/musashi_sim.cpp
+                           src/scene.cpp src/kinematic_tool.cpp src/musashi_muscles.cpp src/musashi_sim.cpp
                            src/lock_step.cpp)
 target_include_directories(tbnpb_sim_core PUBLIC include)
 target_include_directories(tbnpb_sim_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS}
-                           ${orocos_kdl_INCLUDE_DIRS} ${kdl_parser_INCLUDE_DIRS})
-target_link_libraries(tbnpb_sim_core PUBLIC ${ODE_LIBRARIES} ${URDFDOM_LIBRARIES} ${orocos_kdl_LIBRARIES}
-                      ${kdl_parser_LIBRARIES} OpenMP::OpenMP_CXX)
+                           ${tbnpb_kinematics_INCLUDE_DIRS})
+target_link_libraries(tbnpb_sim_core PUBLIC ${ODE_LIBRARIES} ${URDFDOM_LIBRARIES} ${tbnpb_kinematics_LIBRARIES}
+                      OpenMP::OpenMP_CXX)
 target_compile_options(tbnpb_sim_core PRIVATE -Wall -Wextra)
 
 # libtbnpb_sim_ros: the conversions both simulator nodes share (grasp, cloud, tool markers).
@@ -81,6 +81,7 @@ install(DIRECTORY urdf launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINAT
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(tbnpb_sim_test test/sim_test.cpp)
   target_link_libraries(tbnpb_sim_test tbnpb_sim_core)
+  target_include_directories(tbnpb_sim_test SYSTEM PRIVATE ${tbnpb_kinematics_SOURCE_PREFIX}/test/include)
   target_compile_options(tbnpb_sim_test PRIVATE -Wall -Wextra)
   target_compile_definitions(tbnpb_sim_test PRIVATE TBNPB_SIM_URDF="${PROJECT_SOURCE_DIR}/urdf/pr2_arm.urdf")
   catkin_add_gtest(tbnpb_sim_musashi_test test/musashi_test.cpp)

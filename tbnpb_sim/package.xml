@@ -19,8 +19,7 @@
   <depend>eigen</depend>
   <depend>libode-dev</depend>
   <depend>liburdfdom-dev</depend>
-  <depend>kdl_parser</depend>
-  <depend>liborocos-kdl-dev</depend>
+  <depend>tbnpb_kinematics</depend>
   <depend>lcm</depend>
   <depend>diagnostic_updater</depend>
   <exec_depend>robot_state_publisher</exec_depend>

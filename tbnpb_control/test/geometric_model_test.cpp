@@ -1,6 +1,6 @@
 // The geometric baseline: forward kinematics from the URDF against hand-computed values and
-// against independent implementations (tbnpb_learning's analytic PR2; for the MusashiLarm,
-// tbnpb_sim's KDL tree kinematics), and IK to targets within the limits.
+// against independent implementations (the analytic PR2 of tbnpb_kinematics' test support; for
+// the MusashiLarm, the KDL tree kinematics), and IK to targets within the limits.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "tbnpb_control/geometric_model.h"
-#include "tbnpb_learning/kinematic_duster.h"
-#include "tbnpb_sim/tree_kinematics.h"
+#include "tbnpb_kinematics/tree_kinematics.h"
+#include "tbnpb_kinematics_test/pr2_arm_oracle.h"
 
 using namespace tbnpb_control;
 
@@ -24,8 +24,8 @@ std::string readFile(const char* path) {
 
 const GeometricModel& pr2() {
   static const GeometricModel m = [] {
-    std::vector<std::string> joints(tbnpb::Pr2ArmGeometry::kJointNames.begin(),
-                                    tbnpb::Pr2ArmGeometry::kJointNames.end());
+    std::vector<std::string> joints(tbnpb_kinematics_test::Pr2ArmGeometry::kJointNames.begin(),
+                                    tbnpb_kinematics_test::Pr2ArmGeometry::kJointNames.end());
     return GeometricModel(readFile(TBNPB_TEST_URDF), "base_link", "r_gripper_tool_frame", joints);
   }();
   return m;
@@ -47,11 +47,12 @@ VectorD musashiWorking() {
   return u;
 }
 
-// The reference tip from KDL: the pose of l_hand_tool_frame (tbnpb_sim::TreeKinematics over the
-// whole tree, wrist at `wrist`), the stick R_z(psi) R_y(phi) x l in it, the cloth 0.1 m below in
-// base_link. Only a const dynamic vector crosses into tbnpb_sim_core, which is built without
-// tbnpb_learning's Eigen allocator settings: nothing it allocates is freed here, or vice versa.
-Eigen::Vector3d kdlTip(const tbnpb_sim::TreeKinematics& kin, const VectorD& u, const RigidTool& tool,
+// The reference tip from KDL: the pose of l_hand_tool_frame (tbnpb_kinematics::TreeKinematics
+// over the whole tree, wrist at `wrist`), the stick R_z(psi) R_y(phi) x l in it written out here,
+// the cloth 0.1 m below in base_link. Only a const dynamic vector crosses into tbnpb_kinematics,
+// which is built without tbnpb_learning's Eigen allocator settings: nothing it allocates is freed
+// here, or vice versa.
+Eigen::Vector3d kdlTip(const tbnpb_kinematics::TreeKinematics& kin, const VectorD& u, const RigidTool& tool,
                        double wrist_r = 0.0, double wrist_p = 0.0) {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(kin.joints().size()));
   for (size_t k = 0; k < kMusashiJoints.size(); ++k) q[kin.jointIndex(kMusashiJoints[k])] = u[static_cast<int>(k)];
@@ -71,10 +72,10 @@ TEST(GeometricModel, ForwardKinematics) {
   EXPECT_NEAR(t.x(), -0.05 + 1.001, 1e-9);
   EXPECT_NEAR(t.y(), -0.188, 1e-9);
   EXPECT_NEAR(t.z(), 0.739675, 1e-9);
-  EXPECT_DOUBLE_EQ(pr2().lower()[0], -2.2854);
-  EXPECT_TRUE(std::isinf(pr2().upper()[4]));  // forearm roll is continuous
-  // the same tips as the analytic model of tbnpb_learning, everywhere
-  tbnpb::Pr2ArmGeometry arm;
+  EXPECT_EQ(pr2().lower()[0], tbnpb_kinematics_test::Pr2ArmGeometry::kLower[0]);  // the URDF's (the oracle's test)
+  EXPECT_TRUE(std::isinf(pr2().upper()[4]));                                      // forearm roll is continuous
+  // the same tips as the analytic model (the test oracle), everywhere
+  tbnpb_kinematics_test::Pr2ArmGeometry arm;
   arm.torso_lift = 0.0;
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> d(-1.5, 1.5);
@@ -138,7 +139,7 @@ TEST(GeometricModel, MusashiForwardKinematics) {
   // Against KDL over the joint ranges and the grasps of the method's MusashiLarm data
   // (l_tool 0.5, phi 0/30/60 deg, psi -30/0/30 deg) and beyond. Both chains are double
   // precision products of 8 transforms: 1e-9 m is rounding, not a model difference.
-  const tbnpb_sim::TreeKinematics kin(readFile(TBNPB_MUSASHI_URDF));
+  const tbnpb_kinematics::TreeKinematics kin(readFile(TBNPB_MUSASHI_URDF));
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   double worst = 0;

@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "tbnpb_kinematics/tree_kinematics.h"
 #include "tbnpb_sim/musashi_muscles.h"
-#include "tbnpb_sim/tree_kinematics.h"
 
 namespace {
 
@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   if (!nh.getParam("robot_description", urdf)) return fail("no robot_description on the master");
 
   try {
-    const tbnpb_sim::TreeKinematics kin(urdf);
+    const tbnpb_kinematics::TreeKinematics kin(urdf);
     const tbnpb_sim::MuscleGeometry geometry(kin, tbnpb_sim::musashiMuscleRoutes());
     const tbnpb_sim::JointMuscleMapping mapping(geometry, tbnpb_sim::MuscleParams().margin);
 

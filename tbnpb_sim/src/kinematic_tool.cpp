@@ -2,9 +2,11 @@
 
 #include <stdexcept>
 
+#include "tbnpb_kinematics/rigid_tool.h"
+
 namespace tbnpb_sim {
 
-KinematicTool::KinematicTool(const TreeKinematics& kinematics, const std::string& tool_frame,
+KinematicTool::KinematicTool(const tbnpb_kinematics::TreeKinematics& kinematics, const std::string& tool_frame,
                              const std::string& model_frame, double hang)
     : kin_(kinematics),
       tool_(kinematics.linkIndex(tool_frame)),
@@ -16,11 +18,12 @@ KinematicTool::KinematicTool(const TreeKinematics& kinematics, const std::string
 
 Eigen::Vector3d KinematicTool::tip(const Eigen::VectorXd& q, const GraspState& g) const {
   kin_.forward(q, poses_);
-  const Eigen::Vector3d d = Eigen::AngleAxisd(g.psi_tool, Eigen::Vector3d::UnitZ()) *
-                            Eigen::AngleAxisd(g.phi_tool, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitX();
-  Eigen::Vector3d tip = poses_[model_].inverse() * poses_[tool_] * (g.l_tool * d);
-  tip.z() -= hang_;
-  return tip;
+  tbnpb_kinematics::RigidTool tool;
+  tool.l_tool = g.l_tool;
+  tool.phi_tool = g.phi_tool;
+  tool.psi_tool = g.psi_tool;
+  tool.hang = hang_;
+  return tbnpb_kinematics::rigidToolTip(poses_[model_].inverse() * poses_[tool_], tool);
 }
 
 }  // namespace tbnpb_sim

@@ -37,7 +37,7 @@ class GeometricSimNode {
     if (!pnh_.getParam("robot_description", urdf) && !nh_.getParam("robot_description", urdf)) {
       throw std::runtime_error("need the URDF on 'robot_description' (or '~robot_description')");
     }
-    kin_ = std::make_unique<TreeKinematics>(urdf);
+    kin_ = std::make_unique<tbnpb_kinematics::TreeKinematics>(urdf);
     std::string tool_frame, model_frame;
     double hang = 0.1, rate = 10.0;
     pnh_.param<std::string>("tool_frame", tool_frame, "l_hand_tool_frame");
@@ -194,7 +194,7 @@ class GeometricSimNode {
   }
 
   ros::NodeHandle nh_, pnh_;
-  std::unique_ptr<TreeKinematics> kin_;
+  std::unique_ptr<tbnpb_kinematics::TreeKinematics> kin_;
   std::unique_ptr<KinematicTool> tool_;
   std::string model_frame_;
   Eigen::VectorXd initial_, q_;

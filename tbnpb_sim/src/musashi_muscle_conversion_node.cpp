@@ -17,8 +17,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "tbnpb_kinematics/tree_kinematics.h"
 #include "tbnpb_sim/musashi_muscles.h"
-#include "tbnpb_sim/tree_kinematics.h"
 
 namespace tbnpb_sim {
 
@@ -35,7 +35,7 @@ class MuscleConversionNode {
       throw std::runtime_error("'~margin' must be > 0 [m] (the pre-tension margin), not " + std::to_string(margin));
     }
     try {
-      kinematics_ = std::make_unique<TreeKinematics>(urdf);
+      kinematics_ = std::make_unique<tbnpb_kinematics::TreeKinematics>(urdf);
       geometry_ = std::make_unique<MuscleGeometry>(*kinematics_, musashiMuscleRoutes());
       mapping_ = std::make_unique<JointMuscleMapping>(*geometry_, margin);
     } catch (const std::exception& e) {
@@ -64,7 +64,7 @@ class MuscleConversionNode {
     return true;
   }
 
-  std::unique_ptr<TreeKinematics> kinematics_;
+  std::unique_ptr<tbnpb_kinematics::TreeKinematics> kinematics_;
   std::unique_ptr<MuscleGeometry> geometry_;
   std::unique_ptr<JointMuscleMapping> mapping_;  // refers to *geometry_
   Eigen::VectorXd lengths_;

@@ -47,7 +47,8 @@ double MuscleParams::tension(double stretch, double stretch_rate) const {
   return std::min(max_tension, std::max(0.0, f));
 }
 
-MuscleGeometry::MuscleGeometry(const TreeKinematics& kinematics, const std::vector<MuscleRoute>& routes)
+MuscleGeometry::MuscleGeometry(const tbnpb_kinematics::TreeKinematics& kinematics,
+                               const std::vector<MuscleRoute>& routes)
     : kin_(kinematics), routes_(routes) {
   std::set<std::string> seen;
   for (const MuscleRoute& r : routes_) {
@@ -96,7 +97,7 @@ void MuscleGeometry::lengths(const Eigen::VectorXd& q, Eigen::VectorXd& out) con
 }
 
 Eigen::MatrixXd MuscleGeometry::momentArms(const Eigen::VectorXd& q) const {
-  std::vector<TreeKinematics::Axis> axes;
+  std::vector<tbnpb_kinematics::TreeKinematics::Axis> axes;
   kin_.forward(q, poses_, axes);
   const size_t nj = kin_.joints().size();
   Eigen::MatrixXd r = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(routes_.size()), static_cast<Eigen::Index>(nj));
@@ -136,7 +137,7 @@ bool JointMuscleMapping::convert(const std::vector<std::string>& joints, const s
     why = std::to_string(joints.size()) + " joint names but " + std::to_string(angles.size()) + " angles";
     return false;
   }
-  const TreeKinematics& kin = geometry_.kinematics();
+  const tbnpb_kinematics::TreeKinematics& kin = geometry_.kinematics();
   q_.setZero();
   std::vector<bool> given(kin.joints().size(), false);
   for (size_t i = 0; i < joints.size(); ++i) {
@@ -154,7 +155,7 @@ bool JointMuscleMapping::convert(const std::vector<std::string>& joints, const s
       why = "the angle of " + joints[i] + " is NaN or Inf";
       return false;
     }
-    const TreeKinematics::Joint& jl = kin.joints()[j];
+    const tbnpb_kinematics::TreeKinematics::Joint& jl = kin.joints()[j];
     if (!jl.contains(angles[i])) {
       char b[200];
       std::snprintf(b, sizeof(b), "%s: %.4f rad is outside its limits [%.4f, %.4f] rad", joints[i].c_str(), angles[i],

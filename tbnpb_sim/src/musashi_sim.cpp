@@ -107,7 +107,7 @@ MusashiSim::MusashiSim(const std::string& urdf_xml, const MusashiParams& params,
     : params_(params), duster_params_(duster), duster_nominal_(duster), initial_grasp_(grasp), urdf_(urdf_xml) {
   ensureOde();
   if (!(params_.dt > 0 && params_.dt <= 0.002)) throw std::invalid_argument("dt must be within (0, 0.002] s");
-  kin_ = std::make_unique<TreeKinematics>(urdf_xml);
+  kin_ = std::make_unique<tbnpb_kinematics::TreeKinematics>(urdf_xml);
   geometry_ = std::make_unique<MuscleGeometry>(*kin_, musashiMuscleRoutes());
   mapping_ = std::make_unique<JointMuscleMapping>(*geometry_, params_.muscle.margin);
   visuals_ = std::make_unique<RobotModel>(urdf_xml);
@@ -162,7 +162,7 @@ void MusashiSim::build() {
 
   const size_t nl = kin_->linkNames().size(), nj = kin_->joints().size();
   std::vector<Eigen::Isometry3d> pose0, pose_init;
-  std::vector<TreeKinematics::Axis> axes0;
+  std::vector<tbnpb_kinematics::TreeKinematics::Axis> axes0;
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nj));
   kin_->forward(zero, pose0, axes0);
   Eigen::VectorXd q0 = zero;
@@ -231,7 +231,7 @@ void MusashiSim::build() {
   hinges_.assign(nj, nullptr);
   hinge_damping_.assign(nj, 0.0);
   for (size_t j = 0; j < nj; ++j) {
-    const TreeKinematics::Joint& jt = kin_->joints()[j];
+    const tbnpb_kinematics::TreeKinematics::Joint& jt = kin_->joints()[j];
     const int child = kin_->linkIndex(jt.child_link);
     const int cb = link_body_[child], pb = link_body_[parent_of[child]];
     dJointID h = dJointCreateHinge(world_, nullptr);

@@ -22,7 +22,8 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
 
 double JointInfo::clamp(double q) const { return limited() ? std::min(upper, std::max(lower, q)) : q; }
 
-RobotModel::RobotModel(const std::string& urdf_xml) {
+RobotModel::RobotModel(const std::string& urdf_xml)
+    : kin_(std::make_shared<const tbnpb_kinematics::TreeKinematics>(urdf_xml)) {
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
   if (!model) throw std::runtime_error("the robot description is not a valid URDF (urdfdom refused it)");
   if (!model->getRoot()) throw std::runtime_error("the URDF has no root link");
@@ -124,20 +125,18 @@ double RobotModel::mass(const std::string& link) const {
 }
 
 std::map<std::string, Eigen::Isometry3d> RobotModel::forwardKinematics(const std::map<std::string, double>& q) const {
-  std::map<std::string, Eigen::Isometry3d> poses;
-  poses[root_] = Eigen::Isometry3d::Identity();
-  for (const auto& j : joints_) {
-    Eigen::Isometry3d t = poses.at(j.parent_link) * j.origin;
-    const auto it = q.find(j.name);
-    const double v = it == q.end() ? 0.0 : it->second;
-    if (j.type == JointInfo::kRevolute || j.type == JointInfo::kContinuous) {
-      t.rotate(Eigen::AngleAxisd(v, j.axis));
-    } else if (j.type == JointInfo::kPrismatic) {
-      t.translate(v * j.axis);
-    }
-    poses[j.child_link] = t;
+  const auto& joints = kin_->joints();
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(joints.size()));
+  for (size_t i = 0; i < joints.size(); ++i) {
+    const auto it = q.find(joints[i].name);
+    if (it != q.end()) v[static_cast<Eigen::Index>(i)] = it->second;
   }
-  return poses;
+  thread_local std::vector<Eigen::Isometry3d> poses;
+  kin_->forward(v, poses);
+  std::map<std::string, Eigen::Isometry3d> out;
+  const auto& names = kin_->linkNames();
+  for (size_t i = 0; i < names.size(); ++i) out.emplace(names[i], poses[i]);
+  return out;
 }
 
 Eigen::Isometry3d RobotModel::linkPose(const std::string& link, const std::map<std::string, double>& q) const {

@@ -25,7 +25,7 @@ std::string urdf() {
 const double kDeg = M_PI / 180.0;
 
 // Random postures of the commanded joints within their limits (1 cm short of them).
-std::vector<Eigen::VectorXd> randomPostures(const TreeKinematics& kin, int n, uint64_t seed) {
+std::vector<Eigen::VectorXd> randomPostures(const tbnpb_kinematics::TreeKinematics& kin, int n, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::vector<Eigen::VectorXd> out;
   for (int i = 0; i < n; ++i) {
@@ -78,7 +78,7 @@ Settled settleAt(MusashiSim& sim, const std::map<std::string, double>& posture) 
   return {sim.commandedAngles(), sim.jointAngles()};
 }
 
-double jointError(const Settled& s, const TreeKinematics& kin, const std::string& joint) {
+double jointError(const Settled& s, const tbnpb_kinematics::TreeKinematics& kin, const std::string& joint) {
   const int j = kin.jointIndex(joint);
   return s.measured[j] - s.commanded[j];
 }
@@ -86,7 +86,7 @@ double jointError(const Settled& s, const TreeKinematics& kin, const std::string
 }  // namespace
 
 TEST(MusashiKinematics, TreeFromUrdf) {
-  TreeKinematics kin(urdf());
+  tbnpb_kinematics::TreeKinematics kin(urdf());
   EXPECT_EQ(kin.rootLink(), "base_link");
   ASSERT_EQ(kin.joints().size(), 7u);
   EXPECT_EQ(kin.joints()[0].name, "l_shoulder_p_joint");
@@ -100,7 +100,7 @@ TEST(MusashiKinematics, TreeFromUrdf) {
   EXPECT_NEAR((tool - Eigen::Vector3d(0, 0.22, 0.25 - 0.61)).norm(), 0.0, 1e-9);
   std::vector<Eigen::Isometry3d> poses;
   EXPECT_THROW(kin.forward(Eigen::VectorXd::Zero(5), poses), std::invalid_argument);
-  EXPECT_THROW(TreeKinematics("<robot name='x'><link name='a'/>"), std::runtime_error);
+  EXPECT_THROW(tbnpb_kinematics::TreeKinematics("<robot name='x'><link name='a'/>"), std::runtime_error);
 }
 
 TEST(MusashiGrasp, LabelsWithPsi) {
@@ -118,7 +118,7 @@ TEST(MusashiGrasp, LabelsWithPsi) {
 }
 
 TEST(MusashiKinematics, GeometricSimulatorTip) {
-  TreeKinematics kin(urdf());
+  tbnpb_kinematics::TreeKinematics kin(urdf());
   KinematicTool tool(kin, "l_hand_tool_frame", "base_link");
   EXPECT_THROW(KinematicTool(kin, "no_frame", "base_link"), std::invalid_argument);
   // The arm hanging: the tool frame 0.61 m below the shoulder (0, 0.22, 0.25), its x pointing
@@ -147,7 +147,7 @@ TEST(MusashiKinematics, GeometricSimulatorTip) {
 }
 
 TEST(MusashiMuscles, MomentArmsAreTheFiniteDifferenceOfPathLengths) {
-  TreeKinematics kin(urdf());
+  tbnpb_kinematics::TreeKinematics kin(urdf());
   MuscleGeometry g(kin, musashiMuscleRoutes());
   ASSERT_GE(g.size(), 10u);
   const double h = 1e-6;  // central differences: error O(h^2 * L''') << the 1e-7 m tolerance
@@ -167,7 +167,7 @@ TEST(MusashiMuscles, MomentArmsAreTheFiniteDifferenceOfPathLengths) {
 }
 
 TEST(MusashiMuscles, EveryCommandedJointIsPulledBothWays) {
-  TreeKinematics kin(urdf());
+  tbnpb_kinematics::TreeKinematics kin(urdf());
   MuscleGeometry g(kin, musashiMuscleRoutes());
   const MusashiParams p;
   // At least one muscle spans shoulder and elbow.
@@ -209,7 +209,7 @@ TEST(MusashiMuscles, TensionNeverNegative) {
 }
 
 TEST(MusashiMuscles, ConversionRefusesBadInput) {
-  TreeKinematics kin(urdf());
+  tbnpb_kinematics::TreeKinematics kin(urdf());
   MuscleGeometry g(kin, musashiMuscleRoutes());
   JointMuscleMapping map(g, 0.001);
   Eigen::VectorXd l = Eigen::VectorXd::Constant(3, 42.0), ok;

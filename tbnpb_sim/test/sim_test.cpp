@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
+#include "tbnpb_kinematics_test/pr2_arm_oracle.h"
 #include "tbnpb_sim/pr2_sim.h"
 
 using namespace tbnpb_sim;
@@ -32,10 +34,28 @@ constexpr double kReach = 0.1 + 0.4 + 0.321 + 0.18;
 }  // namespace
 
 TEST(RobotModel, LoadsThePr2Arm) {
-  const JointInfo* pan = pr2().joint("r_shoulder_pan_joint");
-  ASSERT_NE(pan, nullptr);
-  EXPECT_DOUBLE_EQ(pan->lower, -2.2854);
-  EXPECT_DOUBLE_EQ(pan->upper, 0.7146);
+  // the arm's limits: the analytic arm's (tbnpb_kinematics' test oracle, whose own test checks
+  // them against the URDF with urdfdom), and the shared kinematics' for every movable joint
+  using tbnpb_kinematics_test::Pr2ArmGeometry;
+  for (int i = 0; i < 7; ++i) {
+    const JointInfo* j = pr2().joint(Pr2ArmGeometry::kJointNames[i]);
+    ASSERT_NE(j, nullptr) << Pr2ArmGeometry::kJointNames[i];
+    if (j->type == JointInfo::kContinuous) continue;
+    EXPECT_EQ(j->lower, Pr2ArmGeometry::kLower[i]) << j->name;
+    EXPECT_EQ(j->upper, Pr2ArmGeometry::kUpper[i]) << j->name;
+  }
+  int movable = 0;
+  for (const JointInfo& j : pr2().joints()) {
+    if (!j.movable()) continue;
+    ++movable;
+    const int k = pr2().kinematics().jointIndex(j.name);
+    ASSERT_GE(k, 0) << j.name;
+    if (j.limited()) {
+      EXPECT_EQ(pr2().kinematics().joints()[k].lower, j.lower) << j.name;
+      EXPECT_EQ(pr2().kinematics().joints()[k].upper, j.upper) << j.name;
+    }
+  }
+  EXPECT_EQ(movable, static_cast<int>(pr2().kinematics().joints().size()));
   EXPECT_EQ(pr2().joint("r_forearm_roll_joint")->type, JointInfo::kContinuous);
   EXPECT_EQ(pr2().rootLink(), "base_footprint");
   EXPECT_GT(pr2().mass("r_upper_arm_link"), 1.0);
@@ -60,6 +80,20 @@ TEST(RobotModel, ForwardKinematicsByHand) {
   EXPECT_NEAR(t.z(), 0.739675 + 0.501, 1e-9);
   // base_link is 0.051 above base_footprint
   EXPECT_NEAR(pr2().linkPose("base_link", {}).translation().z(), 0.051, 1e-12);
+  // every link's pose, through the map interface the simulator uses, against the analytic arm
+  tbnpb_kinematics_test::Pr2ArmGeometry arm;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int n = 0; n < 50; ++n) {
+    std::map<std::string, double> q = {{"torso_lift_joint", 0.15 + 0.15 * unit(rng)}, {"head_pan_joint", unit(rng)}};
+    arm.torso_lift = q["torso_lift_joint"];
+    Eigen::VectorXd u(7);
+    for (int i = 0; i < 7; ++i) q[tbnpb_kinematics_test::Pr2ArmGeometry::kJointNames[i]] = u[i] = 2 * unit(rng);
+    const auto poses = pr2().forwardKinematics(q);
+    EXPECT_EQ(poses.size(), pr2().kinematics().linkNames().size());
+    const Eigen::Isometry3d t = poses.at("base_link").inverse() * poses.at("r_gripper_tool_frame");
+    EXPECT_NEAR((t.matrix() - arm.toolFrame(u).matrix()).norm(), 0.0, 1e-9) << "posture " << n;
+  }
 }
 
 TEST(Duster, ClothHangsATenthOfAMetreBelowTheStickEnd) {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "tbnpb_sim/tree_kinematics.h"
+#include "tbnpb_kinematics/tree_kinematics.h"
 
 namespace tbnpb_sim {
 
@@ -54,9 +54,9 @@ struct MuscleParams {
 class MuscleGeometry {
  public:
   // Throws std::invalid_argument when a route names an unknown link or has fewer than 2 points.
-  MuscleGeometry(const TreeKinematics& kinematics, const std::vector<MuscleRoute>& routes);
+  MuscleGeometry(const tbnpb_kinematics::TreeKinematics& kinematics, const std::vector<MuscleRoute>& routes);
 
-  const TreeKinematics& kinematics() const { return kin_; }
+  const tbnpb_kinematics::TreeKinematics& kinematics() const { return kin_; }
   const std::vector<MuscleRoute>& routes() const { return routes_; }
   const std::vector<std::string>& names() const { return names_; }
   size_t size() const { return routes_.size(); }
@@ -74,7 +74,7 @@ class MuscleGeometry {
   int linkOf(size_t muscle, size_t point) const { return link_index_[muscle][point]; }
 
  private:
-  TreeKinematics kin_;
+  tbnpb_kinematics::TreeKinematics kin_;
   std::vector<MuscleRoute> routes_;
   std::vector<std::string> names_;
   std::vector<std::vector<int>> link_index_;

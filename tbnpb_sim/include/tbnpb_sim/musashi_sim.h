@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "tbnpb_kinematics/tree_kinematics.h"
 #include "tbnpb_sim/camera.h"
 #include "tbnpb_sim/duster.h"
 #include "tbnpb_sim/musashi_muscles.h"
 #include "tbnpb_sim/robot_model.h"
-#include "tbnpb_sim/tree_kinematics.h"
 
 namespace tbnpb_sim {
 
@@ -73,7 +73,7 @@ class MusashiSim {
   MusashiSim(const MusashiSim&) = delete;
   MusashiSim& operator=(const MusashiSim&) = delete;
 
-  const TreeKinematics& kinematics() const { return *kin_; }
+  const tbnpb_kinematics::TreeKinematics& kinematics() const { return *kin_; }
   const MuscleGeometry& muscles() const { return *geometry_; }
   const JointMuscleMapping& mapping() const { return *mapping_; }
   const MusashiParams& params() const { return params_; }
@@ -126,7 +126,7 @@ class MusashiSim {
   GraspState initial_grasp_, grasp_;
   double grasp_k_phi_ = 0, grasp_k_psi_ = 0;  // a free grasp's stiffness (0: the duster params')
   std::string urdf_;
-  std::unique_ptr<TreeKinematics> kin_;
+  std::unique_ptr<tbnpb_kinematics::TreeKinematics> kin_;
   std::unique_ptr<MuscleGeometry> geometry_;
   std::unique_ptr<JointMuscleMapping> mapping_;
   std::unique_ptr<RobotModel> visuals_;

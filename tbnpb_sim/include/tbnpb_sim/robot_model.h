@@ -1,11 +1,15 @@
-// The robot's kinematic tree from a URDF (urdfdom): movable joints with their limits, forward
-// kinematics of every link, and the visual shapes of the links (for the simulated camera).
+// The robot from a URDF: movable joints with their limits, velocity, effort and damping, link
+// masses and visual shapes (for the simulated camera), read with urdfdom; forward kinematics of
+// every link through the stack's shared KDL kinematics (tbnpb_kinematics::TreeKinematics).
 #pragma once
 
 #include <Eigen/Geometry>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "tbnpb_kinematics/tree_kinematics.h"
 
 namespace tbnpb_sim {
 
@@ -44,8 +48,10 @@ class RobotModel {
   std::map<std::string, Eigen::Isometry3d> forwardKinematics(const std::map<std::string, double>& q) const;
   // Pose of one link in the root frame.
   Eigen::Isometry3d linkPose(const std::string& link, const std::map<std::string, double>& q) const;
+  const tbnpb_kinematics::TreeKinematics& kinematics() const { return *kin_; }
 
  private:
+  std::shared_ptr<const tbnpb_kinematics::TreeKinematics> kin_;  // immutable: shared by copies
   std::string root_;
   std::vector<JointInfo> joints_;
   std::map<std::string, std::vector<Shape>> visuals_;
