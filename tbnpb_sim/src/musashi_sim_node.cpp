@@ -36,6 +36,7 @@
 
 #include "tbnpb_sim/musashi_lcm.h"
 #include "tbnpb_sim/musashi_sim.h"
+#include "tbnpb_sim/settle.h"
 #include "tbnpb_sim/sim_ros.h"
 
 namespace tbnpb_sim {
@@ -343,14 +344,13 @@ class MusashiSimNode {
             sim_->linkPose(frame).linear() * Eigen::Vector3d(req.force.x, req.force.y, req.force.z);
         res.success = sim_->push(f, req.duration, why);
       }
-      // Answer once the push is over, with the grasp it left.
-      const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(req.duration / std::max(rtf_, 0.1) + 5.0);
-      while (res.success && ros::ok() && ros::WallTime::now() < deadline) {
-        {
-          std::lock_guard<std::mutex> lock(mutex_);
-          if (!sim_->duster()->pushing() && !paused_) break;
-        }
-        ros::WallDuration(0.01).sleep();
+      // Answer once the push is over (the run loop steps it), with the grasp it left.
+      if (res.success && waitUntil(
+                             mutex_, [this] { return pushOver(*sim_->duster(), paused_); },
+                             pushWaitTimeout(req.duration, rtf_), [] { return ros::ok(); }) == WaitOutcome::kTimedOut) {
+        ROS_WARN(
+            "musashi_sim: the push of %.2f s is not over after %.1f s of wall time%s; answering with the grasp now",
+            req.duration, pushWaitTimeout(req.duration, rtf_), paused_ ? " (paused)" : "");
       }
     }
     std::lock_guard<std::mutex> lock(mutex_);
@@ -418,30 +418,24 @@ class MusashiSimNode {
       res.message = "cannot move: " + why;
       return true;
     }
-    const double dt = sim_->params().dt;
-    const long steps = std::lround((req.move_time + req.settle_time) / dt);
-    const long last = std::max(0L, steps - std::lround(0.1 / dt));
-    Eigen::Vector3d before = sim_->tipInModelFrame();
-    for (long k = 0; k < steps && ros::ok(); ++k) {
-      if (k == last) before = sim_->tipInModelFrame();
-      sim_->step();
+    const SettleReport settle = stepAndSettle(*sim_, req.move_time + req.settle_time, [&] {
       if (!req.quiet) publishAll(false, /*camera=*/false);
-    }
+      return ros::ok();
+    });
     publishAll(/*force=*/true, /*camera=*/false);
     pace_wall0_ = PaceClock::now();
     pace_sim0_ = sim_->time();
-    const Eigen::Vector3d x = sim_->tipInModelFrame();
     res.tip.header.stamp = stamp();
     res.tip.header.frame_id = sim_->params().model_frame;
-    res.tip.point.x = x.x();
-    res.tip.point.y = x.y();
-    res.tip.point.z = x.z();
-    res.residual_motion = (x - before).norm();
+    res.tip.point.x = settle.tip.x();
+    res.tip.point.y = settle.tip.y();
+    res.tip.point.z = settle.tip.z();
+    res.residual_motion = settle.residual_motion;
     res.grasp = toMsg(sim_->grasp());
     res.grasp.header.stamp = res.tip.header.stamp;
     res.clamped = false;  // out-of-limit targets are refused by the mapping, not clamped
     res.success = true;
-    res.message = "settled after " + std::to_string(req.move_time + req.settle_time) + " s";
+    res.message = settleMessage(settle);
     return true;
   }
 
