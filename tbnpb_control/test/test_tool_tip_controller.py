@@ -8,16 +8,18 @@ import rospy
 import rostest
 from geometry_msgs.msg import Point, PointStamped
 from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
 
 from tbnpb_msgs.goal_client import GoalClient
 from tbnpb_msgs.msg import ReachToolTipAction, ReachToolTipGoal, ReachToolTipResult
-from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo
+from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, SetParametricBias
 
 TIMEOUT = 20.0  # [s]
 # The model's own error near the posture is ~2 mm (build-time training), the optimiser with
 # refine stops within the server's 3 cm goal tolerance; the cloth swings a little after the
 # move: 4 cm on the ground-truth tip.
 TRUTH_TOLERANCE = 0.04
+GRASP = 'l500_phi30'  # the simulator's duster (controller.test), the learning node's initial_label
 
 
 class Controller(unittest.TestCase):
@@ -31,6 +33,30 @@ class Controller(unittest.TestCase):
         cls.info = rospy.ServiceProxy('/tbnpb/learning/get_model_info', GetModelInfo)()
         cls.truth = None
         rospy.Subscriber('/tbnpb_sim/ground_truth/tool_tip', PointStamped, lambda m: setattr(cls, 'truth', m))
+        for name in ('/pr2_sim/reset', '/tbnpb/learning/set_parametric_bias'):
+            rospy.wait_for_service(name, timeout=TIMEOUT)
+        cls.reset_sim = rospy.ServiceProxy('/pr2_sim/reset', Trigger)
+        cls.set_pb = rospy.ServiceProxy('/tbnpb/learning/set_parametric_bias', SetParametricBias)
+
+    def setUp(self):
+        # Each test from the same start, whichever ran before it (unittest runs them in name order;
+        # each must pass alone): the simulator reset (the arm at its initial posture, the duster
+        # re-seated), p of the duster, and the arm at rest there.
+        r = self.reset_sim()
+        self.assertTrue(r.success, r.message)
+        r = self.set_pb(p=[], label=GRASP, clear_buffer=True)
+        self.assertTrue(r.success, r.message)
+        after = rospy.Time.now()
+        deadline = after + rospy.Duration(TIMEOUT)
+        while rospy.Time.now() < deadline:
+            js = rospy.wait_for_message('/joint_states', JointState, timeout=TIMEOUT)
+            if js.header.stamp > after and max(abs(v) for v in js.velocity) < 0.01:
+                break
+        else:
+            self.fail('the arm not at rest within %.0f s of the reset' % TIMEOUT)
+        while self.truth is None or self.truth.header.stamp <= after:
+            self.assertLess(rospy.Time.now(), deadline, 'no ground-truth tip after the reset')
+            rospy.sleep(0.05)
 
     def current_u(self):
         js = rospy.wait_for_message('/joint_states', JointState, timeout=TIMEOUT)
