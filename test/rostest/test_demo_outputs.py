@@ -8,6 +8,7 @@ the PR2, "the grasp moved" on the MusashiLarm); ~min_estimates, the estimated ti
 command, one per target).
 """
 import csv
+import json
 import math
 import os
 import time
@@ -23,12 +24,16 @@ class DemoOutputs(unittest.TestCase):
 
     def test_outputs(self):
         out = rospy.get_param('~results_dir')
-        summary = os.path.join(out, 'summary.md')
-        # The recorder writes the summary last, atomically; wait for one newer than this test.
+        summary = os.path.join(out, 'summary.json')
+        # The recorder writes summary.json last (after summary.md), atomically; wait for one newer
+        # than this test.
         started = time.time()
         while not (os.path.exists(summary) and os.path.getmtime(summary) >= started):
             self.assertLess(time.time() - started, TIMEOUT, 'no new %s within %.0f s' % (summary, TIMEOUT))
             time.sleep(0.2)
+        with open(summary) as f:
+            figures = json.load(f)
+        self.assertGreaterEqual(os.path.getmtime(os.path.join(out, 'summary.md')), started, 'no new summary.md')
         with open(os.path.join(out, 'tip.csv')) as f:
             rows = list(csv.DictReader(f))
         # ground truth at 50 Hz for 24 s, minus start-up
@@ -43,15 +48,15 @@ class DemoOutputs(unittest.TestCase):
         # the push at 12 s (the PR2's 8 N, the MusashiLarm's 15 N) turns the stick in the hand by
         # more than 0.05 rad (measured: ~0.2 and ~1 rad)
         self.assertGreater(abs(late[-1] - early[0]), 0.05, 'the push did not slip the grasp')
-        with open(summary) as f:
-            text = f.read()
-        self.assertIn(rospy.get_param('~push_text', 'slipped'), text)
-        # perception ran on the camera and tracked the tip: the mean error is stated in mm;
-        # bound 40 mm (measured about 10-13 mm with the arm moving, tbnpb_perception/README.md)
-        self.assertIn('perception: ', text)
-        self.assertNotIn('no tips', text)
-        mean = float(text.split('mean ')[1].split(' mm')[0])
-        self.assertLess(mean, 40.0, text)
+        self.assertIsNotNone(figures['push'], 'the push was not made: %s' % figures)
+        self.assertIn(rospy.get_param('~push_text', 'slipped'), figures['push']['message'])
+        self.assertEqual(figures['samples'], len(rows))
+        # perception ran on the camera and tracked the tip: bound 40 mm on the mean error
+        # (measured about 10-13 mm with the arm moving, tbnpb_perception/README.md)
+        perception = figures['perception']
+        self.assertGreater(perception['tips'], 0, 'no tips on /tool_tip/measured')
+        self.assertLess(perception['error_mean_m'], 0.040, perception)
+        self.assertLessEqual(perception['error_median_m'], perception['error_max_m'], perception)
         for png in ('tip.png', 'errors.png', 'pb.png'):
             self.assertGreater(os.path.getsize(os.path.join(out, png)), 1000, png)
         # the duster task reached targets through the controller (a target every ~3 s), and the
@@ -69,15 +74,19 @@ class DemoOutputs(unittest.TestCase):
         at_rest = sum(c['at_rest'] == '1' for c in control)
         self.assertGreaterEqual(at_rest, rospy.get_param('~min_at_rest', 1), '%d of %d targets at rest' % (
             at_rest, len(control)))
+        self.assertEqual((figures['targets_scored'], figures['targets_at_rest']), (len(control), at_rest))
         with open(os.path.join(out, 'estimation.csv')) as f:
             # the PR2: at least 5 s of the 10 Hz estimates (the learning node starts last: it loads
             # the model); the MusashiLarm: one per target
             self.assertGreaterEqual(len(list(csv.DictReader(f))), rospy.get_param('~min_estimates', 50))
         with open(os.path.join(out, 'pb.csv')) as f:
             self.assertGreater(len(list(csv.DictReader(f))), 1)
-        self.assertIn('| estimation |', text)
-        self.assertIn('| control, at rest |', text)
-        self.assertIn('| control, in motion |', text)
+        # the error table: each row has its four phases, a mean [m] or null where a phase had none
+        phases = {'first_10_s', 'before_push_10_s', 'after_push_10_s', 'last_10_s'}
+        for row in ('estimation', 'estimation_at_rest', 'control_at_rest', 'control_in_motion'):
+            self.assertEqual(set(figures['error_mean_m'][row]), phases, row)
+        self.assertTrue(any(v is not None for v in figures['error_mean_m']['control_at_rest'].values()),
+                        figures['error_mean_m'])
 
 
 if __name__ == '__main__':

@@ -1,5 +1,7 @@
 """Writing result and data files so that a crash never leaves half of one behind."""
 import contextlib
+import json
+import math
 import os
 import tempfile
 
@@ -35,3 +37,20 @@ def write_atomically(path, write, mode='w'):
             write(f)
             f.flush()
             os.fsync(f.fileno())
+
+
+def _finite(value):
+    """`value` with every non-finite float as None: strict JSON has no NaN or Infinity."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(v) for v in value]
+    return value
+
+
+def write_json(path, data):
+    """Write `data` as JSON to `path` atomically (write_atomically); NaN and Inf become null."""
+    text = json.dumps(_finite(data), indent=2, allow_nan=False) + '\n'
+    write_atomically(path, lambda f: f.write(text))
