@@ -102,6 +102,7 @@ if(CATKIN_ENABLE_TESTING)
   # the test runs the geometric baseline.
   add_executable(make_geometric_data test/make_geometric_data.cpp)
   target_link_libraries(make_geometric_data tbnpb_control_core)
+  target_include_directories(make_geometric_data SYSTEM PRIVATE ${tbnpb_msgs_INCLUDE_DIRS})  # grasp_label.h
   target_compile_options(make_geometric_data PRIVATE -Wall -Wextra)
   set(MUSASHI_JOINTS l_shoulder_p_joint,l_shoulder_r_joint,l_shoulder_y_joint,l_elbow_p_joint,l_elbow_y_joint)
   add_custom_command(

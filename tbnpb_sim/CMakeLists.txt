@@ -30,7 +30,7 @@ add_library(tbnpb_sim_core src/robot_model.cpp src/duster.cpp src/camera.cpp src
                            src/lock_step.cpp)
 target_include_directories(tbnpb_sim_core PUBLIC include)
 target_include_directories(tbnpb_sim_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS}
-                           ${tbnpb_kinematics_INCLUDE_DIRS})
+                           ${tbnpb_kinematics_INCLUDE_DIRS} ${tbnpb_msgs_INCLUDE_DIRS})
 target_link_libraries(tbnpb_sim_core PUBLIC ${ODE_LIBRARIES} ${URDFDOM_LIBRARIES} ${tbnpb_kinematics_LIBRARIES}
                       OpenMP::OpenMP_CXX)
 target_compile_options(tbnpb_sim_core PRIVATE -Wall -Wextra)

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "tbnpb_control/geometric_model.h"
+#include "tbnpb_msgs/grasp_label.h"
 
 using namespace tbnpb_control;
 
@@ -54,16 +55,6 @@ std::vector<double> numbers(const std::string& s, double scale) {
     v.push_back(d * scale);
   }
   return v;
-}
-
-// The simulators' labels (tbnpb_sim::GraspState::label): l500_phi30, _psi-30 when psi is not 0.
-std::string label(double l, double phi, double psi) {
-  char b[64];
-  const long psi_deg = std::lround(psi * 180 / M_PI);
-  std::snprintf(b, sizeof(b), "l%ld_phi%ld", std::lround(l * 1000), std::lround(phi * 180 / M_PI));
-  std::string s = b;
-  if (psi_deg != 0) s += "_psi" + std::to_string(psi_deg);
-  return s;
 }
 
 }  // namespace
@@ -134,7 +125,7 @@ int main(int argc, char** argv) {
           tool.l_tool = l;
           tool.phi_tool = phi;
           tool.psi_tool = psi;
-          const std::string name = label(l, phi, psi);
+          const std::string name = tbnpb_msgs::graspLabel(l, phi, psi);  // the simulators' labels
           for (int n = 0; n < per_state; ++n) {
             VectorD u = c;
             for (Eigen::Index k = 0; k < u.size(); ++k) u[k] += offset(rng);

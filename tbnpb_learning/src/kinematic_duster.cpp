@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "tbnpb_msgs/grasp_label.h"
+
 namespace tbnpb {
 
 const std::array<const char*, 7> Pr2ArmGeometry::kJointNames = {
@@ -39,12 +41,7 @@ Eigen::Vector3d Pr2ArmGeometry::dusterTip(const Eigen::Ref<const VectorD>& q, do
   return tip;
 }
 
-std::string graspLabel(double l_tool, double phi_tool) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "l%d_phi%d", static_cast<int>(std::lround(l_tool * 1000.0)),
-                static_cast<int>(std::lround(phi_tool * 180.0 / M_PI)));
-  return buf;
-}
+std::string graspLabel(double l_tool, double phi_tool) { return tbnpb_msgs::graspLabel(l_tool, phi_tool); }
 
 Dataset kinematicDusterDataset(const Pr2ArmGeometry& arm, const std::vector<double>& l_tools,
                                const std::vector<double>& phi_tools, int n_per_state, uint64_t seed, double fraction,

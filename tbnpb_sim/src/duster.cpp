@@ -5,6 +5,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "tbnpb_msgs/grasp_label.h"
+
 namespace tbnpb_sim {
 namespace {
 
@@ -39,12 +41,9 @@ void setPose(dBodyID b, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
 
 std::string GraspState::label() const {
   if (!name.empty()) return name;
-  char b[96];
-  const int psi = static_cast<int>(std::lround(psi_tool * 180 / M_PI));
-  int n = std::snprintf(b, sizeof(b), "l%d_phi%d", static_cast<int>(std::lround(l_tool * 1000)),
-                        static_cast<int>(std::lround(phi_tool * 180 / M_PI)));
-  if (psi != 0) std::snprintf(b + n, sizeof(b) - n, "_psi%d", psi);
-  return b;
+  // tbnpb_msgs' one definition of the label; a grasp with NaN has none (checkGrasp refuses such grasps)
+  if (!std::isfinite(l_tool) || !std::isfinite(phi_tool) || !std::isfinite(psi_tool)) return "invalid";
+  return tbnpb_msgs::graspLabel(l_tool, phi_tool, psi_tool);
 }
 
 DusterWorld::DusterWorld(const DusterParams& params) : params_(params) {

@@ -34,6 +34,7 @@ from sensor_msgs.msg import JointState
 
 from launch_scripts import duster_motion
 from tbnpb_msgs.goal_client import GoalClient
+from tbnpb_msgs.grasp_label import grasp_label
 from tbnpb_msgs.msg import GraspingState, ReachToolTipAction, ReachToolTipGoal, ReachToolTipResult
 from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, MoveAndSettle, SetGraspState
 
@@ -62,8 +63,7 @@ ARRIVAL = 0.07  # [rad] the controllers' arrival_tolerance in this graph
 def label(g):
     if 'grasp_name' in g:
         return g['grasp_name']
-    return 'l%d_phi%d_psi%d' % (round(1e3 * g['l_tool']), round(math.degrees(g['phi_tool'])),
-                                round(math.degrees(g['psi_tool'])))
+    return grasp_label(g['l_tool'], g['phi_tool'], g['psi_tool'])
 
 
 class MusashiPerception(unittest.TestCase):

@@ -1,44 +1,38 @@
 """Grasping states of the duster: labels like l500_phi30 (l500_phi30_psi-30 on the MusashiLarm), the paper's set.
 
-The same labels as tbnpb_sim's GraspState::label() (C++): l_tool in mm, phi_tool and psi_tool in
-degrees, rounded; "_psi<deg>" only when psi_tool rounds to a non-zero degree.
+The labels are tbnpb_msgs.grasp_label's, the one definition C++ shares (tbnpb_msgs/grasp_label.h,
+used by tbnpb_sim's GraspState::label()): l_tool in mm, phi_tool and psi_tool in degrees, rounded
+half away from zero; "_psi<deg>" only when psi_tool rounds to a non-zero degree.
 """
 import math
 import re
 
+from tbnpb_msgs.grasp_label import grasp_label, parse_grasp_label
+
 # The paper's nine states of the PR2 simulation: l_tool {300, 500, 700} mm x phi_tool {0, 30, 60} deg.
-PAPER_STATES = tuple('l%d_phi%d' % (mm, deg) for mm in (300, 500, 700) for deg in (0, 30, 60))
+PAPER_STATES = tuple(grasp_label(mm / 1000.0, math.radians(deg)) for mm in (300, 500, 700) for deg in (0, 30, 60))
 # The paper's nine of the MusashiLarm's geometric simulator: l_tool 500 mm, phi_tool {0, 30, 60} deg x
 # psi_tool {-30, 0, 30} deg (labels as label() writes them: no _psi for psi 0).
-MUSASHI_STATES = tuple('l500_phi%d%s' % (phi, '_psi%d' % psi if psi else '') for phi in (0, 30, 60)
+MUSASHI_STATES = tuple(grasp_label(0.5, math.radians(phi), math.radians(psi)) for phi in (0, 30, 60)
                        for psi in (-30, 0, 30))
 # The MusashiLarm's four free grasps (tbnpb_sim's musashi_sim: seeded, not on the grid).
 FREE_GRASPS = ('grasp1', 'grasp2', 'grasp3', 'grasp4')
 _FREE = re.compile(r'^grasp\d+$')
 
-_LABEL = re.compile(r'^l(\d+)_phi(-?\d+)(?:_psi(-?\d+))?$')
-
 
 def label(l_tool, phi_tool, psi_tool=0.0):
     """The label of a grasp (l_tool [m], phi_tool, psi_tool [rad]), as the simulators write it."""
-    text = 'l%d_phi%d' % (round(l_tool * 1000), round(math.degrees(phi_tool)))
-    psi = round(math.degrees(psi_tool))
-    return text + ('_psi%d' % psi if psi != 0 else '')
+    return grasp_label(l_tool, phi_tool, psi_tool)
 
 
 def parse_label(text, with_psi=False):
     """(l_tool [m], phi_tool [rad]) of a label like l500_phi30, and psi_tool [rad] with with_psi
     (0 when the label has none); ValueError with a sentence otherwise, and for a label with a psi
     when with_psi is False (the PR2's states have none: losing it silently would merge states)."""
-    m = _LABEL.match(text.strip())
-    if not m:
-        raise ValueError("'%s' is not a grasp label like l500_phi30 or l500_phi30_psi-30 "
-                         "(l_tool in mm, phi_tool and psi_tool in deg)" % text)
-    l_tool, phi = int(m.group(1)) / 1000.0, math.radians(int(m.group(2)))
-    psi = math.radians(int(m.group(3))) if m.group(3) else 0.0
+    l_tool, phi, psi, has_psi = parse_grasp_label(text)
     if with_psi:
         return l_tool, phi, psi
-    if m.group(3):
+    if has_psi:
         raise ValueError("'%s' has a psi_tool: read it with parse_label(text, with_psi=True)" % text)
     return l_tool, phi
 
