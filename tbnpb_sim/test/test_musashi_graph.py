@@ -302,6 +302,8 @@ class MusashiGraph(unittest.TestCase):
         with self.lock:
             self.assertTrue(self.at(TARGET_C), 'a dropped trajectory moved the arm: %s' % self.errors_deg(TARGET_C))
             self.assertTrue(self.diag_value(COMMAND_DIAG, 'last trajectory drop'), 'no reason for the last drop')
+        # the arm was free to move: a good trajectory after the bad ones moves it within the wait
+        self.move_to(TARGET_A, what='the arm to follow a good trajectory after the dropped ones')
 
     def test_4_muscle_states(self):
         self.wait_ready()
@@ -382,7 +384,13 @@ class MusashiGraph(unittest.TestCase):
         time.sleep(1.0)
         after = {n: pid_of(n) for n in nodes}
         self.assertEqual(after, pids, 'a node died or restarted on malformed LCM messages')
-        self.move_to(TARGET_C, what='the arm to follow a command after malformed LCM')
+        # the simulator has taken in the malformed commands once it follows one sent after them
+        # (one socket, in order): still the same processes then
+        with self.lock:
+            target = TARGET_A if self.at(TARGET_C) else TARGET_C  # a move, not a command it already holds
+        self.move_to(target, what='the arm to follow a command after malformed LCM')
+        after = {n: pid_of(n) for n in nodes}
+        self.assertEqual(after, pids, 'a node died or restarted on malformed LCM messages')
 
     def test_6_lying_command_count_is_survived(self):
         self.wait_ready()
@@ -396,10 +404,15 @@ class MusashiGraph(unittest.TestCase):
         for lie in (-1, 0x7fffffff):
             self.lcm.publish(COMMAND_CHANNEL, lie_about_count(c.encode(), lie))
         time.sleep(2.0)
-        self.assertEqual(pid_of('/musashi_sim'), pid, 'musashi_sim died on a muscle_command_t whose n lies (-1 or '
-                         '2^31 - 1): the generated decode() resizes its arrays before checking the bytes '
-                         '(tbnpb_sim::decodeMuscleCommand checks them first)')
-        self.move_to(TARGET_A, what='the arm to follow a command after a lying command')
+        why = ('musashi_sim died on a muscle_command_t whose n lies (-1 or 2^31 - 1): the generated decode() '
+               'resizes its arrays before checking the bytes (tbnpb_sim::decodeMuscleCommand checks them first)')
+        self.assertEqual(pid_of('/musashi_sim'), pid, why)
+        # the simulator has taken in the lying commands once it follows one sent after them (one
+        # socket, in order; a respawned simulator would follow it too, with another pid)
+        with self.lock:
+            target = TARGET_B if self.at(TARGET_A) else TARGET_A  # a move, not a command it already holds
+        self.move_to(target, what='the arm to follow a command after a lying command')
+        self.assertEqual(pid_of('/musashi_sim'), pid, why)
 
     def test_7_stale_and_restarted_simulator(self):
         self.wait_ready()

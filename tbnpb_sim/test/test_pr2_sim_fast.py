@@ -21,6 +21,9 @@ TIMEOUT = 15.0  # [s] wall
 class FastSim(unittest.TestCase):
 
     def setUp(self):
+        # each test from a running simulator, whichever test ran before it
+        rospy.wait_for_service('/pr2_sim/pause', timeout=TIMEOUT)
+        self.assertTrue(rospy.ServiceProxy('/pr2_sim/pause', SetBool)(False).success)
         self.clock = None
         rospy.Subscriber('/clock', Clock, lambda m: setattr(self, 'clock', m.clock.to_sec()))
         start = time.time()
@@ -94,6 +97,8 @@ class FastSim(unittest.TestCase):
         time.sleep(0.3)
         t0 = self.clock
         time.sleep(0.5)
+        # (the simulator publishes nothing while paused: the step below is the positive control,
+        # the clock after it exactly one step past t0 shows no time passed in the pause)
         self.assertEqual(self.clock, t0, 'time moved while paused')
         self.assertTrue(step().success)
         start = time.time()
