@@ -71,25 +71,31 @@ class RvizConfig(unittest.TestCase):
         # the table arrives once state_display has called get_model_info: 9 points, 9 labels
         self.wait_markers('the 9 trained states', lambda a: find(a, 'pb_panel', 4) is not None and len(
             find(a, 'pb_panel', 4).points) == 9 and find(a, 'pb_labels', 8) is not None)
+        # start at l500_phi30 (where the learning node starts; another test may have moved p): the
+        # trajectory so far, n0 points (a LINE_STRIP of one point is deleted: 1)
+        start = self.set_p(label='l500_phi30')
+        before = self.wait_markers('p at l500_phi30', lambda a: 'p = [%.3f, %.3f]' % start in text_of(a))
+        n0 = max(1, len(find(before, 'pb_panel', 5).points))
         # move p: two trained states, a point between them, then back to the initial state
         a, b = table['l300_phi0'], table['l700_phi60']
         path = [self.set_p(label='l300_phi0'), self.set_p(p=[0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]),
                 self.set_p(label='l700_phi60'), self.set_p(label='l500_phi30')]
         self.assertEqual(path[-1], table['l500_phi30'])
-        # the learning node started at l500_phi30, so the trajectory holds 1 + 4 points
-        arr = self.wait_markers('a 5-point trajectory', lambda a: find(a, 'pb_panel', 5) is not None and len(
-            find(a, 'pb_panel', 5).points) == 5)
+        # each new p adds a point: n0 + 4
+        arr = self.wait_markers('a %d-point trajectory' % (n0 + 4), lambda a: find(a, 'pb_panel', 5) is not None and
+                                len(find(a, 'pb_panel', 5).points) == n0 + 4)
         traj = find(arr, 'pb_panel', 5)
         self.assertEqual(traj.type, Marker.LINE_STRIP)
         self.assertEqual(traj.header.frame_id, 'base_link')
-        # the trajectory ends where it started (back at l500_phi30), and its first and last points
-        # sit on the table point of l500_phi30 (same panel mapping, 3 mm further out of the panel)
+        # the path ends where it started (back at l500_phi30): its point before the path and its
+        # last sit on the table point of l500_phi30 (same panel mapping, 3 mm further out of the panel)
         pts = find(arr, 'pb_panel', 4).points
         k = info.labels.index('l500_phi30')
-        for q in (traj.points[0], traj.points[-1]):
+        first = traj.points[n0 - 1]
+        for q in (first, traj.points[-1]):
             self.assertAlmostEqual(q.y, pts[k].y, delta=1e-9)
             self.assertAlmostEqual(q.z, pts[k].z, delta=1e-9)
-        self.assertGreater(math.hypot(traj.points[1].y - traj.points[0].y, traj.points[1].z - traj.points[0].z), 0.02,
+        self.assertGreater(math.hypot(traj.points[n0].y - first.y, traj.points[n0].z - first.z), 0.02,
                            'p moved between trained states but the plot did not')
         cur = find(arr, 'pb_panel', 6)
         self.assertEqual(cur.action, Marker.ADD)
@@ -114,7 +120,7 @@ class RvizConfig(unittest.TestCase):
         self.model_info()
         p0 = self.set_p(label='l500_phi30')
         before = self.wait_markers('p at l500_phi30', lambda a: 'p = [%.3f, %.3f]' % p0 in text_of(a))
-        n_before = len(find(before, 'pb_panel', 5).points)
+        n_before = max(1, len(find(before, 'pb_panel', 5).points))  # one point: a deleted LINE_STRIP
         pub = rospy.Publisher('/tbnpb/grasping_state', GraspingState, queue_size=5)
         deadline = time.time() + WAIT
         while pub.get_num_connections() == 0 and time.time() < deadline:
@@ -122,13 +128,16 @@ class RvizConfig(unittest.TestCase):
         self.assertGreater(pub.get_num_connections(), 0, 'state_display does not subscribe /tbnpb/grasping_state')
         for p in ([float('nan'), 0.0], [0.1, 0.2, 0.3], [], [float('inf'), 1.0]):
             pub.publish(GraspingState(p=p, nearest_label='bad', update_mode='p'))
-        time.sleep(1.0)
-        # still publishing, nothing of the bad states shown
-        arr = self.wait_markers('markers after the bad states', lambda a: True)
-        self.assertEqual(len(find(arr, 'pb_panel', 5).points), n_before)
+        # then a good state on the same topic (queue 5, in order): once it is shown, state_display
+        # has taken in the bad ones before it, and only the good one added a point
+        good = tuple(v + 0.05 for v in p0)
+        pub.publish(GraspingState(p=list(good), nearest_label='good', update_mode='p'))
+        arr = self.wait_markers('the good state after the bad ones', lambda a: 'p = [%.3f, %.3f]' % good in text_of(a))
+        self.assertEqual(len(find(arr, 'pb_panel', 5).points), n_before + 1, 'a bad state added a point')
         text = text_of(arr)
-        self.assertIn('p = [%.3f, %.3f]' % p0, text)
+        self.assertIn('nearest good', text)
         self.assertNotIn('bad', text)
+        self.set_p(label='l500_phi30')  # the learning node's p shown again
 
     def test_3_screenshot(self):
         self.model_info()
