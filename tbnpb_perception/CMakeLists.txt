@@ -7,8 +7,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-set(ROS_DEPS roscpp nodelet nodelet_topic_tools pluginlib dynamic_reconfigure sensor_msgs geometry_msgs std_msgs
-             visualization_msgs tf2 tf2_ros tf2_geometry_msgs pcl_conversions tbnpb_msgs)
+set(ROS_DEPS roscpp nodelet nodelet_topic_tools pluginlib dynamic_reconfigure diagnostic_updater sensor_msgs
+             geometry_msgs std_msgs visualization_msgs tf2 tf2_ros tf2_geometry_msgs pcl_conversions tbnpb_msgs)
 find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
 find_package(PCL REQUIRED COMPONENTS common filters segmentation search kdtree)
 find_package(Eigen3 REQUIRED)
@@ -35,8 +35,9 @@ target_link_libraries(tbnpb_perception_core PUBLIC ${PCL_COMMON_LIBRARIES} ${PCL
                                                    ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES})
 target_compile_options(tbnpb_perception_core PRIVATE ${PERCEPTION_FLAGS})
 
-# The ROS side: PointCloud2 views, tf output and the four nodelets.
-add_library(tbnpb_perception_nodelets src/ros/cloud_bridge.cpp src/ros/tip_output.cpp src/ros/color_filter_nodelet.cpp
+# The ROS side: PointCloud2 views, tf output, the diagnostics and the four nodelets.
+add_library(tbnpb_perception_nodelets src/ros/cloud_bridge.cpp src/ros/tip_output.cpp src/ros/input_diagnostics.cpp
+                                      src/ros/color_filter_nodelet.cpp
                                       src/ros/euclidean_clustering_nodelet.cpp src/ros/tool_tip_centroid_nodelet.cpp
                                       src/ros/tool_tip_detector_nodelet.cpp)
 target_include_directories(tbnpb_perception_nodelets SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})

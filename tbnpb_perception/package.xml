@@ -13,6 +13,7 @@
   <depend>nodelet_topic_tools</depend>
   <depend>pluginlib</depend>
   <depend>dynamic_reconfigure</depend>
+  <depend>diagnostic_updater</depend>
   <depend>sensor_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>std_msgs</depend>
@@ -29,6 +30,7 @@
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>rosgraph</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

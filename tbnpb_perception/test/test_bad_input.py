@@ -13,6 +13,7 @@ import dynamic_reconfigure.client
 import rospy
 import rostest
 import tf2_ros
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PointStamped, TransformStamped
 from sensor_msgs import point_cloud2
 from sensor_msgs.msg import PointCloud2, PointField
@@ -24,6 +25,7 @@ XYZ = [PointField('x', 0, PointField.FLOAT32, 1), PointField('y', 4, PointField.
        PointField('z', 8, PointField.FLOAT32, 1)]
 XYZRGB = XYZ + [PointField('rgb', 12, PointField.FLOAT32, 1)]
 RED = struct.unpack('f', struct.pack('I', 0xff000000 | 230 << 16 | 30 << 8 | 40))[0]
+DETECTOR = '/tool_tip/detector'  # its diagnostics: status "tool_tip/detector: input", hardware id the name
 
 
 def blob(n=300, centre=(0.0, 0.0, 1.0), radius=0.02, seed=1):
@@ -48,6 +50,8 @@ class TestBadInput(unittest.TestCase):
         # A moving frame with a live transform, for the extrapolation case.
         cls.broadcaster = tf2_ros.TransformBroadcaster()
         cls.tf_timer = rospy.Timer(rospy.Duration(0.05), cls.send_moving_frame)
+        cls.diag = []  # (wall time of arrival, DiagnosticStatus) of the detector's status
+        cls.diag_sub = rospy.Subscriber('/diagnostics', DiagnosticArray, cls.on_diagnostics, queue_size=50)
         deadline = time.time() + cls.timeout
         while cls.pub.get_num_connections() == 0 and time.time() < deadline:
             time.sleep(0.1)
@@ -56,6 +60,27 @@ class TestBadInput(unittest.TestCase):
     def on_tip(cls, msg):
         with cls.lock:
             cls.received.append(msg)
+
+    @classmethod
+    def on_diagnostics(cls, msg):
+        with cls.lock:
+            cls.diag.extend((time.time(), s) for s in msg.status if s.name == DETECTOR[1:] + ': input')
+
+    def wait_status(self, predicate, since):
+        """The first status of the detector that arrived after `since` (wall time) for which
+        predicate(status, values) holds, and its values."""
+        deadline = time.time() + self.timeout
+        last = None
+        while time.time() < deadline:
+            with self.lock:
+                seen = [s for t, s in self.diag if t >= since]
+            for s in seen:
+                last = s
+                values = {kv.key: kv.value for kv in s.values}
+                if predicate(s, values):
+                    return s, values
+            time.sleep(0.1)
+        self.fail('no detector diagnostics as expected within %.0f s; the last: %r' % (self.timeout, last))
 
     @classmethod
     def send_moving_frame(cls, _event):
@@ -147,6 +172,46 @@ class TestBadInput(unittest.TestCase):
                             restore=lambda: client.update_configuration(valid))
         self.send(blob(seed=2))
         self.expect_tip('a good cloud after the parameters were fixed')
+
+    def test_diagnostics(self):
+        """/diagnostics counts each refused cloud by its reason, WARN for the report after it, OK
+        again once good clouds come, ERROR while the parameters are invalid."""
+        self.assertGreater(self.pub.get_num_connections(), 0, 'the detector never subscribed to /bad/points')
+        status, before = self.wait_status(lambda s, v: True, time.time())
+        self.assertEqual(status.hardware_id, DETECTOR)
+        for reason, cloud in (('empty cloud', lambda: self.send([], width=0, height=0)),
+                              ('no transform', lambda: self.send(blob(), frame='no_such_frame'))):
+            key = 'refused: ' + reason
+            sent = time.time()
+            cloud()
+            status, values = self.wait_status(lambda s, v: int(v[key]) > int(before[key]), sent)
+            self.assertEqual(int(values[key]), int(before[key]) + 1, values)
+            self.assertEqual(status.level, DiagnosticStatus.WARN, status.message)
+            self.assertIn('1 of 1 clouds refused', status.message)
+            self.assertIn(reason, values['last refusal'])
+            before = values
+        # good clouds again: OK, a tip counted, its age in the values
+        good = time.time()
+        self.send(blob(seed=4))
+        self.expect_tip('a good cloud after the refused ones')
+        status, values = self.wait_status(
+            lambda s, v: s.level == DiagnosticStatus.OK and int(v['published: tip']) > int(before['published: tip']),
+            good)
+        self.assertGreaterEqual(float(values['age of the last tip [s]']), 0.0)
+        self.assertEqual(values['refused: empty cloud'], before['refused: empty cloud'])
+        # invalid parameters: ERROR until they are fixed
+        client = dynamic_reconfigure.client.Client(DETECTOR, timeout=self.timeout)
+        changed = time.time()
+        client.update_configuration({'v_min': 0.9, 'v_max': 0.1})
+        try:
+            status, values = self.wait_status(lambda s, v: s.level == DiagnosticStatus.ERROR, changed)
+            self.assertIn('invalid parameters', status.message)
+            self.assertNotEqual(values['invalid parameters'], '')
+        finally:
+            client.update_configuration({'v_min': 0.4, 'v_max': 1.0})  # the config's
+        fixed = time.time()
+        status, values = self.wait_status(lambda s, v: v['invalid parameters'] == '', fixed)
+        self.assertNotEqual(status.level, DiagnosticStatus.ERROR, status.message)
 
 
 if __name__ == '__main__':

@@ -3,7 +3,7 @@
 // -> ~output geometry_msgs/PointStamped in ~target_frame (default base_link, tf2 at the cloud's stamp, waiting at
 // most ~tf_timeout seconds; ~surface_offset moves it that far behind the visible surface along the viewing ray),
 // ~marker (visualization_msgs/Marker) and ~cluster_num (std_msgs/Int32). The dynamic parameters are those of
-// ColorFilter and EuclideanClustering together.
+// ColorFilter and EuclideanClustering together. /diagnostics: InputDiagnostics (the clouds, the tip, refusals).
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -20,6 +20,7 @@
 #include "tbnpb_perception/ToolTipDetectorConfig.h"
 #include "tbnpb_perception/ros/cloud_bridge.h"
 #include "tbnpb_perception/ros/config_params.h"
+#include "tbnpb_perception/ros/input_diagnostics.h"
 #include "tbnpb_perception/ros/lazy_nodelet.h"
 #include "tbnpb_perception/ros/tip_output.h"
 
@@ -29,6 +30,7 @@ class ToolTipDetectorNodelet : public LazyNodelet {
  protected:
   void onInit() override {
     NodeletLazy::onInit();
+    diag_ = std::make_unique<InputDiagnostics>(*nh_, *pnh_, getName(), "tip");
     output_ = TipOutput::fromParams(*pnh_, getName());
     pub_ = advertise<geometry_msgs::PointStamped>(*pnh_, "output", 1);
     marker_pub_ = advertise<visualization_msgs::Marker>(*pnh_, "marker", 1);
@@ -41,8 +43,12 @@ class ToolTipDetectorNodelet : public LazyNodelet {
 
   void subscribe() override {
     sub_ = pnh_->subscribe("input", 1, &ToolTipDetectorNodelet::callback, this, ros::TransportHints().tcpNoDelay());
+    diag_->setSubscribed(true);
   }
-  void unsubscribe() override { sub_.shutdown(); }
+  void unsubscribe() override {
+    sub_.shutdown();
+    diag_->setSubscribed(false);
+  }
 
   void configure(const ToolTipDetectorConfig& config) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -56,28 +62,33 @@ class ToolTipDetectorNodelet : public LazyNodelet {
       invalid_ = e.what();
       NODELET_ERROR("rejected parameters: %s; nothing is published until they are fixed", e.what());
     }
+    diag_->setInvalidParameters(invalid_);
   }
 
   void callback(const sensor_msgs::PointCloud2::ConstPtr& msg) {
     // lock step: the frame is acknowledged on every way out, with the tip when one went out
     tbnpb_msgs::LockStepAcker::Scope processed(cloud_ack_, msg->header.stamp);
+    diag_->received();
     TipResult result;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (!invalid_.empty()) {
         NODELET_WARN_THROTTLE(5.0, "invalid parameters (%s): nothing published", invalid_.c_str());
+        diag_->refused(InputDiagnostics::Refusal::kInvalidParameters, invalid_);
         return;
       }
       CloudView view;
       std::string why;
       if (!makeView(*msg, &view, &why)) {
         NODELET_WARN_THROTTLE(5.0, "ignoring the cloud in frame '%s': %s", msg->header.frame_id.c_str(), why.c_str());
+        diag_->refused(InputDiagnostics::Refusal::kBadFormat, why);
         return;
       }
       try {
         result = detector_.detect(view);
       } catch (const std::invalid_argument& e) {
         NODELET_WARN_THROTTLE(5.0, "detection failed: %s", e.what());
+        diag_->refused(InputDiagnostics::Refusal::kBadFormat, e.what());
         return;
       }
     }
@@ -87,18 +98,24 @@ class ToolTipDetectorNodelet : public LazyNodelet {
       case TipStatus::kEmptyCloud:
       case TipStatus::kNoFinitePoint:
         NODELET_WARN_THROTTLE(5.0, "ignoring the cloud: %s", toString(result.status));
+        diag_->refused(result.status == TipStatus::kEmptyCloud ? InputDiagnostics::Refusal::kEmptyCloud
+                                                               : InputDiagnostics::Refusal::kNoFinitePoint,
+                       toString(result.status));
         return;
       default:
         NODELET_INFO_THROTTLE(10.0, "no tool tip: %s (%zu points passed the filter)", toString(result.status),
                               result.num_filtered);
+        diag_->nothingFound(toString(result.status));
         if (num_pub_.getNumSubscribers() > 0) publishNum(result);
         return;
     }
     std::string why;
     if (!output_->publish(msg->header, result, pub_, marker_pub_, getName(), &why)) {
       NODELET_WARN_THROTTLE(5.0, "tip not published: %s", why.c_str());
+      diag_->refused(InputDiagnostics::Refusal::kNoTransform, why);
       return;
     }
+    diag_->published();
     processed.passOn("tip");
     if (num_pub_.getNumSubscribers() > 0) publishNum(result);
   }
@@ -110,6 +127,7 @@ class ToolTipDetectorNodelet : public LazyNodelet {
   }
 
   std::mutex mutex_;  // the detector's parameters and buffers, shared by the config and cloud callbacks
+  std::unique_ptr<InputDiagnostics> diag_;
   ToolTipDetector detector_;
   std::string invalid_;
   std::unique_ptr<TipOutput> output_;
