@@ -38,6 +38,18 @@ class StateDisplayAlone(unittest.TestCase):
         """The first MarkerArray after now that satisfies cond; fails after WAIT."""
         return self.markers.wait(what, cond, WAIT)
 
+    def next_markers(self, n, what):
+        """The next n MarkerArrays (state_display publishes at 5 Hz, so the last is at least
+        (n - 1) / 5 s after now)."""
+        seen = []
+
+        def count(arr):  # the wait looks at the latest array more than once: each counts once
+            if not seen or seen[-1] is not arr:
+                seen.append(arr)
+            return len(seen) >= n
+        self.wait_markers(what, count)
+        return seen
+
     def state(self, p, label='s1'):
         return GraspingState(p=p, nearest_label=label, nearest_distance=0.25, buffered_samples=3,
                              buffer_capacity=20, updater_active=False, update_mode='p', update_count=7,
@@ -72,12 +84,17 @@ class StateDisplayAlone(unittest.TestCase):
         cur = find(arr, 'pb_panel', 6)
         self.assertAlmostEqual(cur.pose.position.z - arr.markers[0].pose.position.z, traj.points[-1].z, delta=1e-9)
 
-        # bad states: a 2-D p after 3-D ones, NaN, empty; none is shown
+        # bad states: a 2-D p after 3-D ones, NaN, empty; none is shown in the next markers
         for p in ([1.0, 2.0], [float('nan'), 0.0, 1.0], []):
             self.state_pub.publish(self.state(p, label='bad'))
-        time.sleep(0.5)
-        arr = self.wait_markers('markers after bad states', lambda a: True)
-        self.assertIn('p = [0.400, -0.400, 5.000]', text_of(arr))
+        for arr in self.next_markers(3, 'markers after bad states'):
+            self.assertIn('p = [0.400, -0.400, 5.000]', text_of(arr))
+            self.assertNotIn('bad', text_of(arr))
+        # then a good state on the same topic (in order): shown, so the bad ones were taken in
+        self.state_pub.publish(self.state([0.5, -0.5, 5.0], label='good'))
+        arr = self.wait_markers('the good state after the bad ones', lambda a: 'p = [0.500, -0.500, 5.000]' in
+                                text_of(a))
+        self.assertIn('nearest good', text_of(arr))
         self.assertNotIn('bad', text_of(arr))
 
     def test_2_tip_error(self):
@@ -99,9 +116,13 @@ class StateDisplayAlone(unittest.TestCase):
         self.assertEqual((target.pose.position.x, target.pose.position.z), (0.7, 1.5))
         # a non-finite estimate is skipped: the error stays the one of the last good estimate
         self.tip_pubs['estimated'].publish(PointStamped(header=base, point=Point(float('nan'), 0.0, 0.0)))
-        time.sleep(0.3)
-        arr = self.wait_markers('markers after a NaN tip', lambda a: True)
-        self.assertIn('tip error 12.3 mm vs ground truth', text_of(arr))
+        for arr in self.next_markers(3, 'markers after a NaN tip'):
+            self.assertIn('tip error 12.3 mm vs ground truth', text_of(arr))
+        # then a good estimate on the same topic (in order), 20.0 mm from the ground truth: shown,
+        # so the NaN one was taken in before it
+        self.tip_pubs['estimated'].publish(PointStamped(header=base, point=Point(0.8, -0.1, 1.5923)))
+        self.wait_markers('the good estimate after the NaN one', lambda a: 'tip error 20.0 mm vs ground truth' in
+                          text_of(a))
         # tips older than ~max_tip_age (1 s) are not compared
         arr = self.wait_markers('no tip error', lambda a: 'no tips to compare' in text_of(a))
 
