@@ -19,7 +19,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch)
 
   # Python unit tests (pytest, JUnit results counted by catkin_test_results).
-  foreach(t test_package_list test_robot_model test_junit test_collection test_timeseries test_recipe test_pb_map
+  foreach(t test_package_list test_robot_model test_junit test_collection test_timeseries test_recipe test_pb_map test_files
             test_state_display)
     catkin_run_tests_target("pytest" ${t} "pytest-${t}.xml"
       COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/${t}.py \

@@ -192,5 +192,10 @@ def summary_header(title, seed, extra=''):
             (title, seed, commit(), datetime.datetime.utcnow().strftime('%Y-%m-%d %H:%M'), extra))
 
 
+def metres(mm):
+    """A figure in mm as metres, for summary.json (its keys say _m)."""
+    return mm / 1000.0
+
+
 def verdict(ok):
     return 'met' if ok else '**missed**'

@@ -45,4 +45,8 @@ def run(session, args, out):
         'sample %d' % n if n is not None else 'no sample of the run',
         ' (target: within %d: %s)' % (PRECISE_SAMPLES, common.verdict(back)) if precise else '')
     text += '\nThe push: %s.\n\n![control error](control_error.png)\n' % (push or 'not applied')
-    return ok, text
+    figures = {'control_error_mean_m': {k: common.metres(fig[k]) for k, _ in adapt_push.PHASES},
+               'paper_m': {k: common.metres(PAPER[k]) for k, _ in adapt_push.PHASES},
+               'adapted_target_m': common.metres(target), 'adapted_target_met': bool(fig['adapted'] <= target),
+               'under_50mm_from_sample': n, 'push': push or None}
+    return ok, text, figures

@@ -118,7 +118,19 @@ def aggregate(results, args, out):
     if not ok_p:
         text += '\n' + why_p_missed(p, common.load_profile(args.profile))
     text += '\n![control error](control_error.png)\n'
-    return ok_p and ok_ratio, text
+    figures = {'start': START, 'truth': TRUTH, 'ratio_w_to_p_other_posture': ratio, 'ratio_target': TARGET_RATIO,
+               'ratio_target_met': bool(ok_ratio),
+               'p_adapted_target_m': common.metres(t_adapted), 'p_other_target_m': common.metres(t_other),
+               'p_targets_met': bool(ok_p)}
+    for k, run in (('p', p), ('W', w)):
+        figures['update_' + k] = {
+            'initial_control_error_m': common.metres(run['initial_mm']),
+            'after_20_samples_control_error_mean_m': common.metres(run['adapted_mm']),
+            'other_posture_control_error_mean_m': common.metres(run['other_mm']), 'samples': run['samples'],
+            'paper_after_20_samples_m': common.metres(PAPER[(k, 'adapted')]),
+            'paper_other_posture_m': common.metres(PAPER[(k, 'other')])}
+    figures['paper_initial_m'] = common.metres(PAPER['initial'])
+    return ok_p and ok_ratio, text, figures
 
 
 def why_p_missed(p, profile):

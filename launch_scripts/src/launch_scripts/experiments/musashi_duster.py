@@ -100,4 +100,12 @@ def aggregate(results, args, out):
         seen = '%.1f mm' % seen if math.isfinite(seen) else 'not seen'
         text += '| %s | %.1f mm | %s | %s | %s |\n' % (name, fig[key], seen, paper, tgt)
     text += '\nThe push: %s.\n\n![control error](control_error.png)\n' % (s2['push'] or 'not applied')
-    return all(ok.values()), text
+    keys = [key for key, _, _ in lines]
+    figures = {'grasp': s2['grasp'], 'free_grasp_seed': FREE_GRASP_SEED,
+               'control_error_true_tip_mean_m': {k: common.metres(fig[k]) for k in keys},
+               'control_error_perceived_tip_mean_m': {k: common.metres(
+                   perceived[k] if k in perceived else s2['perceived'].get(k, float('nan'))) for k in keys},
+               'paper_m': {k: common.metres(v) for k, v in PAPER.items()},
+               'target_m': {k: common.metres(v) for k, v in TARGET.items()},
+               'targets_met': {k: bool(v) for k, v in ok.items()}, 'push': s2['push'] or None}
+    return all(ok.values()), text, figures

@@ -81,17 +81,26 @@ def run(session, args, out):
     lines = ['| change | samples after | mean error after >= 20 samples, at rest | in motion | paper | target | '
              '| under 50 mm from |', '|---|---|---|---|---|---|---|---|']
     ok = True
+    figures = {'updater': args.updater, 'changes': []}
     for r in results:
         target = PRECISE_TARGET if args.updater == 'gauss_newton' else r['target']
         good = r['after20_mm'] <= target
         ok &= good
+        figures['changes'].append({
+            'from': r['first'], 'to': r['second'], 'samples_after_change': r['n'],
+            'error_before_change_mean_m': common.metres(r['before_mm']),
+            'error_after_20_samples_at_rest_mean_m': common.metres(r['after20_mm']),
+            'estimates_at_rest': r['at_rest'], 'estimates': r['estimates'],
+            'error_after_20_samples_in_motion_mean_m': common.metres(r['in_motion_mm']),
+            'paper_m': common.metres(r['paper']), 'target_m': common.metres(target), 'target_met': bool(good),
+            'under_50mm_after_change_s': r['t_under_50mm_s']})
         lines.append('| %s -> %s | %d | %.1f mm (%d of %d estimates) | %.1f mm | %.1f mm | <= %.0f mm | %s | '
                      '%.0f s after the change |' % (
                          r['first'], r['second'], r['n'], r['after20_mm'], r['at_rest'], r['estimates'],
                          r['in_motion_mm'], r['paper'], target, common.verdict(good), r['t_under_50mm_s']))
     text = '\n'.join(lines) + '\n\nUpdater: %s. The estimation error before the change (last 5 s): %s.\n' % (
         args.updater, ', '.join('%.1f mm' % r['before_mm'] for r in results))
-    return ok, text
+    return ok, text, figures
 
 
 def mean_mm(errors):

@@ -103,7 +103,7 @@ def analyse(rows):
 
 
 def measure(model, out, name):
-    """(ok, markdown) for one model; writes NAME.png and NAME.csv."""
+    """(ok, markdown, figures) for one model; writes NAME.png and NAME.csv."""
     labels, pca, levels, varying, rho, spread, grows = analyse(read_pb_table(model))
     l_mm, phi, psi = levels['l_tool'], levels['phi_tool'], levels['psi_tool']
     with_psi = 'psi_tool' in varying
@@ -133,7 +133,15 @@ def measure(model, out, name):
                      ', '.join('l %d mm: %.3f' % (k, v) for k, v in sorted(spread.items())),
                      'grows' if grows else 'does **not** grow'))
     text += '\n![PB map](%s.png)\n' % name
-    return ok, text
+    figures = {'model': os.path.basename(model), 'states': len(labels), 'targets_met': bool(ok),
+               'rank_correlation': {k: {'pca1': float(rho[k][0]), 'pca2': float(rho[k][1]), 'best_abs': float(best[k]),
+                                        'target': float(target[k]), 'met': bool(best[k] >= target[k] - 1e-9)}
+                                    for k in varying}}
+    if 'l_tool' in varying and 'phi_tool' in varying:
+        # the distance between the phi 0 and phi 60 states in the PCA plane (PB units), per l_tool
+        figures['phi_spread_pca'] = {'l_tool_%d_mm' % k: float(v) for k, v in sorted(spread.items())}
+        figures['phi_spread_grows_with_l_tool'] = bool(grows)
+    return ok, text, figures
 
 
 def metadata(model):
@@ -172,10 +180,11 @@ def inside_hull(hull, p):
 
 
 def free_grasps_in_stage1(stage1, stage2, out, epochs=100):
-    """(markdown, figure) of where the stage-2 data's free grasps land in the stage-1 PB map."""
+    """(markdown, figures) of where the stage-2 data's free grasps land in the stage-1 PB map
+    (writes pb_map_free_grasps.png)."""
     data = metadata(stage2).get('datasets', '').split(',')[0]
     if not data or not os.path.exists(data):
-        return 'Not measured: the stage-2 data `%s` are not there.\n' % data
+        return 'Not measured: the stage-2 data `%s` are not there.\n' % data, {'not_measured': 'no data ' + data}
     fitted = os.path.join(out, 'free_grasps_in_stage1.tbnpb')
     common.train_model(['--data', data, '--out', fitted, '--fine-tune-from', stage1, '--epochs', str(epochs),
                         '--pb-only-epochs', str(epochs), '--batch', '30', '--seed', '1'])
@@ -196,25 +205,30 @@ def free_grasps_in_stage1(stage1, stage2, out, epochs=100):
             'stage-2 samples of `%s`), in the stage-1 map (the median distance between neighbouring trained '
             'states: %.3f).\n\n| free grasp | nearest stage-1 state | distance | in the trained states\' hull |\n'
             '|---|---|---|---|\n' % (epochs, os.path.basename(data), spacing))
+    figures = {'neighbour_spacing': float(spacing), 'free_grasps': {}}
     for r, xy in zip(free, xyf):
         d = np.linalg.norm(xy1 - xy, axis=1)
         k = int(np.argmin(d))
         text += '| %s | %s | %.3f (%.1f x the spacing) | %s |\n' % (
             r[0], labels[k], d[k], d[k] / spacing, 'inside' if inside_hull(hull, xy) else 'outside')
-    return text + '\n![free grasps in the stage-1 map](pb_map_free_grasps.png)\n'
+        figures['free_grasps'][r[0]] = {'nearest_state': labels[k], 'distance': float(d[k]),
+                                        'inside_hull': bool(inside_hull(hull, xy))}
+    return text + '\n![free grasps in the stage-1 map](pb_map_free_grasps.png)\n', figures
 
 
 def run(_session, args, out):
     profile = common.load_profile(args.profile)
-    ok, text = measure(common.model_path(profile, 'sim'), out, 'pb_map')
+    ok, text, stage1 = measure(common.model_path(profile, 'sim'), out, 'pb_map')
     text = '### Stage 1 (the simulator)\n\n' + text
     try:
         stage2 = common.model_path(profile, 'real')
     except ValueError as e:
         text += '\n### Stage 2 (the real profile, fine-tuned)\n\nNot measured: %s.\n' % e
-        return ok, text
+        return ok, text, {'stage1': stage1, 'stage2': {'not_measured': str(e)}}
     if any(grasps.is_free(r[0]) for r in read_pb_table(stage2)):
-        return ok, text + ('\n### Stage 2: the free grasps among the stage-1 states\n\n' +
-                           free_grasps_in_stage1(common.model_path(profile, 'sim'), stage2, out))
-    ok2, text2 = measure(stage2, out, 'pb_map_stage2')
-    return ok and ok2, text + '\n### Stage 2 (the real profile, fine-tuned)\n\n' + text2
+        text2, free = free_grasps_in_stage1(common.model_path(profile, 'sim'), stage2, out)
+        return ok, text + '\n### Stage 2: the free grasps among the stage-1 states\n\n' + text2, {
+            'stage1': stage1, 'stage2_free_grasps_in_stage1': free}
+    ok2, text2, figures2 = measure(stage2, out, 'pb_map_stage2')
+    return ok and ok2, text + '\n### Stage 2 (the real profile, fine-tuned)\n\n' + text2, {
+        'stage1': stage1, 'stage2': figures2}

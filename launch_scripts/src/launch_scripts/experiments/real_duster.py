@@ -72,4 +72,10 @@ def aggregate(results, args, out):
                  % (s1['initial'], s1['adapted'], max(abs(v) for v in real['joint_offsets'].values()),
                     real['backlash'], real['cloth_length']))
     text += '\n![control error](control_error.png)\n'
-    return ok_s2 and ok_vs, text
+    figures = {'control_error_mean_m': {run: {k: common.metres(f[k]) for k, _ in adapt_push.PHASES}
+                                        for run, f in (('stage2', s2), ('stage1', s1))},
+               'paper_m': {k: common.metres(PAPER[k]) for k, _ in adapt_push.PHASES},
+               'stage2_target_m': common.metres(TARGET), 'stage2_target_met': bool(ok_s2),
+               'stage2_not_above_stage1': bool(ok_vs),
+               'push': {run: results[run]['push'] or None for run in ('stage2', 'stage1')}}
+    return ok_s2 and ok_vs, text, figures
