@@ -1,9 +1,11 @@
-"""Writes results/REPORT.md from the experiments' summaries: python3 -m ... RESULTS NAME..."""
+"""Writes results/REPORT.md from the experiments' summaries, and results/REPORT.json from their
+summary.json files (null for an experiment that wrote none): python3 -m ... RESULTS NAME..."""
+import json
 import os
 import re
 import sys
 
-from launch_scripts.files import write_atomically
+from launch_scripts.files import write_atomically, write_json
 
 from .common import commit
 
@@ -26,6 +28,14 @@ def report(results, names):
         parts.append(text)
     out = os.path.join(results, 'REPORT.md')
     write_atomically(out, lambda f: f.write('\n'.join(parts)))
+    figures = {}
+    for name in names:
+        path = os.path.join(results, name, 'summary.json')
+        figures[name] = None
+        if os.path.exists(path):
+            with open(path) as f:
+                figures[name] = json.load(f)
+    write_json(os.path.join(results, 'REPORT.json'), {'commit': commit(), 'experiments': figures})
     return out
 
 
