@@ -54,6 +54,9 @@ target_compile_options(tool_tip_controller PRIVATE -Wall -Wextra)
 
 add_executable(bench_control bench/bench_control.cpp)
 target_link_libraries(bench_control tbnpb_control_core)
+# the analytic PR2 as the dataset's arm (tbnpb_learning's and tbnpb_kinematics' test support, header only)
+target_include_directories(bench_control SYSTEM PRIVATE ${tbnpb_learning_SOURCE_PREFIX}/test/include
+                           ${tbnpb_kinematics_SOURCE_PREFIX}/test/include)
 target_compile_options(bench_control PRIVATE -Wall -Wextra)
 
 install(TARGETS tbnpb_control_core tbnpb_control_ros tool_tip_controller bench_control
@@ -91,11 +94,12 @@ if(CATKIN_ENABLE_TESTING)
   add_custom_command(
     OUTPUT ${TD}/controller_test.tbnpb
     COMMAND ${CMAKE_COMMAND} -E make_directory ${TD}
-    COMMAND ${LEARN}/make_kinematic_dataset --out ${TD}/controller_test.bag --l 0.5 --phi 30 --per-state 3000
+    COMMAND ${LEARN}/make_kinematic_dataset --urdf ${tbnpb_sim_SOURCE_PREFIX}/urdf/pr2_arm.urdf
+            --out ${TD}/controller_test.bag --l 0.5 --phi 30 --per-state 3000
             --centre 0.08,0.114,0.629,-0.341,-0.757,-1.755,0.041 --spread 0.35 --seed 4
     COMMAND ${LEARN}/train --data ${TD}/controller_test.bag --out ${TD}/controller_test.tbnpb --epochs 300
             --hidden-units 64 --hidden-layers 3 --lr 3e-3 --batch 100 --quiet
-    DEPENDS make_kinematic_dataset train)
+    DEPENDS make_kinematic_dataset train ${tbnpb_sim_SOURCE_PREFIX}/urdf/pr2_arm.urdf)
   # A model of the MusashiLarm with the duster (l 0.5 m, phi 0 and 30 deg, psi 0) on its geometric
   # model (wrist at 0) within +-0.35 rad of the working posture, for tbnpb_test's
   # musashi_perception.test: the learning node and the controller need a model file even where

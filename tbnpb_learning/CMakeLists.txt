@@ -11,6 +11,9 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Eigen3 REQUIRED)
 # Eigen runs its large matrix products (training batches) on OpenMP threads.
 find_package(OpenMP REQUIRED)
+# make_kinematic_dataset: the PR2 from the URDF through the shared kinematics (KDL), found by rospack
+find_package(tbnpb_kinematics REQUIRED)
+find_package(roslib REQUIRED)
 
 # The network's GEMMs are the hot path of training, the online update and control: build the
 # core with AVX2 + FMA when this machine has them. x86-64-v3 measured faster here than
@@ -82,16 +85,32 @@ foreach(tool tbnpb_learning_node:learning_node_main train:train_main inspect:ins
   target_compile_options(${exe} PRIVATE ${TBNPB_CORE_FLAGS})
 endforeach()
 
+# libtbnpb_kinematic_data: the kinematic dataset's arm from a URDF (tbnpb_kinematics), for
+# make_kinematic_dataset; kept out of libtbnpb_core, which stays Eigen only.
+add_library(tbnpb_kinematic_data src/urdf_duster_arm.cpp)
+target_include_directories(tbnpb_kinematic_data SYSTEM PRIVATE ${tbnpb_kinematics_INCLUDE_DIRS})
+target_link_libraries(tbnpb_kinematic_data PUBLIC tbnpb_core PRIVATE ${tbnpb_kinematics_LIBRARIES})
+target_compile_options(tbnpb_kinematic_data PRIVATE ${TBNPB_CORE_FLAGS})
+target_include_directories(make_kinematic_dataset SYSTEM PRIVATE ${tbnpb_kinematics_INCLUDE_DIRS}
+                           ${roslib_INCLUDE_DIRS})
+target_link_libraries(make_kinematic_dataset tbnpb_kinematic_data ${tbnpb_kinematics_LIBRARIES} ${roslib_LIBRARIES})
+
+# Test and benchmark support, not installed: the analytic PR2 as the dataset's arm (header only,
+# over tbnpb_kinematics' test oracle).
+set(TBNPB_TEST_SUPPORT_INCLUDE ${PROJECT_SOURCE_DIR}/test/include ${tbnpb_kinematics_SOURCE_PREFIX}/test/include)
+
 # Benchmark (rosrun tbnpb_learning bench runs it beside the PyTorch reference).
 add_executable(bench_core bench/bench_core.cpp)
 target_link_libraries(bench_core tbnpb_core)
+target_include_directories(bench_core SYSTEM PRIVATE ${TBNPB_TEST_SUPPORT_INCLUDE})
 target_compile_options(bench_core PRIVATE ${TBNPB_CORE_FLAGS})
 
 add_executable(schedule_study bench/schedule_study.cpp)
 target_link_libraries(schedule_study tbnpb_core)
+target_include_directories(schedule_study SYSTEM PRIVATE ${TBNPB_TEST_SUPPORT_INCLUDE})
 target_compile_options(schedule_study PRIVATE ${TBNPB_CORE_FLAGS})
 
-install(TARGETS tbnpb_core tbnpb_learning_ros tbnpb_learning_node train inspect make_kinematic_dataset bench_core schedule_study
+install(TARGETS tbnpb_core tbnpb_learning_ros tbnpb_kinematic_data tbnpb_learning_node train inspect make_kinematic_dataset bench_core schedule_study
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
@@ -116,6 +135,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(tbnpb_core_test test/core_test.cpp test/model_io_test.cpp test/dataset_test.cpp
                    test/updater_test.cpp)
   target_link_libraries(tbnpb_core_test tbnpb_core)
+  target_include_directories(tbnpb_core_test SYSTEM PRIVATE ${TBNPB_TEST_SUPPORT_INCLUDE})
   target_compile_options(tbnpb_core_test PRIVATE ${TBNPB_CORE_FLAGS})
   target_compile_definitions(tbnpb_core_test PRIVATE TBNPB_TEST_DATA="${PROJECT_SOURCE_DIR}/test/data")
 
@@ -126,7 +146,18 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(tbnpb_learning_bag_io_test test/bag_io_test.cpp)
   target_link_libraries(tbnpb_learning_bag_io_test tbnpb_learning_ros)
+  target_include_directories(tbnpb_learning_bag_io_test SYSTEM PRIVATE ${TBNPB_TEST_SUPPORT_INCLUDE})
   target_compile_options(tbnpb_learning_bag_io_test PRIVATE ${TBNPB_CORE_FLAGS})
+
+  # The dataset's arm from the URDF against the analytic PR2 (tbnpb_sim's URDF: a test dependency).
+  find_package(tbnpb_sim REQUIRED)
+  set(PR2_URDF ${tbnpb_sim_SOURCE_PREFIX}/urdf/pr2_arm.urdf)
+  catkin_add_gtest(tbnpb_learning_urdf_arm_test test/urdf_duster_arm_test.cpp)
+  target_link_libraries(tbnpb_learning_urdf_arm_test tbnpb_kinematic_data ${tbnpb_kinematics_LIBRARIES})
+  target_include_directories(tbnpb_learning_urdf_arm_test SYSTEM PRIVATE ${TBNPB_TEST_SUPPORT_INCLUDE}
+                             ${tbnpb_kinematics_INCLUDE_DIRS})
+  target_compile_options(tbnpb_learning_urdf_arm_test PRIVATE ${TBNPB_CORE_FLAGS})
+  target_compile_definitions(tbnpb_learning_urdf_arm_test PRIVATE TBNPB_PR2_URDF="${PR2_URDF}")
 
   # Test data built with the package's own tools: a kinematic-duster dataset (CSV and bag) and a
   # small model trained on it, for the node's rostest.
@@ -134,8 +165,9 @@ if(CATKIN_ENABLE_TESTING)
   add_custom_command(
     OUTPUT ${TD}/kinematic.csv ${TD}/kinematic.bag
     COMMAND ${CMAKE_COMMAND} -E make_directory ${TD}
-    COMMAND make_kinematic_dataset --out ${TD}/kinematic.csv --out ${TD}/kinematic.bag --per-state 150 --seed 3
-    DEPENDS make_kinematic_dataset)
+    COMMAND make_kinematic_dataset --urdf ${PR2_URDF} --out ${TD}/kinematic.csv --out ${TD}/kinematic.bag
+            --per-state 150 --seed 3
+    DEPENDS make_kinematic_dataset ${PR2_URDF})
   add_custom_command(
     OUTPUT ${TD}/small.tbnpb
     COMMAND train --data ${TD}/kinematic.bag --out ${TD}/small.tbnpb --epochs 400 --hidden-units 64 --hidden-layers 2

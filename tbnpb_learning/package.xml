@@ -22,7 +22,11 @@
   <depend>diagnostic_updater</depend>
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
+  <depend>tbnpb_kinematics</depend>
+  <depend>roslib</depend>
+  <exec_depend>tbnpb_sim</exec_depend>  <!-- make_kinematic_dataset's default URDF -->
   <test_depend>rostest</test_depend>
+  <test_depend>tbnpb_sim</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>python3-numpy</test_depend>
 </package>

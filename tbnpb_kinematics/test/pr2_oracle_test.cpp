@@ -140,3 +140,27 @@ TEST(Pr2Oracle, KdlEqualsTheOracle) {
   }
   RecordProperty("worst_tip_difference_m", std::to_string(worst));
 }
+
+TEST(Pr2Oracle, ForwardKinematicsByHand) {
+  Pr2ArmGeometry arm;
+  arm.torso_lift = 0.0;
+  const double reach = 0.1 + 0.4 + 0.321 + 0.18;
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
+  Eigen::Vector3d t = arm.toolFrame(q).translation();
+  EXPECT_NEAR(t.x(), -0.05 + reach, 1e-12);
+  EXPECT_NEAR(t.y(), -0.188, 1e-12);
+  EXPECT_NEAR(t.z(), 0.739675, 1e-12);
+  q[3] = -M_PI / 2;  // elbow up
+  t = arm.toolFrame(q).translation();
+  EXPECT_NEAR(t.x(), 0.45, 1e-12);
+  EXPECT_NEAR(t.z(), 0.739675 + 0.501, 1e-12);
+  // stick straight ahead at phi 0, hanging cloth 0.1 below its end
+  q.setZero();
+  Eigen::Vector3d tip = arm.dusterTip(q, 0.5, 0.0);
+  EXPECT_NEAR(tip.x(), -0.05 + reach + 0.5, 1e-12);
+  EXPECT_NEAR(tip.z(), 0.739675 - 0.1, 1e-12);
+  // phi 90 deg: stick straight down
+  tip = arm.dusterTip(q, 0.5, M_PI / 2);
+  EXPECT_NEAR(tip.x(), -0.05 + reach, 1e-12);
+  EXPECT_NEAR(tip.z(), 0.739675 - 0.5 - 0.1, 1e-12);
+}

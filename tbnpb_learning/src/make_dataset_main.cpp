@@ -1,5 +1,5 @@
-// rosrun tbnpb_learning make_kinematic_dataset: samples the analytic PR2 + rigid duster (the
-// method's geometric simulator) into a CSV and/or bag dataset.
+// rosrun tbnpb_learning make_kinematic_dataset: samples the PR2 of the URDF + rigid duster (the
+// method's geometric simulator; kinematics through tbnpb_kinematics) into a CSV and/or bag dataset.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -7,8 +7,12 @@
 #include <string>
 #include <vector>
 
+#include <ros/package.h>
+
+#include "tbnpb_kinematics/tree_kinematics.h"
 #include "tbnpb_learning/bag_io.h"
 #include "tbnpb_learning/kinematic_duster.h"
+#include "tbnpb_learning/urdf_duster_arm.h"
 
 using namespace tbnpb;
 
@@ -16,11 +20,12 @@ namespace {
 
 const char* kHelp = R"(usage: rosrun tbnpb_learning make_kinematic_dataset --out D.csv|D.bag [options]
 
-Samples joint angles uniformly within the PR2 right arm's limits and records the tip of a rigid
-duster (stick of l_tool at phi_tool in the gripper, cloth 0.1 m below its end) for every grasp
-of the grid. Labels are l<mm>_phi<deg>.
+Samples joint angles uniformly within the PR2 right arm's limits (the URDF's) and records the
+tip of a rigid duster (stick of l_tool at phi_tool in the gripper, cloth 0.1 m below its end)
+for every grasp of the grid. Labels are l<mm>_phi<deg>.
 
   --out PATH          .csv or .bag (repeat --out to write both)
+  --urdf PATH         the PR2's URDF (default: tbnpb_sim's urdf/pr2_arm.urdf, found by rospack)
   --per-state N       samples per grasping state (default 1000: the paper's 9000 for 9 states)
   --l LIST            stick lengths [m], comma separated (default 0.3,0.5,0.7)
   --phi LIST          holding angles [deg] (default 0,30,60)
@@ -56,7 +61,8 @@ int main(int argc, char** argv) {
   uint64_t seed = 1;
   double fraction = 1.0, spread = 0.3;
   std::vector<double> centre;
-  Pr2ArmGeometry arm;
+  double torso_lift = 0.3;
+  std::string urdf_path;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -76,8 +82,10 @@ int main(int argc, char** argv) {
       ls = list(v, 1.0);
     else if (a == "--phi")
       phis = list(v, M_PI / 180.0);
+    else if (a == "--urdf")
+      urdf_path = v;
     else if (a == "--torso")
-      arm.torso_lift = std::atof(v.c_str());
+      torso_lift = std::atof(v.c_str());
     else if (a == "--fraction")
       fraction = std::atof(v.c_str());
     else if (a == "--centre")
@@ -95,7 +103,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "make_kinematic_dataset: need --out, --per-state >= 1 and 0 < --fraction <= 1 (--help)\n");
     return 2;
   }
+  if (urdf_path.empty()) {
+    const std::string sim = ros::package::getPath("tbnpb_sim");
+    if (sim.empty()) {
+      std::fprintf(stderr, "make_kinematic_dataset: rospack does not find tbnpb_sim: give --urdf (--help)\n");
+      return 2;
+    }
+    urdf_path = sim + "/urdf/pr2_arm.urdf";
+  }
   try {
+    const DusterArm arm = pr2DusterArm(tbnpb_kinematics::readFile(urdf_path), torso_lift);
     const Dataset d = kinematicDusterDataset(arm, ls, phis, per_state, seed, fraction, centre, spread);
     for (const auto& o : outs) {
       if (o.size() > 4 && o.compare(o.size() - 4, 4, ".bag") == 0)

@@ -9,6 +9,7 @@
 
 #include "tbnpb_learning/bag_io.h"
 #include "tbnpb_learning/kinematic_duster.h"
+#include "tbnpb_learning_test/pr2_duster_arm.h"
 
 using namespace tbnpb;
 
@@ -17,7 +18,7 @@ std::string tmp(const std::string& name) { return "/tmp/" + name + "_" + std::to
 }  // namespace
 
 TEST(BagIo, RoundTrip) {
-  const Dataset d = kinematicDusterDataset(Pr2ArmGeometry(), {0.3, 0.5}, {0.0}, 5, 2);
+  const Dataset d = kinematicDusterDataset(tbnpb_learning_test::analyticPr2DusterArm(), {0.3, 0.5}, {0.0}, 5, 2);
   const std::string path = tmp("roundtrip");
   writeBag(d, path);
   const Dataset r = readDataset(path);

@@ -7,6 +7,7 @@
 #include "tbnpb_learning/mlp.h"
 #include "tbnpb_learning/model.h"
 #include "tbnpb_learning/pca.h"
+#include "tbnpb_learning_test/pr2_duster_arm.h"
 
 using namespace tbnpb;
 
@@ -99,40 +100,33 @@ TEST(Pca, RecoversTheMainAxis) {
   EXPECT_EQ(one.components.col(1).norm(), 0.0);
 }
 
-TEST(KinematicDuster, ForwardKinematicsByHand) {
-  Pr2ArmGeometry arm;
-  arm.torso_lift = 0.0;
-  const double reach = 0.1 + 0.4 + 0.321 + 0.18;
-  VectorD q = VectorD::Zero(7);
-  Eigen::Vector3d t = arm.toolFrame(q).translation();
-  EXPECT_NEAR(t.x(), -0.05 + reach, 1e-12);
-  EXPECT_NEAR(t.y(), -0.188, 1e-12);
-  EXPECT_NEAR(t.z(), 0.739675, 1e-12);
-  q[3] = -M_PI / 2;  // elbow up
-  t = arm.toolFrame(q).translation();
-  EXPECT_NEAR(t.x(), 0.45, 1e-12);
-  EXPECT_NEAR(t.z(), 0.739675 + 0.501, 1e-12);
-  // stick straight ahead at phi 0, hanging cloth 0.1 below its end
-  q.setZero();
-  Eigen::Vector3d tip = arm.dusterTip(q, 0.5, 0.0);
-  EXPECT_NEAR(tip.x(), -0.05 + reach + 0.5, 1e-12);
-  EXPECT_NEAR(tip.z(), 0.739675 - 0.1, 1e-12);
-  // phi 90 deg: stick straight down
-  tip = arm.dusterTip(q, 0.5, M_PI / 2);
-  EXPECT_NEAR(tip.x(), -0.05 + reach, 1e-12);
-  EXPECT_NEAR(tip.z(), 0.739675 - 0.5 - 0.1, 1e-12);
-  EXPECT_EQ(graspLabel(0.5, M_PI / 6), "l500_phi30");
-}
+TEST(KinematicDuster, GraspLabel) { EXPECT_EQ(graspLabel(0.5, M_PI / 6), "l500_phi30"); }
 
 TEST(KinematicDuster, DatasetWithinLimits) {
-  const Dataset d = kinematicDusterDataset(Pr2ArmGeometry(), {0.3, 0.7}, {0.0, M_PI / 3}, 50, 7);
+  const DusterArm arm = tbnpb_learning_test::analyticPr2DusterArm();
+  const Dataset d = kinematicDusterDataset(arm, {0.3, 0.7}, {0.0, M_PI / 3}, 50, 7);
   EXPECT_EQ(d.size(), 200);
   EXPECT_EQ(d.labels, (std::vector<std::string>{"l300_phi0", "l300_phi60", "l700_phi0", "l700_phi60"}));
   for (int i = 0; i < 7; ++i) {
-    EXPECT_GE(d.U.row(i).minCoeff(), Pr2ArmGeometry::kLower[i]);
-    EXPECT_LE(d.U.row(i).maxCoeff(), Pr2ArmGeometry::kUpper[i]);
+    EXPECT_GE(d.U.row(i).minCoeff(), arm.lower[i]);
+    EXPECT_LE(d.U.row(i).maxCoeff(), arm.upper[i]);
   }
-  EXPECT_EQ(d.joint_names.size(), 7u);
+  EXPECT_EQ(d.joint_names, arm.joint_names);
+  EXPECT_EQ(d.frame_id, "base_link");
+  // every sample's tip is the arm's
+  for (int k = 0; k < d.size(); k += 37) {
+    const int state = d.state[k];  // the labels' order above: l outer, phi inner
+    const double l = state < 2 ? 0.3 : 0.7, phi = state % 2 ? M_PI / 3 : 0.0;
+    EXPECT_NEAR((d.X.col(k) - arm.tip(d.U.col(k), l, phi)).norm(), 0.0, 1e-12) << "sample " << k;
+  }
+  // an arm without ranges, or a centre of the wrong size
+  DusterArm bad = arm;
+  bad.upper.pop_back();
+  EXPECT_THROW(kinematicDusterDataset(bad, {0.5}, {0.0}, 1, 1), std::invalid_argument);
+  bad = arm;
+  bad.upper[4] = INFINITY;
+  EXPECT_THROW(kinematicDusterDataset(bad, {0.5}, {0.0}, 1, 1), std::invalid_argument);
+  EXPECT_THROW(kinematicDusterDataset(arm, {0.5}, {0.0}, 1, 1, 1.0, {0.1, 0.2}), std::invalid_argument);
 }
 
 int main(int argc, char** argv) {
