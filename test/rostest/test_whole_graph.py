@@ -39,6 +39,7 @@ from tbnpb_msgs.srv import ApplyDisturbance, EstimateToolTip, GetModelInfo
 ESTIMATION_BOUND = 0.060  # [m]
 CONTROL_BOUND = 0.070  # [m]
 SAMPLES = 20
+TRUE_GRASP, INITIAL_PB = 'l500_phi60', 'l500_phi30'  # whole_graph.test: the tool held, where p starts
 
 
 class WholeGraph(unittest.TestCase):
@@ -49,6 +50,13 @@ class WholeGraph(unittest.TestCase):
         cls.s.wait_ready(timeout=120.0)
         cls.targets = cls.s.targets(cycles=20)
         cls.k = 0
+
+    def setUp(self):
+        # Each test from the graph's start, whichever ran before it (unittest runs them in name
+        # order; each must pass alone): the tool re-seated at the grasp whole_graph.test holds
+        # (a push may have slipped it), p back where the learning node starts, an empty buffer.
+        self.s.set_grasp(TRUE_GRASP)
+        self.s.set_pb(INITIAL_PB)
 
     def run_until_samples(self, n, timeout=400.0):
         """Run the duster task until n more samples were collected; the time it started [s]."""
@@ -62,7 +70,8 @@ class WholeGraph(unittest.TestCase):
         return t0
 
     def errors_between(self, t0, t1):
-        return [e for t, e in self.s.estimation.snapshot() if t0 <= t <= t1]
+        # every estimate, at rest or not (Session.estimation rows: t, error, tip at rest)
+        return [r[1] for r in self.s.estimation.snapshot() if t0 <= r[0] <= t1]
 
     def assert_adapts(self, t_change, what, must_halve=True):
         self.run_until_samples(SAMPLES)
@@ -78,10 +87,12 @@ class WholeGraph(unittest.TestCase):
             self.assertLess(e1, 0.5 * e0, '%s: the error did not fall (%.1f -> %.1f mm)' % (what, 1e3 * e0, 1e3 * e1))
 
     def test_1_estimation_recovers_after_a_grasp_change(self):
-        # p starts at l500_phi30, the tool is held at l500_phi60 from the start
+        # p starts at l500_phi30, the tool is held at l500_phi60 (setUp)
         self.assert_adapts(rospy.Time.now().to_sec(), 'grasp l500_phi30 -> l500_phi60')
 
     def test_2_the_action_moves_the_tip_to_targets(self):
+        # with p adapted to the grasp held (as in test_1, here from setUp's start)
+        self.run_until_samples(SAMPLES)
         for x in self.targets[:4]:
             state, res, err = self.s.reach(x, settle=0.5)
             self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message if res else 'no result')
