@@ -1,11 +1,14 @@
 #!/usr/bin/python3
 """The ReachToolTip action server against the simulated PR2 holding the duster the model knows."""
 import math
+import threading
+import time
 import unittest
 
 import actionlib
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import Point, PointStamped
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
@@ -20,6 +23,7 @@ TIMEOUT = 20.0  # [s]
 # move: 4 cm on the ground-truth tip.
 TRUTH_TOLERANCE = 0.04
 GRASP = 'l500_phi30'  # the simulator's duster (controller.test), the learning node's initial_label
+NODE = '/tbnpb/controller'  # its diagnostics: "tbnpb/controller: goals", ": inputs", ": model"
 
 
 class Controller(unittest.TestCase):
@@ -37,6 +41,9 @@ class Controller(unittest.TestCase):
             rospy.wait_for_service(name, timeout=TIMEOUT)
         cls.reset_sim = rospy.ServiceProxy('/pr2_sim/reset', Trigger)
         cls.set_pb = rospy.ServiceProxy('/tbnpb/learning/set_parametric_bias', SetParametricBias)
+        cls.diag_lock = threading.Lock()
+        cls.diag = []  # (wall time of arrival, DiagnosticStatus) of the controller's statuses
+        rospy.Subscriber('/diagnostics', DiagnosticArray, cls.on_diagnostics, queue_size=50)
 
     def setUp(self):
         # Each test from the same start, whichever ran before it (unittest runs them in name order;
@@ -57,6 +64,27 @@ class Controller(unittest.TestCase):
         while self.truth is None or self.truth.header.stamp <= after:
             self.assertLess(rospy.Time.now(), deadline, 'no ground-truth tip after the reset')
             rospy.sleep(0.05)
+
+    @classmethod
+    def on_diagnostics(cls, msg):
+        with cls.diag_lock:
+            cls.diag.extend((time.time(), s) for s in msg.status if s.name.startswith(NODE[1:] + ':'))
+
+    def wait_status(self, task, predicate, since, timeout=TIMEOUT):
+        """The first status of the controller's `task` that arrived after `since` (wall time) and satisfies
+        predicate(status, values)."""
+        name = '%s: %s' % (NODE[1:], task)
+        deadline = time.time() + timeout
+        last = None
+        while time.time() < deadline:
+            with self.diag_lock:
+                seen = [s for t, s in self.diag if t >= since and s.name == name]
+            for s in seen:
+                last = s
+                if predicate(s, {kv.key: kv.value for kv in s.values}):
+                    return s, {kv.key: kv.value for kv in s.values}
+            time.sleep(0.1)
+        self.fail('no %r status as expected within %.0f s; the last: %r' % (name, timeout, last))
 
     def current_u(self):
         js = rospy.wait_for_message('/joint_states', JointState, timeout=TIMEOUT)
@@ -120,6 +148,9 @@ class Controller(unittest.TestCase):
             (self.goal(p, constraint='near_reference'), ReachToolTipResult.INVALID_GOAL, 'reference'),
             (self.goal(p, constraint='fixed_joints', joint_weights=[1.0]), ReachToolTipResult.INVALID_GOAL,
              'joint_weights'),
+            # checked against the model's dim(u), not a fixed 7
+            (self.goal(p, constraint='near_reference', reference_command=[0.0] * (len(self.info.joint_names) + 1)),
+             ReachToolTipResult.INVALID_GOAL, "the model's dim(u) is %d" % len(self.info.joint_names)),
         ]
         for g, code, text in cases:
             state, res, status_text = self.run_goal(g)
@@ -178,6 +209,39 @@ class Controller(unittest.TestCase):
         # the paper's 10 x 30 per cycle, re-solved from wherever the arm is: it closes in
         self.assertLess(d, min(0.5 * d0, TRUTH_TOLERANCE + 0.02),
                         'streaming: %.1f mm from the target after 10 s (started %.1f mm)' % (1e3 * d, 1e3 * d0))
+
+    def test_7_diagnostics(self):
+        # /diagnostics: a refused NaN goal counts once and turns the goals' status to WARN for one report
+        start = time.time()
+        _, before = self.wait_status('goals', lambda s, v: True, start)
+        refused = int(before['refused: NaN target'])
+        sent = time.time()
+        state, res, _ = self.run_goal(self.goal(Point(float('nan'), 0, 0)))
+        self.assertEqual(state, actionlib.GoalStatus.ABORTED, res.message)
+        status, values = self.wait_status('goals', lambda s, v: int(v['refused: NaN target']) > refused, sent)
+        self.assertEqual(int(values['refused: NaN target']), refused + 1, values)
+        self.assertEqual(status.level, DiagnosticStatus.WARN, status.message)
+        self.assertIn('1 goals refused', status.message)
+        self.assertIn('NaN', values['last refusal'])
+        self.assertEqual(status.hardware_id, NODE)
+        # nothing refused since: the next report is OK again, the count stays
+        after = time.time()
+        status, values = self.wait_status('goals', lambda s, v: True, after + 0.1)
+        self.assertEqual(status.level, DiagnosticStatus.OK, status.message)
+        self.assertEqual(int(values['refused: NaN target']), refused + 1, values)
+        # the inputs: joint states arriving and fresh, a grasping state received
+        status, values = self.wait_status('inputs', lambda s, v: True, after)
+        self.assertEqual(status.level, DiagnosticStatus.OK, status.message)
+        self.assertGreater(int(values['joint states used']), 0)
+        self.assertGreaterEqual(float(values['joint state age [s]']), 0.0)
+        self.assertLess(float(values['joint state age [s]']), 1.0)
+        self.assertGreater(int(values['grasping states used']), 0)
+        # the model: the file the node loaded, its dim(u) that of the learning node's model
+        status, values = self.wait_status('model', lambda s, v: True, after)
+        self.assertEqual(status.level, DiagnosticStatus.OK, status.message)
+        self.assertEqual(int(values['dim(u)']), len(self.info.joint_names))
+        self.assertGreater(float(values['file age [s]']), 0.0)
+        self.assertEqual(values['reload failures'], '0')
 
 
 if __name__ == '__main__':
