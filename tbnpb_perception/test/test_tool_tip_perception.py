@@ -11,10 +11,14 @@ import rospy
 import rostest
 import tf2_geometry_msgs  # noqa: F401 (registers PointStamped with tf2)
 import tf2_ros
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PointStamped
 
 PKG = 'tbnpb_perception'
 INPUT = '/camera/points'
+# each nodelet's status on /diagnostics and what it publishes
+NODELETS = {'/tool_tip/detector': 'tip', '/tool_tip/color_filter': 'cloud',
+            '/tool_tip/euclidean_clustering': 'cluster', '/tool_tip/centroid': 'tip'}
 
 
 def subscribers_of(topic):
@@ -139,6 +143,35 @@ class TestToolTipPerception(unittest.TestCase):
             for f, c in matched():
                 self.assertEqual(c.header.frame_id, 'base_link')
                 self.assertLess(distance(f.point, c.point), self.chain_tolerance, 'chain and fused tips differ')
+            # while listened to, every nodelet reports on /diagnostics: OK, subscribed, outputs going out
+            since = time.time()
+            statuses = {}
+            lock = threading.Lock()
+
+            def on_diagnostics(msg):
+                with lock:
+                    for st in msg.status:
+                        statuses.setdefault(st.name, []).append((time.time(), st))
+
+            diag = rospy.Subscriber('/diagnostics', DiagnosticArray, on_diagnostics, queue_size=50)
+            try:
+                for name, output in NODELETS.items():
+                    def working():
+                        with lock:
+                            seen = [st for t, st in statuses.get(name[1:] + ': input', []) if t >= since]
+                        for st in seen:
+                            v = {kv.key: kv.value for kv in st.values}
+                            if (st.level == DiagnosticStatus.OK and v['subscribed'] == 'True' and
+                                    int(v['published: ' + output]) > 0 and
+                                    0.0 <= float(v['age of the last %s [s]' % output]) < 1.0):
+                                return st
+                        return None
+                    self.assertTrue(wait_for(working, self.timeout),
+                                    'no OK status of %s with %ss going out on /diagnostics: %r' %
+                                    (name, output, statuses.get(name[1:] + ': input', [(0, None)])[-1][1]))
+                    self.assertEqual(working().hardware_id, name)
+            finally:
+                diag.unregister()
         finally:
             fused.sub.unregister()
             chain.sub.unregister()
