@@ -1,5 +1,7 @@
-// Physics steps per second and real-time factor of the arm + duster (1 kHz), and camera frame
-// times at 640x480 and 320x240, with the real-time factor of physics + camera at 15 Hz; the same
+// Physics steps per second and real-time factor of the arm + duster (1 kHz), the time a step
+// spends in the robot's forward kinematics (every link through KDL, tbnpb_kinematics, as
+// Pr2Sim::step calls it), and camera frame times at 640x480 and 320x240, with the real-time
+// factor of physics + camera at 15 Hz; the same
 // for the MusashiLarm (ODE arm, 15 muscles, duster in the hand, Astra S at 640x480) with
 // --musashi (launch_scripts/scripts/musashi_bench merges it with the conversion's figures).
 // Prints one JSON line.
@@ -89,6 +91,15 @@ int main(int argc, char** argv) {
   auto t0 = Clock::now();
   for (int i = 0; i < steps; ++i) sim.step();
   const double physics_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  // The forward kinematics of one step: every link's pose at the arm's current joint positions.
+  std::vector<double> fk_us;
+  size_t links = 0;
+  for (int run = 0; run < 5; ++run) {
+    const auto a = Clock::now();
+    for (int i = 0; i < 2000; ++i) links += model.forwardKinematics(sim.positions()).size();
+    fk_us.push_back(1e6 * std::chrono::duration<double>(Clock::now() - a).count() / 2000);
+  }
+  std::sort(fk_us.begin(), fk_us.end());
 
   const double vga = medianFrameMs(sim, CameraParams().scaled(640, 480));
   const double qvga = medianFrameMs(sim, CameraParams().scaled(320, 240));
@@ -98,8 +109,9 @@ int main(int argc, char** argv) {
   const double rtf_cam = 1.0 / (1000 * step_s + 15 * vga / 1e3);
   std::printf(
       "{\"bench\": \"tbnpb_sim\", \"physics_steps_per_s\": %.0f, \"physics_real_time_factor\": %.1f, "
+      "\"forward_kinematics_us\": %.2f, \"forward_kinematics_links\": %zu, "
       "\"camera_640x480_ms\": %.2f, \"camera_320x240_ms\": %.2f, \"real_time_factor_with_camera_15hz_640x480\": "
       "%.2f}\n",
-      1.0 / step_s, rtf, vga, qvga, rtf_cam);
+      1.0 / step_s, rtf, fk_us[fk_us.size() / 2], links / 10000, vga, qvga, rtf_cam);
   return 0;
 }
