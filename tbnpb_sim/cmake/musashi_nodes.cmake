@@ -47,4 +47,6 @@ if(CATKIN_ENABLE_TESTING)
   # found here too so that add_rostest exists.)
   find_package(rostest REQUIRED)
   add_rostest(test/musashi_graph.test DEPENDENCIES musashi_sim musashi_bridge musashi_muscle_conversion)
+  add_rostest(test/musashi_diagnostics.test
+              DEPENDENCIES musashi_sim musashi_bridge musashi_muscle_conversion musashi_geometric_sim)
 endif()

@@ -12,7 +12,10 @@
 //             (accepted: there is no time to stop)
 // Parameters  robot_description (or ~robot_description), ~initial_positions, ~l_tool, ~phi_tool,
 //             ~psi_tool, ~tool_frame (l_hand_tool_frame), ~model_frame (base_link), ~hang (0.1 m),
-//             ~publish_rate (10 Hz)
+//             ~publish_rate (10 Hz), ~diagnostic_period [s, wall] (1)
+// Diagnostics /diagnostics: the service calls (rate, age of the last, refused by service), the
+//             grasp in use, the moves made and the joint states published
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PointStamped.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
@@ -21,10 +24,12 @@
 #include <tbnpb_msgs/MoveAndSettle.h>
 #include <tbnpb_msgs/SetGraspState.h>
 
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <mutex>
 
+#include "tbnpb_sim/input_stats.h"
 #include "tbnpb_sim/kinematic_tool.h"
 #include "tbnpb_sim/sim_ros.h"
 
@@ -32,7 +37,7 @@ namespace tbnpb_sim {
 
 class GeometricSimNode {
  public:
-  GeometricSimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  GeometricSimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), diag_(nh, pnh) {
     std::string urdf;
     if (!pnh_.getParam("robot_description", urdf) && !nh_.getParam("robot_description", urdf)) {
       throw std::runtime_error("need the URDF on 'robot_description' (or '~robot_description')");
@@ -73,6 +78,13 @@ class GeometricSimNode {
       std::lock_guard<std::mutex> lock(mutex_);
       publish();
     });
+    double diagnostic_period = 1.0;
+    pnh_.param("diagnostic_period", diagnostic_period, 1.0);
+    if (!(diagnostic_period > 0)) throw std::runtime_error("'~diagnostic_period' must be > 0 [s]");
+    diag_.setHardwareID(ros::this_node::getName());
+    diag_.add("simulator", this, &GeometricSimNode::diagnose);
+    diag_timer_ = nh_.createWallTimer(ros::WallDuration(diagnostic_period),
+                                      [this](const ros::WallTimerEvent&) { diag_.force_update(); });
     std::lock_guard<std::mutex> lock(mutex_);
     publish();
     ROS_INFO("musashi_geometric_sim: %zu joints, a rigid stick in %s, grasp %s", kin_->joints().size(),
@@ -91,6 +103,7 @@ class GeometricSimNode {
       js.position.push_back(q_[static_cast<Eigen::Index>(j)]);
     }
     js_pub_.publish(js);
+    ++joint_states_sent_;
     geometry_msgs::PointStamped p;
     p.header.stamp = now;
     p.header.frame_id = model_frame_;
@@ -105,15 +118,18 @@ class GeometricSimNode {
   }
 
   bool setGrasp(tbnpb_msgs::SetGraspState::Request& req, tbnpb_msgs::SetGraspState::Response& res) {
+    calls_.received();
     if (!req.grasp_name.empty()) {
       res.success = false;
       res.message = "the geometric simulator holds a rigid stick at (l_tool, phi_tool, psi_tool); free grasps like '" +
                     req.grasp_name + "' are the musculoskeletal simulator's";
+      calls_.refused("set_grasp_state", res.message);
       return true;
     }
     if (!req.tool_type.empty() && req.tool_type != "normal") {
       res.success = false;
       res.message = "the geometric simulator's tool is a rigid stick (normal), not '" + req.tool_type + "'";
+      calls_.refused("set_grasp_state", res.message);
       return true;
     }
     GraspState g;
@@ -127,11 +143,14 @@ class GeometricSimNode {
       grasp_ = g;
       publish();
       res.message = "grasp set to " + g.label();
+    } else {
+      calls_.refused("set_grasp_state", res.message);
     }
     return true;
   }
 
   bool moveAndSettle(tbnpb_msgs::MoveAndSettle::Request& req, tbnpb_msgs::MoveAndSettle::Response& res) {
+    calls_.received();
     std::string why;
     if (req.joint_names.empty() || req.joint_names.size() != req.positions.size()) {
       why = "need as many positions as joint names (and at least one)";
@@ -157,8 +176,10 @@ class GeometricSimNode {
     if (!why.empty()) {
       res.success = false;
       res.message = "cannot move: " + why;
+      calls_.refused("move_and_settle", res.message);
       return true;
     }
+    ++moves_;
     std::lock_guard<std::mutex> lock(mutex_);
     q_ = q;
     publish();
@@ -193,7 +214,31 @@ class GeometricSimNode {
     return true;
   }
 
+  // ---- diagnostics (a spinner thread, on a wall timer) ----
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    const InputStats::Window w = calls_.window();
+    using diagnostic_msgs::DiagnosticStatus;
+    if (w.refused > 0) {
+      stat.summaryf(DiagnosticStatus::WARN, "%llu of %llu service calls since the last report refused (last: %s)",
+                    static_cast<unsigned long long>(w.refused), static_cast<unsigned long long>(w.received),
+                    w.last_refusal.c_str());
+    } else {
+      stat.summaryf(DiagnosticStatus::OK, "%llu moves", static_cast<unsigned long long>(moves_.load()));
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stat.add("grasp", grasp_.label());
+    }
+    stat.add("moves", moves_.load());
+    stat.add("joint states published", joint_states_sent_.load());
+    calls_.add(stat, w);
+  }
+
   ros::NodeHandle nh_, pnh_;
+  diagnostic_updater::Updater diag_;
+  ros::WallTimer diag_timer_;
+  InputStats calls_{"service call", {"set_grasp_state", "move_and_settle"}};
+  std::atomic<uint64_t> moves_{0}, joint_states_sent_{0};
   std::unique_ptr<tbnpb_kinematics::TreeKinematics> kin_;
   std::unique_ptr<KinematicTool> tool_;
   std::string model_frame_;

@@ -3,10 +3,12 @@
 //
 // Service     ~joint_to_muscle (tbnpb_msgs/JointToMuscle)
 // Parameters  ~robot_description (or robot_description): the URDF; ~margin [m]: the pre-tension
-//             margin (default MuscleParams().margin, > 0)
+//             margin (default MuscleParams().margin, > 0); ~diagnostic_period [s, wall] (1)
+// Publishes   /diagnostics: the conversions (rate, age of the last, refused by reason)
 //
 // Bad input (unknown or repeated joint, sizes, NaN, an angle outside the limits) gets
 // success=false and the mapping's sentence, with the muscle fields empty.
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
 #include <tbnpb_msgs/JointToMuscle.h>
 
@@ -18,13 +20,14 @@
 #include <string>
 
 #include "tbnpb_kinematics/tree_kinematics.h"
+#include "tbnpb_sim/input_stats.h"
 #include "tbnpb_sim/musashi_muscles.h"
 
 namespace tbnpb_sim {
 
 class MuscleConversionNode {
  public:
-  MuscleConversionNode(ros::NodeHandle nh, ros::NodeHandle pnh) {
+  MuscleConversionNode(ros::NodeHandle nh, ros::NodeHandle pnh) : diag_(nh, pnh) {
     std::string urdf;
     if (!pnh.getParam("robot_description", urdf) && !nh.getParam("robot_description", urdf)) {
       throw std::runtime_error("need the MusashiLarm's URDF on 'robot_description' (or '~robot_description')");
@@ -41,7 +44,15 @@ class MuscleConversionNode {
     } catch (const std::exception& e) {
       throw std::runtime_error(std::string("cannot build the muscle model from the URDF: ") + e.what());
     }
+    double diagnostic_period = 1.0;
+    pnh.param("diagnostic_period", diagnostic_period, 1.0);
+    if (!(diagnostic_period > 0)) throw std::runtime_error("'~diagnostic_period' must be > 0 [s]");
     server_ = pnh.advertiseService("joint_to_muscle", &MuscleConversionNode::convert, this);
+    diag_.setHardwareID(ros::this_node::getName());
+    diag_.add("conversions", this, &MuscleConversionNode::diagnose);
+    // forced on a wall timer: the updater's own schedule is in ROS time, which stops with /clock
+    diag_timer_ = nh.createWallTimer(ros::WallDuration(diagnostic_period),
+                                     [this](const ros::WallTimerEvent&) { diag_.force_update(); });
     ROS_INFO("musashi_muscle_conversion: %zu muscles over %zu joints, margin %.2f mm, on %s", geometry_->size(),
              geometry_->kinematics().joints().size(), margin * 1e3, server_.getService().c_str());
   }
@@ -50,8 +61,10 @@ class MuscleConversionNode {
   // ros::spin's single thread only: the mapping keeps scratch buffers (not thread-safe).
   bool convert(tbnpb_msgs::JointToMuscle::Request& req, tbnpb_msgs::JointToMuscle::Response& res) {
     std::string why;
+    calls_.received();
     if (!mapping_->convert(req.joint_names, req.joint_angles, lengths_, why)) {
       ++refused_;
+      calls_.refused(reason(why), why);
       ROS_WARN_THROTTLE(2.0, "musashi_muscle_conversion: refused a conversion (%llu so far): %s",
                         static_cast<unsigned long long>(refused_), why.c_str());
       res.success = false;
@@ -64,6 +77,36 @@ class MuscleConversionNode {
     return true;
   }
 
+  // The reason counted for one of JointMuscleMapping::convert's sentences.
+  static std::string reason(const std::string& why) {
+    if (why.find("unknown joint") != std::string::npos || why.find("named twice") != std::string::npos)
+      return "unknown or repeated joint";
+    if (why.find("NaN") != std::string::npos) return "NaN or Inf";
+    if (why.find("outside its limits") != std::string::npos) return "beyond the limits";
+    return "sizes";
+  }
+
+  // ros::spin's thread, on a wall timer.
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    const InputStats::Window w = calls_.window();
+    using diagnostic_msgs::DiagnosticStatus;
+    if (w.refused > 0) {
+      stat.summaryf(DiagnosticStatus::WARN, "%llu of %llu conversions since the last report refused (last: %s)",
+                    static_cast<unsigned long long>(w.refused), static_cast<unsigned long long>(w.received),
+                    w.last_refusal.c_str());
+    } else if (w.total_received == 0) {
+      stat.summaryf(DiagnosticStatus::OK, "no conversion asked for on %s yet", server_.getService().c_str());
+    } else {
+      stat.summaryf(DiagnosticStatus::OK, "converting at %.1f Hz", w.rate);
+    }
+    stat.add("service", server_.getService());
+    stat.add("muscles", geometry_->size());
+    calls_.add(stat, w);
+  }
+
+  diagnostic_updater::Updater diag_;
+  ros::WallTimer diag_timer_;
+  InputStats calls_{"conversion", {"unknown or repeated joint", "sizes", "NaN or Inf", "beyond the limits"}};
   std::unique_ptr<tbnpb_kinematics::TreeKinematics> kinematics_;
   std::unique_ptr<MuscleGeometry> geometry_;
   std::unique_ptr<JointMuscleMapping> mapping_;  // refers to *geometry_

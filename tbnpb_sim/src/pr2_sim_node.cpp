@@ -7,9 +7,14 @@
 //             tbnpb_sim/ground_truth/grasp_state (tbnpb_msgs/GraspState), tbnpb_sim/tool_markers
 //             (the duster for rviz), /clock with use_sim_time
 // Services    ~set_grasp_state, ~apply_disturbance, ~reset, ~pause (std_srvs/SetBool), ~step
+// Diagnostics /diagnostics every ~diagnostic_period [s, wall] (1): the arm commands (rate, age,
+//             refused by reason, clamped) and the simulation (simulated time, the real-time factor
+//             reached, joint-state rate, refused service calls, moves that did not settle, push
+//             waits timed out, lock-step time-outs)
 // Lock step   with /use_sim_time and /tbnpb/lock_step true, joint_states and the cloud go out only
 //             when the nodes acknowledging them on /lock_step/ack have processed the last ones
 //             (tbnpb_sim/lock_step.h; ~lock_step_timeout [s, wall] bounds the wait for one node)
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PointStamped.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
@@ -24,12 +29,14 @@
 #include <trajectory_msgs/JointTrajectory.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <mutex>
 #include <thread>
 
 #include "tbnpb_msgs/LockStepAck.h"
+#include "tbnpb_sim/input_stats.h"
 #include "tbnpb_sim/lock_step.h"
 #include "tbnpb_sim/pr2_sim.h"
 #include "tbnpb_sim/settle.h"
@@ -39,7 +46,7 @@ namespace tbnpb_sim {
 
 class Pr2SimNode {
  public:
-  Pr2SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  Pr2SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), diag_(nh, pnh) {
     std::string urdf;
     if (!pnh_.getParam("robot_description", urdf) && !nh_.getParam("robot_description", urdf)) {
       throw std::runtime_error("need the URDF on 'robot_description' (or '~robot_description')");
@@ -124,6 +131,16 @@ class Pr2SimNode {
       gate_ = std::make_unique<LockStepGate>(timeout);
       ack_sub_ = nh_.subscribe("/lock_step/ack", 100, &Pr2SimNode::onAck, this, ros::TransportHints().tcpNoDelay());
     }
+    double diagnostic_period = 1.0;
+    pnh_.param("diagnostic_period", diagnostic_period, 1.0);
+    if (!(diagnostic_period > 0)) throw std::runtime_error("'~diagnostic_period' must be > 0 [s]");
+    diag_.setHardwareID(ros::this_node::getName());
+    diag_.add("arm commands", this, &Pr2SimNode::diagnoseCommands);
+    diag_.add("simulation", this, &Pr2SimNode::diagnoseSimulation);
+    diag_last_ = PaceClock::now();
+    // forced on a wall timer: the updater's own schedule is in ROS time, which stops with /clock
+    diag_timer_ = nh_.createWallTimer(ros::WallDuration(diagnostic_period),
+                                      [this](const ros::WallTimerEvent&) { diag_.force_update(); });
     ROS_INFO("pr2_sim: %s control, %s duster (l %.2f m, phi %.0f deg), camera %dx%d at %.0f Hz, %s",
              sp.control_mode.c_str(), g.tool_type.c_str(), g.l_tool, g.phi_tool * 180 / M_PI, w, h, cam_rate,
              sim_time_ ? (gate_ ? "simulated time in lock step" : "simulated time") : "wall time");
@@ -141,6 +158,7 @@ class Pr2SimNode {
         paused = paused_ && pending_steps_ == 0;
         if (!paused) {
           sim_->step();
+          sim_seconds_ = sim_->time();
           if (pending_steps_ > 0) --pending_steps_;
           due = dueNow(false, true);
         }
@@ -197,6 +215,7 @@ class Pr2SimNode {
       if (!is_due) continue;
       const std::vector<std::string> late = gate_->wait(input);
       if (late.empty()) continue;
+      lock_step_timeouts_ += late.size();
       std::string names;
       for (const auto& n : late) names += (names.empty() ? "" : ", ") + n;
       ROS_WARN(
@@ -229,6 +248,7 @@ class Pr2SimNode {
         js.velocity.push_back(sim_->velocities().at(kv.first));
       }
       js_pub_.publish(js);
+      ++joint_states_sent_;
       if (gate_) gate_->published("joint_states", now.toSec());
     }
     if (due.ground_truth) {
@@ -287,14 +307,91 @@ class Pr2SimNode {
   }
 
   void apply(const Trajectory& t, const char* what) {
+    commands_.received();
     std::lock_guard<std::mutex> lock(mutex_);
     std::string why;
     bool clamped = false;
     if (!sim_->setTrajectory(t, why, &clamped)) {
+      commands_.refused(refusalReason(why), why);
       ROS_WARN_THROTTLE(2.0, "pr2_sim: ignoring a %s: %s", what, why.c_str());
     } else if (clamped) {
+      ++clamped_;
       ROS_WARN_THROTTLE(2.0, "pr2_sim: a %s beyond the joint limits was clamped to them", what);
     }
+  }
+
+  // The reason counted for one of Pr2Sim::setTrajectory's sentences.
+  static std::string refusalReason(const std::string& why) {
+    if (why.find("unknown joint") != std::string::npos) return "unknown joint";
+    if (why.find("NaN") != std::string::npos) return "NaN or Inf";
+    if (why.find("time_from_start") != std::string::npos) return "times";
+    return "sizes";
+  }
+
+  // Counts a service call answered with success false.
+  void refuseCall(const char* service, const std::string& why) {
+    calls_.received();
+    calls_.refused(service, why);
+  }
+
+  // ---- diagnostics (a spinner thread, on a wall timer; never under mutex_) ----
+
+  void diagnoseCommands(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    const InputStats::Window w = commands_.window();
+    using diagnostic_msgs::DiagnosticStatus;
+    if (w.refused > 0) {
+      stat.summaryf(DiagnosticStatus::WARN, "%llu of %llu arm commands since the last report refused (last: %s)",
+                    static_cast<unsigned long long>(w.refused), static_cast<unsigned long long>(w.received),
+                    w.last_refusal.c_str());
+    } else if (w.total_received == 0) {
+      stat.summary(DiagnosticStatus::OK, "no arm command yet: holding the initial posture");
+    } else {
+      stat.summaryf(DiagnosticStatus::OK, "%llu arm commands, the last %.1f s ago",
+                    static_cast<unsigned long long>(w.total_received), w.age);
+    }
+    commands_.add(stat, w);
+    stat.add("clamped to the joint limits", clamped_.load());
+  }
+
+  void diagnoseSimulation(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    const InputStats::Window calls = calls_.window();
+    const auto now = PaceClock::now();
+    const double wall = std::max(1e-3, std::chrono::duration<double>(now - diag_last_).count());
+    const double t = sim_seconds_.load();
+    const double factor = (t - diag_sim_) / wall;
+    const uint64_t js = joint_states_sent_.load(), timeouts = lock_step_timeouts_.load(),
+                   unsettled = not_settled_.load(), push_timeouts = push_timeouts_.load();
+    const bool paused = paused_flag_.load();
+    using diagnostic_msgs::DiagnosticStatus;
+    if (calls.refused > 0) {
+      stat.summaryf(DiagnosticStatus::WARN, "%llu service calls since the last report refused (last: %s)",
+                    static_cast<unsigned long long>(calls.refused), calls.last_refusal.c_str());
+    } else if (push_timeouts > diag_push_timeouts_) {
+      stat.summary(DiagnosticStatus::WARN, "a push was not over within its wall-clock time-out");
+    } else if (timeouts > diag_lock_step_timeouts_) {
+      stat.summaryf(DiagnosticStatus::WARN, "lock step: %llu nodes did not acknowledge in time",
+                    static_cast<unsigned long long>(timeouts - diag_lock_step_timeouts_));
+    } else if (paused) {
+      stat.summaryf(DiagnosticStatus::OK, "paused at %.3f s of simulated time", t);
+    } else {
+      stat.summaryf(DiagnosticStatus::OK, "running at %.2fx real time", factor);
+    }
+    stat.add("simulated time [s]", t);
+    stat.add("real-time factor", factor);
+    stat.add("~real_time_factor", rtf_);
+    stat.add("paused", paused);
+    stat.add("lock step", static_cast<bool>(gate_));
+    stat.add("joint state rate [Hz]", static_cast<double>(js - diag_joint_states_) / wall);
+    stat.add("joint states published", js);
+    stat.add("lock-step time-outs", timeouts);
+    stat.add("moves not settled", unsettled);
+    stat.add("push waits timed out", push_timeouts);
+    calls_.add(stat, calls);
+    diag_last_ = now;
+    diag_sim_ = t;
+    diag_joint_states_ = js;
+    diag_lock_step_timeouts_ = timeouts;
+    diag_push_timeouts_ = push_timeouts;
   }
 
   bool setGrasp(tbnpb_msgs::SetGraspState::Request& req, tbnpb_msgs::SetGraspState::Response& res) {
@@ -307,6 +404,7 @@ class Pr2SimNode {
     std::string why;
     res.success = sim_->setGrasp(g, why);
     res.message = res.success ? "grasp set to " + g.label() + " (" + g.tool_type + ")" : why;
+    if (!res.success) refuseCall("set_grasp_state", why);
     return true;
   }
 
@@ -332,6 +430,7 @@ class Pr2SimNode {
         if (!sim_->model().hasLink(frame)) {
           res.success = false;
           res.message = "unknown frame '" + frame + "' (give the force in a link of the robot, e.g. base_link)";
+          refuseCall("apply_disturbance", res.message);
           return true;
         }
         const Eigen::Vector3d f =
@@ -342,10 +441,12 @@ class Pr2SimNode {
       if (res.success && waitUntil(
                              mutex_, [this] { return pushOver(sim_->duster(), paused_); },
                              pushWaitTimeout(req.duration, rtf_), [] { return ros::ok(); }) == WaitOutcome::kTimedOut) {
+        ++push_timeouts_;
         ROS_WARN("pr2_sim: the push of %.2f s is not over after %.1f s of wall time%s; answering with the grasp now",
-                 req.duration, pushWaitTimeout(req.duration, rtf_), paused_ ? " (paused)" : "");
+                 req.duration, pushWaitTimeout(req.duration, rtf_), paused_flag_.load() ? " (paused)" : "");
       }
     }
+    if (!res.success) refuseCall("apply_disturbance", why);
     std::lock_guard<std::mutex> lock(mutex_);
     const GraspState after = sim_->grasp();
     res.slipped = std::abs(after.l_tool - before.l_tool) > 0.005 || std::abs(after.phi_tool - before.phi_tool) > 0.01;
@@ -358,6 +459,7 @@ class Pr2SimNode {
   bool reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     sim_->reset();
+    sim_seconds_ = sim_->time();
     if (gate_) gate_->reset();
     next_js_ = next_cam_ = next_gt_ = next_clock_ = 0;
     pace_wall0_ = PaceClock::now();
@@ -370,6 +472,7 @@ class Pr2SimNode {
   bool pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     paused_ = req.data;
+    paused_flag_ = paused_;
     // pace from here on: the paused wall time is not simulated time to catch up
     pace_wall0_ = PaceClock::now();
     pace_sim0_ = sim_->time();
@@ -383,6 +486,7 @@ class Pr2SimNode {
     if (!paused_) {
       res.success = false;
       res.message = "not paused: pause first (~pause true)";
+      refuseCall("step", res.message);
       return true;
     }
     pending_steps_ += static_cast<int>(std::lround(step_duration_ / sim_->params().dt));
@@ -398,6 +502,7 @@ class Pr2SimNode {
     if (!(req.move_time > 0 && req.settle_time >= 0 && req.move_time + req.settle_time <= 30.0)) {
       res.success = false;
       res.message = "need move_time > 0, settle_time >= 0 and move_time + settle_time <= 30 s";
+      refuseCall("move_and_settle", res.message);
       return true;
     }
     Trajectory t;
@@ -410,12 +515,15 @@ class Pr2SimNode {
     if (!sim_->setTrajectory(t, why, &clamped)) {
       res.success = false;
       res.message = "cannot move: " + why;
+      refuseCall("move_and_settle", res.message);
       return true;
     }
     const SettleReport settle = stepAndSettle(*sim_, req.move_time + req.settle_time, [&] {
+      sim_seconds_ = sim_->time();
       if (!req.quiet) publishAll(false, /*camera=*/false);
       return ros::ok();
     });
+    if (!settle.settled) ++not_settled_;
     if (req.quiet) publishAll(/*force=*/true, /*camera=*/false);
     // the call ran ahead of the wall clock on purpose: pace from here on, not back to the old schedule
     pace_wall0_ = PaceClock::now();
@@ -452,6 +560,19 @@ class Pr2SimNode {
   ros::Subscriber traj_sub_, target_sub_, ack_sub_;
   std::vector<ros::ServiceServer> srvs_;
   std::unique_ptr<LockStepGate> gate_;  // lock step (null: simulated time waits for nobody)
+
+  // diagnostics: counted without mutex_ (a synchronous move holds it for seconds)
+  diagnostic_updater::Updater diag_;
+  ros::WallTimer diag_timer_;
+  InputStats commands_{"arm command", {"unknown joint", "NaN or Inf", "sizes", "times"}};
+  InputStats calls_{"service call", {"set_grasp_state", "apply_disturbance", "move_and_settle", "step"}};
+  std::atomic<uint64_t> clamped_{0}, joint_states_sent_{0}, lock_step_timeouts_{0}, not_settled_{0}, push_timeouts_{0};
+  std::atomic<double> sim_seconds_{0};  // sim_->time(), readable without mutex_
+  std::atomic<bool> paused_flag_{false};
+  // at the last report (the diagnostics' thread only)
+  PaceClock::time_point diag_last_;
+  double diag_sim_ = 0;
+  uint64_t diag_joint_states_ = 0, diag_lock_step_timeouts_ = 0, diag_push_timeouts_ = 0;
 };
 
 }  // namespace tbnpb_sim
