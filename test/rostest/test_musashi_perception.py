@@ -31,6 +31,7 @@ import rostest
 import yaml
 from geometry_msgs.msg import PointStamped
 from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from launch_scripts import duster_motion
 from tbnpb_msgs.goal_client import GoalClient
@@ -83,6 +84,7 @@ class MusashiPerception(unittest.TestCase):
         cls.estimate = rospy.ServiceProxy('/tbnpb/learning/estimate', EstimateToolTip)
         cls.geometric = GoalClient('/tbnpb/controller/reach', ReachToolTipAction)
         cls.tbnpb = GoalClient('/tbnpb/controller_tbnpb/reach', ReachToolTipAction)
+        cls.command = rospy.Publisher('/musashi/command', JointTrajectory, queue_size=1)
         assert cls.geometric.wait_for_server(WAIT), 'no /tbnpb/controller/reach'
         assert cls.tbnpb.wait_for_server(WAIT), 'no /tbnpb/controller_tbnpb/reach'
         with open(rospy.get_param('~task')) as f:
@@ -93,6 +95,18 @@ class MusashiPerception(unittest.TestCase):
     def grasp(self, g):
         r = self.set_grasp(**g)
         self.assertTrue(r.success, '%s: %s' % (label(g), r.message))
+
+    def hold_at_the_bridge(self, q):
+        """Make the bridge's last command q, its trajectory over. Once any command has been sent (by
+        a test before this one), the bridge re-sends it at 10 Hz and would pull the arm back from
+        where move_and_settle puts it; holding q, it keeps the arm there."""
+        deadline = time.monotonic() + WAIT
+        while self.command.get_num_connections() == 0:
+            self.assertLess(time.monotonic(), deadline, 'the bridge does not subscribe to /musashi/command')
+            rospy.sleep(0.05)
+        self.command.publish(JointTrajectory(joint_names=JOINTS, points=[
+            JointTrajectoryPoint(positions=q, time_from_start=rospy.Duration(0.2))]))
+        rospy.sleep(0.5)  # the 0.2 s trajectory is over: the bridge holds q
 
     def joints(self):
         js = rospy.wait_for_message('/musashi/joint_states', JointState, timeout=WAIT)
@@ -127,12 +141,12 @@ class MusashiPerception(unittest.TestCase):
     # tests
 
     def test_1_perception_against_ground_truth(self):
-        # move_and_settle before anything sends /musashi/command: once the bridge has a command,
-        # it re-sends it at 10 Hz and pulls the arm back from where move_and_settle put it
+        # each posture held at the bridge too (whichever test ran before), then move_and_settle
         errors = {}
         for g in GRASPS:
             self.grasp(g)
             for name, q in POSTURES.items():
+                self.hold_at_the_bridge(q)
                 r = self.move(joint_names=JOINTS, positions=q, move_time=1.5, settle_time=1.5)
                 self.assertTrue(r.success, r.message)
                 self.assertFalse(r.clamped, '%s is within the limits' % name)
