@@ -5,6 +5,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <random>
+#include <sstream>
 
 #include "tbnpb_kinematics/chain_kinematics.h"
 #include "tbnpb_kinematics/rigid_tool.h"
@@ -138,7 +139,9 @@ TEST(Pr2Oracle, KdlEqualsTheOracle) {
     EXPECT_NEAR((t.translation() - oracle.translation()).norm(), 0.0, kTol) << "posture " << i;
     EXPECT_NEAR(tree.linkPose("base_link", qt).translation().z(), Pr2ArmGeometry::kBaseZ, kTol);
   }
-  RecordProperty("worst_tip_difference_m", std::to_string(worst));
+  std::ostringstream text;
+  text << worst;
+  RecordProperty("worst_tip_difference_m", text.str());
 }
 
 TEST(Pr2Oracle, ForwardKinematicsByHand) {
