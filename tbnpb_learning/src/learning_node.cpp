@@ -4,6 +4,8 @@
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -302,7 +304,7 @@ void LearningNode::onCommandVector(const ros::Time& stamp, const VectorD& u) {
   out.point.y = x[1];
   out.point.z = x[2];
   estimate_pub_.publish(out);
-  publishMarkers(x, have_measured_ ? &last_measured_ : nullptr);
+  publishMarkers(u, x, have_measured_ ? &last_measured_ : nullptr);
 }
 
 bool LearningNode::toModelFrame(const geometry_msgs::PointStamped& in, VectorD& x, std::string& why) const {
@@ -423,7 +425,18 @@ void LearningNode::saveAdaptedModel() {
   }
 }
 
-void LearningNode::publishMarkers(const VectorD& estimated, const VectorD* measured) {
+// The predicted tip's covariance at u, J_p Sigma_p J_p^T, from the Gauss-Newton fit's covariance
+// of p (false without one: the SGD modes, or too few samples for a fit).
+bool LearningNode::tipCovariance(const VectorD& u, MatrixD& tip_cov) const {
+  const MatrixD& cov = updater_->pCovariance();
+  if (cov.rows() != updater_->model().dimP() || !cov.allFinite()) return false;
+  MatrixD j, jp;
+  updater_->model().estimate(u, updater_->p(), &j, &jp);
+  tip_cov = jp * cov * jp.transpose();
+  return true;
+}
+
+void LearningNode::publishMarkers(const VectorD& u, const VectorD& estimated, const VectorD* measured) {
   if (marker_pub_.getNumSubscribers() == 0) return;
   visualization_msgs::MarkerArray arr;
   auto sphere = [&](int id, const VectorD& x, float r, float g, float b) {
@@ -461,6 +474,30 @@ void LearningNode::publishMarkers(const VectorD& estimated, const VectorD* measu
     line.points = {a, b};
     arr.markers.push_back(line);
   }
+  // the confidence of the estimate: the 2-sigma ellipsoid of J_p Sigma_p J_p^T around it
+  // (translucent green; removed when the updater gives no covariance)
+  visualization_msgs::Marker ell = sphere(3, estimated, 0.1f, 0.8f, 0.2f);
+  ell.color.a = 0.3f;
+  MatrixD tip_cov;
+  if (tipCovariance(u, tip_cov) && tip_cov.rows() == 3) {
+    const Eigen::Matrix3d c3 = tip_cov;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(c3);
+    Eigen::Matrix3d axes = eig.eigenvectors();
+    if (axes.determinant() < 0) axes.col(2) = -axes.col(2);  // a rotation
+    const Eigen::Quaterniond q(axes);
+    ell.pose.orientation.x = q.x();
+    ell.pose.orientation.y = q.y();
+    ell.pose.orientation.z = q.z();
+    ell.pose.orientation.w = q.w();
+    const Eigen::Vector3d sd = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+    // diameters of 2 sigma each way; at least 2 mm so that rviz draws it
+    ell.scale.x = std::max(4.0 * sd[0], 0.002);
+    ell.scale.y = std::max(4.0 * sd[1], 0.002);
+    ell.scale.z = std::max(4.0 * sd[2], 0.002);
+  } else {
+    ell.action = visualization_msgs::Marker::DELETE;
+  }
+  arr.markers.push_back(ell);
   marker_pub_.publish(arr);
 }
 
@@ -469,14 +506,11 @@ bool LearningNode::estimate(tbnpb_msgs::EstimateToolTip::Request& req, tbnpb_msg
   try {
     const VectorD u = toVector(req.u);
     const VectorD p = req.p.empty() ? updater_->p() : toVector(req.p);
-    MatrixD j, jp;
-    const MatrixD& cov = updater_->pCovariance();
-    const bool with_cov = req.p.empty() && cov.rows() == updater_->model().dimP();
-    const VectorD x = updater_->model().estimate(u, p, &j, with_cov ? &jp : nullptr);
-    if (with_cov) {
-      const MatrixD tip_cov = jp * cov * jp.transpose();
+    MatrixD j, tip_cov;
+    const VectorD x = updater_->model().estimate(u, p, &j);
+    // the covariance is the fit's: of the node's p, not of one given in the request
+    if (req.p.empty() && tipCovariance(u, tip_cov))
       res.tip_covariance.assign(tip_cov.data(), tip_cov.data() + tip_cov.size());  // symmetric: either order
-    }
     res.success = true;
     res.tip.x = x[0];
     res.tip.y = x[1];
