@@ -11,6 +11,7 @@ at rest (the duster task holds each target for its `dwell`, as in the demo; an e
 at rest when the true tip moved less than 3 mm in the 0.3 s before it, launch_scripts.timeseries),
 the in-motion figure (every other estimate) beside it.
 """
+import math
 import os
 import threading
 
@@ -67,13 +68,17 @@ def run(session, args, out):
         before = err[err[:, 0] < t_change, 1] if len(err) else np.array([])
         late = err[err[:, 0] >= t20] if len(err) else np.zeros((0, 3))
         rest, moving = late[late[:, 2] > 0, 1], late[late[:, 2] == 0, 1]
+        # what the updater fits p to: perception's error against the true tip at the same times
+        # (the floor of an estimate fitted to perceived tips, scored on the true one)
+        seen = [perception_error(session, t) for t in late[late[:, 2] > 0, 0]]
+        seen = np.array([e for e in seen if e is not None])
         # the time from the change until the error stays under 50 mm
         above = err[(err[:, 0] >= t_change) & (err[:, 1] >= 0.050), 0] if len(err) else np.array([])
         t50 = (float(above.max()) if len(above) else t_change) - t_change
         results.append(dict(first=first, second=second, paper=paper, target=target, t_change=t_change, t20=t20,
                             t_end=t_end, n=session.collected - n0, before_mm=mean_mm(before),
                             after20_mm=mean_mm(rest), in_motion_mm=mean_mm(moving), at_rest=len(rest),
-                            estimates=len(late), t_under_50mm_s=t50, series=err))
+                            estimates=len(late), perception_mm=mean_mm(seen), t_under_50mm_s=t50, series=err))
     stop.set()
     session.estimation.write_csv(os.path.join(out, 'estimation_error.csv'))
     session.states.write_csv(os.path.join(out, 'grasping_state.csv'))
@@ -100,7 +105,15 @@ def run(session, args, out):
                          r['in_motion_mm'], r['paper'], target, common.verdict(good), r['t_under_50mm_s']))
     text = '\n'.join(lines) + '\n\nUpdater: %s. The estimation error before the change (last 5 s): %s.\n' % (
         args.updater, ', '.join('%.1f mm' % r['before_mm'] for r in results))
+    text += ('Perception against the true tip at the at-rest estimates after 20 samples (what p is fitted to): '
+             '%s.\n' % ', '.join('%.1f mm' % r['perception_mm'] for r in results))
     return ok, text, figures
+
+
+def perception_error(session, t):
+    """|perceived - true tip| [m] at time t (the perceived tip within 0.1 s), or None."""
+    seen, truth = session.perceived.at(t, 0.1), session.truth.at(t)
+    return math.dist(seen, truth) if seen is not None and truth is not None else None
 
 
 def mean_mm(errors):
