@@ -254,6 +254,18 @@ bool ToolTipController::configure(const tbnpb_msgs::ReachToolTipGoal& g, int dim
     why = e.what();
     return false;
   }
+  // the goal's vectors against the loaded model's dim(u)
+  const size_t n = static_cast<size_t>(dim_u);
+  if (c.constraint == Constraint::kNearReference && g.reference_command.size() != n) {
+    why = "near_reference needs a reference_command of dim(u) = " + std::to_string(dim_u) +
+          " values (the model's joints), not " + std::to_string(g.reference_command.size());
+    return false;
+  }
+  if (c.constraint == Constraint::kFixedJoints && !g.joint_weights.empty() && g.joint_weights.size() != n) {
+    why = "joint_weights needs dim(u) = " + std::to_string(dim_u) + " values >= 0 (or none), not " +
+          std::to_string(g.joint_weights.size());
+    return false;
+  }
   if (g.alpha >= 0) c.alpha = g.alpha;
   if (g.gamma_max > 0) c.gamma_max = g.gamma_max;
   if (g.line_search_size > 0) c.line_search = static_cast<int>(g.line_search_size);
@@ -266,7 +278,6 @@ bool ToolTipController::configure(const tbnpb_msgs::ReachToolTipGoal& g, int dim
   c.upper = upper_;
   if (c.lower.size() != dim_u) c.lower = c.upper = VectorD();
   why = c.validate(dim_u);
-  if (!why.empty()) why += " (the model's dim(u) is " + std::to_string(dim_u) + ")";
   return why.empty();
 }
 

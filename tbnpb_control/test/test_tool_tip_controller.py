@@ -150,7 +150,7 @@ class Controller(unittest.TestCase):
              'joint_weights'),
             # checked against the model's dim(u), not a fixed 7
             (self.goal(p, constraint='near_reference', reference_command=[0.0] * (len(self.info.joint_names) + 1)),
-             ReachToolTipResult.INVALID_GOAL, "the model's dim(u) is %d" % len(self.info.joint_names)),
+             ReachToolTipResult.INVALID_GOAL, 'dim(u) = %d values' % len(self.info.joint_names)),
         ]
         for g, code, text in cases:
             state, res, status_text = self.run_goal(g)
