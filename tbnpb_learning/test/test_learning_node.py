@@ -20,6 +20,7 @@ from std_srvs.srv import Trigger
 from tbnpb_msgs.goal_client import GoalClient
 from tbnpb_msgs.msg import GraspingState, ToolTipSample, TrainAction, TrainGoal
 from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, SetParametricBias, UpdateGraspingState
+from visualization_msgs.msg import Marker, MarkerArray
 
 TIMEOUT = 10.0  # [s] per wait: every answer comes in milliseconds
 NS = '/tbnpb/learning/'
@@ -384,6 +385,56 @@ class LearningNode(unittest.TestCase):
         finally:
             client.update_configuration({'mode': 'p'})
             self.wait_state(lambda s: s.update_mode == 'p' and len(s.p_covariance) == 0, 'mode p again')
+
+    def test_6c_the_estimated_tip_marker_shows_its_confidence(self):
+        # rviz: the 2-sigma ellipsoid of J_p Sigma_p J_p^T around the estimated tip (ns
+        # tbnpb_tool_tip, id 3) with the Gauss-Newton updater's covariance; removed without one
+        arrays = []
+        rospy.Subscriber('/tbnpb/markers', MarkerArray, arrays.append)
+        js = rospy.Publisher('/joint_states', JointState, queue_size=10)
+        deadline = rospy.Time.now() + rospy.Duration(TIMEOUT)
+        while js.get_num_connections() == 0 and rospy.Time.now() < deadline:
+            rospy.sleep(0.05)
+        u = self.of_label('l500_phi60', 1)[0][1]
+
+        def confidence_marker():
+            """The id-3 marker of a MarkerArray published after a joint state sent now."""
+            del arrays[:]
+            end = rospy.Time.now() + rospy.Duration(TIMEOUT)
+            while rospy.Time.now() < end:
+                js.publish(JointState(name=list(self.info.joint_names), position=u,
+                                      header=rospy.Header(stamp=rospy.Time.now())))
+                rospy.sleep(0.15)  # past the node's 10 Hz estimate throttle
+                found = [m for a in list(arrays) for m in a.markers if m.ns == 'tbnpb_tool_tip' and m.id == 3]
+                if found:
+                    return found[-1]
+            self.fail('no tip confidence marker on /tbnpb/markers')
+
+        # mode p: no covariance, the marker is removed
+        self.assertEqual(confidence_marker().action, Marker.DELETE)
+        client = ReconfigureClient(NS.rstrip('/'), timeout=TIMEOUT)
+        client.update_configuration({'mode': 'gauss_newton'})
+        try:
+            self.wait_state(lambda s: s.update_mode == 'gauss_newton', 'mode gauss_newton')
+            res = self.update(samples=[self.sample_msg(s) for s in self.of_label('l500_phi60', 20)], reset=False,
+                              run_update=True)
+            self.assertTrue(res.success, res.message)
+            self.wait_state(lambda s: len(s.p_covariance) == 4, 'a 2 x 2 covariance of p')
+            m = confidence_marker()
+            self.assertEqual(m.action, Marker.ADD)
+            self.assertEqual(m.type, Marker.SPHERE)
+            # its diameters are 4 standard deviations along the principal axes of the estimate
+            # service's tip covariance at the same u and p (the 2 mm floor where rviz would draw nothing)
+            cov = np.array(self.estimate(u=u, p=[]).tip_covariance).reshape(3, 3)
+            sd = np.sqrt(np.clip(np.linalg.eigvalsh(cov), 0.0, None))
+            self.assertTrue(np.allclose(sorted([m.scale.x, m.scale.y, m.scale.z]), sorted(np.maximum(4 * sd, 0.002)),
+                                        rtol=1e-6, atol=1e-9), (m.scale, sd))
+            q = np.array([m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z, m.pose.orientation.w])
+            self.assertAlmostEqual(float(np.linalg.norm(q)), 1.0, places=6)
+        finally:
+            client.update_configuration({'mode': 'p'})
+            self.wait_state(lambda s: s.update_mode == 'p' and len(s.p_covariance) == 0, 'mode p again')
+        self.assertEqual(confidence_marker().action, Marker.DELETE)
 
     def test_7_save_state(self):
         # a p other than setUp's, so that the file shows this one was written
