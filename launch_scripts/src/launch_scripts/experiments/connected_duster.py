@@ -49,4 +49,6 @@ def run(session, args, out):
                'paper_m': {k: common.metres(PAPER[k]) for k, _ in adapt_push.PHASES},
                'adapted_target_m': common.metres(target), 'adapted_target_met': bool(fig['adapted'] <= target),
                'under_50mm_from_sample': n, 'push': push or None}
+    if precise:
+        figures.update(under_50mm_samples_target=PRECISE_SAMPLES, under_50mm_target_met=bool(back))
     return ok, text, figures
