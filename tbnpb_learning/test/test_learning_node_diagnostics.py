@@ -8,9 +8,12 @@
 2. Tips are refused and counted: NaN, not newer than the last paired one, and with no command due
    before them; each refusal raises its counter and the report that shows it is WARN or ERROR.
 3. Commands are refused and counted: no points, NaN, a joint missing, sizes that differ.
-4. Service calls refused (save_state without ~state_path, an unknown label) are counted and
+4. Service calls refused (an update of an empty buffer, an unknown label) are counted and
    reported WARN; the model's status names the model file and its age.
 5. With no refusal in a report's window the statuses go back to OK.
+6. The state file the test wrote cut short (learning_node_diagnostics.test, before the node
+   started) was refused at start-up with the reason, reported WARN, and p started from the
+   initial label; the node then writes a whole file over it.
 
 Each test starts from an empty buffer (set_parametric_bias with clear_buffer) and stamps its
 tips after every tip sent before (the node refuses a tip not newer than the last paired one).
@@ -29,7 +32,7 @@ from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from tbnpb_msgs.msg import GraspingState
-from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, SetParametricBias
+from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, SetParametricBias, UpdateGraspingState
 
 WAIT = 10.0  # [s] wall, per wait: reports come every ~diagnostic_period (0.25 s)
 INITIAL_LABEL = 'l500_phi0'
@@ -51,12 +54,21 @@ class LearningNodeDiagnostics(unittest.TestCase):
         cls.lock = threading.Lock()
         cls.reports = {}  # status name -> list of (arrival, DiagnosticStatus)
         cls.state = None
+        cls.first_state = None  # the latched one the node published at start-up
         rospy.Subscriber('/diagnostics', DiagnosticArray, cls.on_diagnostics, queue_size=50)
         rospy.Subscriber('/tbnpb/grasping_state', GraspingState, cls.on_state, queue_size=50)
         cls.command_pub = rospy.Publisher('/tbnpb/command', JointTrajectory, queue_size=50)
         cls.tip_pub = rospy.Publisher('/tbnpb/tool_tip/measured', PointStamped, queue_size=50)
-        for s in ('estimate', 'set_parametric_bias', 'get_model_info', 'save_state'):
+        for s in ('estimate', 'update', 'set_parametric_bias', 'get_model_info', 'save_state'):
             rospy.wait_for_service(cls.ns + s, timeout=WAIT)
+        cls.state_path = rospy.get_param('~state_path')
+        # before any call that persists p (set_parametric_bias in setUp): the start-up's report
+        deadline = time.monotonic() + WAIT
+        while time.monotonic() < deadline and (cls.first_state is None or cls.MODEL not in cls.reports):
+            time.sleep(0.05)
+        with cls.lock:
+            cls.startup_model = cls.reports[cls.MODEL][0][1] if cls.MODEL in cls.reports else None
+        cls.update = rospy.ServiceProxy(cls.ns + 'update', UpdateGraspingState)
         cls.estimate = rospy.ServiceProxy(cls.ns + 'estimate', EstimateToolTip)
         cls.set_pb = rospy.ServiceProxy(cls.ns + 'set_parametric_bias', SetParametricBias)
         cls.save_state = rospy.ServiceProxy(cls.ns + 'save_state', Trigger)
@@ -79,6 +91,8 @@ class LearningNodeDiagnostics(unittest.TestCase):
     def on_state(cls, msg):
         with cls.lock:
             cls.state = msg
+            if cls.first_state is None:
+                cls.first_state = msg
 
     def setUp(self):
         r = self.set_pb(p=[], label=INITIAL_LABEL, clear_buffer=True)
@@ -266,13 +280,13 @@ class LearningNodeDiagnostics(unittest.TestCase):
     # ---- 4. refused service calls, the model file ----
 
     def test_refused_service_calls_counted(self):
-        def save():
-            r = self.save_state()
-            self.assertFalse(r.success, 'save_state without ~state_path succeeded')
-            self.assertIn('state_path', r.message)
+        def update_nothing():
+            r = self.update(samples=[], reset=False, run_update=True)
+            self.assertFalse(r.success, 'an update of an empty buffer succeeded')
+            self.assertIn('buffer is empty', r.message)
 
-        s = self.expect_counted(self.MODEL, 'refused service calls', save, levels=(WARN,))
-        self.assertIn('save_state', self.value(s, 'last refused call'))
+        s = self.expect_counted(self.MODEL, 'refused service calls', update_nothing, levels=(WARN,))
+        self.assertIn('update', self.value(s, 'last refused call'))
 
         def unknown_label():
             r = self.set_pb(p=[], label='no_such_grasp', clear_buffer=False)
@@ -288,7 +302,7 @@ class LearningNodeDiagnostics(unittest.TestCase):
         age = float(self.value(s, 'age of the model file [s]'))
         self.assertAlmostEqual(age, time.time() - os.path.getmtime(path), delta=3.0)
         self.assertEqual(int(self.value(s, 'dim(u)')), len(self.joints))
-        self.assertEqual(self.value(s, 'state file at start-up'), 'no ~state_path: p is not kept across restarts')
+        self.assertEqual(self.value(s, 'state file'), self.state_path)
         self.assertEqual(s.hardware_id, self.ns.rstrip('/'), 'hardware id = node name')
 
     # ---- 5. back to OK ----
@@ -303,6 +317,31 @@ class LearningNodeDiagnostics(unittest.TestCase):
         for name in (self.TIPS, self.COMMANDS, self.MODEL):
             s = self.wait_status(name, lambda s: s.level == OK, 'level OK', after=start)
             self.assertTrue(s.message, name)
+
+    # ---- 6. the state file cut short ----
+
+    def test_cut_short_state_file_refused_at_start_up(self):
+        s = self.startup_model
+        self.assertIsNotNone(s, 'no report of %r at start-up' % self.MODEL)
+        self.assertEqual(s.level, WARN, s.message)
+        self.assertIn('refused at start-up', s.message)
+        self.assertIn('cut short', s.message)
+        self.assertIn(self.state_path, self.value(s, 'state file at start-up'))
+        # p started from the initial label (setUp's answer), not from the file's 0.25, -0.7...
+        self.assertIsNotNone(self.first_state)
+        self.assertEqual(list(self.first_state.p), self.p)
+        # setUp's set_parametric_bias persisted p: a whole file now, which the node reads back
+        r = self.save_state()
+        self.assertTrue(r.success, r.message)
+        with open(self.state_path) as f:
+            text = f.read()
+        self.assertTrue(text.endswith(']\n'), text)
+        line = next(x for x in text.splitlines() if x.startswith('p:'))
+        self.assertEqual([float(v) for v in line[line.index('[') + 1:line.index(']')].split(',')], self.p)
+        # and the model's status no longer reports the refused file
+        after = self.wait_status(self.MODEL, lambda r: 'refused at start-up' not in r.message, 'the refusal cleared',
+                                 after=time.monotonic())
+        self.assertIn('refused at start-up', self.value(after, 'state file at start-up'), 'kept for the record')
 
 
 if __name__ == '__main__':
