@@ -3,13 +3,13 @@
 #include <sys/stat.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <trajectory_msgs/JointTrajectory.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
+#include "tbnpb_kinematics/tree_kinematics.h"
 #include "tbnpb_learning/model_io.h"
 
 namespace tbnpb_control {
@@ -128,17 +128,17 @@ void ToolTipController::readLimits() {
   } else if (!fixed_joints_.empty()) {
     ROS_WARN("tool_tip_controller: '~geometric_fixed_joints' is ignored outside the geometric mode");
   }
-  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
-  if (!urdf) throw std::runtime_error("robot_description is not a valid URDF");
+  // the limits from the shared URDF kinematics (continuous joints: unbounded)
+  const tbnpb_kinematics::TreeKinematics tree(xml);
   const auto& names = model_->joint_names;
   lower_.resize(static_cast<Eigen::Index>(names.size()));
   upper_.resize(lower_.size());
   for (size_t j = 0; j < names.size(); ++j) {
-    const urdf::JointConstSharedPtr joint = urdf->getJoint(names[j]);
-    if (!joint) throw std::runtime_error("the model's joint " + names[j] + " is not in robot_description");
-    const bool bounded = joint->type != urdf::Joint::CONTINUOUS && joint->limits;
-    lower_[static_cast<Eigen::Index>(j)] = bounded ? joint->limits->lower : -INFINITY;
-    upper_[static_cast<Eigen::Index>(j)] = bounded ? joint->limits->upper : INFINITY;
+    const int k = tree.jointIndex(names[j]);
+    if (k < 0)
+      throw std::runtime_error("the model's joint " + names[j] + " is not a movable joint of robot_description");
+    lower_[static_cast<Eigen::Index>(j)] = tree.joints()[static_cast<size_t>(k)].lower;
+    upper_[static_cast<Eigen::Index>(j)] = tree.joints()[static_cast<size_t>(k)].upper;
   }
 }
 
