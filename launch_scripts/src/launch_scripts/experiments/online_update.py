@@ -97,6 +97,7 @@ def run(session, args, out):
             'error_after_20_samples_at_rest_mean_m': common.metres(r['after20_mm']),
             'estimates_at_rest': r['at_rest'], 'estimates': r['estimates'],
             'error_after_20_samples_in_motion_mean_m': common.metres(r['in_motion_mm']),
+            'perception_error_at_rest_after_20_samples_mean_m': common.metres(r['perception_mm']),
             'paper_m': common.metres(r['paper']), 'target_m': common.metres(target), 'target_met': bool(good),
             'under_50mm_after_change_s': r['t_under_50mm_s']})
         lines.append('| %s -> %s | %d | %.1f mm (%d of %d estimates) | %.1f mm | %.1f mm | <= %.0f mm | %s | '
