@@ -10,6 +10,7 @@ trajectory_duration: 2.0  # [s] at least; longer for moves over 1 rad/s
 arrival_tolerance: 0.01   # [rad] the arm has arrived when every joint is this close
 arrival_timeout: 5.0      # [s] beyond the trajectory's duration
 stream_rate: 5.0          # [Hz] of the streaming mode (~target)
+target_timeout: 1.0       # [s] a target not streamed again within this is dropped (not tracked)
 model_check_period: 1.0  # [s] how often the model file is checked for changes
 mode: tbnpb               # or geometric: the baseline (a rigid tool on the URDF, numerical IK)
 geometric_l_tool: 0.5     # [m] the baseline's tool

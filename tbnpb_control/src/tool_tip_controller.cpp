@@ -60,9 +60,11 @@ ToolTipController::ToolTipController(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (mode_ != "tbnpb" && mode_ != "geometric") throw std::runtime_error("'~mode' must be tbnpb or geometric");
   double stream_rate = 5.0;
   pnh_.param("stream_rate", stream_rate, 5.0);
+  pnh_.param("target_timeout", target_timeout_, 1.0);
   if (!(trajectory_duration_ > 0 && goal_tolerance_ > 0 && arrival_tolerance_ > 0 && arrival_timeout_ > 0 &&
-        stream_rate > 0 && rest_velocity_ >= 0 && std::isfinite(rest_velocity_))) {
-    throw std::runtime_error("durations, tolerances and ~stream_rate must be > 0, ~rest_velocity >= 0");
+        stream_rate > 0 && rest_velocity_ >= 0 && std::isfinite(rest_velocity_) && target_timeout_ > 0)) {
+    throw std::runtime_error(
+        "durations, tolerances, ~stream_rate and ~target_timeout must be > 0, ~rest_velocity >= 0");
   }
   if (!pnh_.getParam("geometric_fixed_joints", fixed_joints_) && pnh_.hasParam("geometric_fixed_joints")) {
     throw std::runtime_error("'~geometric_fixed_joints' must map joint names to positions [rad]");
@@ -242,6 +244,7 @@ void ToolTipController::onTarget(const geometry_msgs::PointStamped::ConstPtr& ms
   std::lock_guard<std::mutex> lock(mutex_);
   ++inputs_.targets;
   stream_target_ = *msg;
+  stream_target_received_ = ros::Time::now();
   have_stream_target_ = true;
 }
 
@@ -473,6 +476,8 @@ void ToolTipController::onStream(const ros::TimerEvent&) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!have_stream_target_ || !have_u_ || !have_p_ || server_->isActive()) return;
+    // a target no longer streamed is dropped: it must not pull the arm back after a goal
+    if ((ros::Time::now() - stream_target_received_).toSec() > target_timeout_) return;
     target = stream_target_;
     model = model_;
     u_cur = u_cur_;

@@ -209,6 +209,17 @@ class Controller(unittest.TestCase):
         # the paper's 10 x 30 per cycle, re-solved from wherever the arm is: it closes in
         self.assertLess(d, min(0.5 * d0, TRUTH_TOLERANCE + 0.02),
                         'streaming: %.1f mm from the target after 10 s (started %.1f mm)' % (1e3 * d, 1e3 * d0))
+        # once the target is no longer streamed (~target_timeout 1 s), the arm is left where a
+        # goal puts it: a goal elsewhere is reached and kept, not pulled back to the old target
+        other = self.reachable_target([-0.1, 0.0, 0.1, -0.1, 0.0, 0.1, 0.0])
+        state, res, _ = self.run_goal(self.goal(other, execute=True, iterations=30))
+        self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message)
+        rospy.sleep(3.0)  # several stream periods (5 Hz) after the timeout; the cloth settles
+        t = self.truth.point
+        d_other = math.dist((t.x, t.y, t.z), (other.x, other.y, other.z))
+        # (as test_1: the target reached within TRUTH_TOLERANCE on the true tip)
+        self.assertLess(d_other, TRUTH_TOLERANCE,
+                        'the arm left the goal for the old streamed target: %.1f mm from the goal' % (1e3 * d_other))
 
     def test_7_diagnostics(self):
         # /diagnostics: a refused NaN goal counts once and turns the goals' status to WARN for one report

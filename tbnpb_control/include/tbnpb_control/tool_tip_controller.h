@@ -85,6 +85,7 @@ class ToolTipController {
   VectorD lower_, upper_;
   double trajectory_duration_ = 2.0, goal_tolerance_ = 0.03, arrival_tolerance_ = 0.01, arrival_timeout_ = 5.0;
   double rest_velocity_ = 0.02;  // [rad/s]
+  double target_timeout_ = 1.0;  // [s] a streamed target older than this is no longer tracked
   double speed_ = -1;            // the model joints' largest speed [rad/s]; -1 when not known
   ros::Time last_sent_;          // when the last trajectory went out
   double last_duration_ = 2.0;
@@ -92,6 +93,7 @@ class ToolTipController {
   VectorD u_cur_, p_;
   bool have_u_ = false, have_p_ = false, have_stream_target_ = false;
   geometry_msgs::PointStamped stream_target_;
+  ros::Time stream_target_received_;
   std::string mode_ = "tbnpb", tool_frame_ = "r_gripper_tool_frame";
   RigidTool tool_;
   std::map<std::string, double> fixed_joints_;  // ~geometric_fixed_joints
