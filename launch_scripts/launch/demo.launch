@@ -11,11 +11,19 @@
   <arg name="camera_width" default="640"/>
   <arg name="camera_height" default="480"/>
   <arg name="initial_label" default="l500_phi30" doc="trained state p starts at (empty: the centre of the PB table)"/>
+  <!-- the precise modes by default (the README's "Defaults"); the paper's: mode:=p
+       change_detection:=false controller_direction:=gradient -->
+  <arg name="mode" default="gauss_newton" doc="updater: gauss_newton (p fitted), p (the paper's) or W"/>
+  <arg name="change_detection" default="true" doc="the updater drops the old grasp's samples on a detected change"/>
+  <arg name="controller_direction" default="gauss_newton" doc="the controller's: gauss_newton or gradient (the paper's)"/>
 
   <include file="$(find launch_scripts)/launch/tbnpb_graph.launch">
     <arg name="model_path" value="$(arg model_path)"/>
     <arg name="profile" value="$(arg profile)"/>
     <arg name="initial_label" value="$(arg initial_label)"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="change_detection" value="$(arg change_detection)"/>
+    <arg name="controller_direction" value="$(arg controller_direction)"/>
     <arg name="camera_width" value="$(arg camera_width)"/>
     <arg name="camera_height" value="$(arg camera_height)"/>
   </include>
