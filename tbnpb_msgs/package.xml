@@ -17,9 +17,10 @@
   <!-- include/tbnpb_msgs/lock_step.h -->
   <build_export_depend>roscpp</build_export_depend>
   <exec_depend>roscpp</exec_depend>
-  <!-- goal_client (Python) -->
+  <!-- goal_client, diagnostics_reader (Python) -->
   <exec_depend>rospy</exec_depend>
   <exec_depend>actionlib</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
 
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>

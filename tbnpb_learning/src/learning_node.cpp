@@ -786,33 +786,45 @@ void LearningNode::reconfigure(tbnpb_learning::UpdaterConfig& c, uint32_t) {
 
 // ---- diagnostics ----
 
+LearningNode::InputCounts::Window LearningNode::InputCounts::window(Clock::time_point now) {
+  const Window w{received - reported_received, used - reported_used, refused - reported_refused,
+                 received > 0 ? seconds(now - last) : -1};
+  reported_received = received;
+  reported_used = used;
+  reported_refused = refused;
+  return w;
+}
+
+void LearningNode::InputCounts::add(diagnostic_updater::DiagnosticStatusWrapper& stat, const Window& w, double period,
+                                    const std::string& noun, const char* used_key) const {
+  stat.add("rate [Hz]", static_cast<double>(w.received) / period);
+  stat.add("age of the last " + noun + " [s]", w.age);
+  stat.add("received", received);
+  stat.add(used_key, used);
+  stat.add("refused", refused);
+}
+
 void LearningNode::diagnoseTips(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto now = Clock::now();
   const double period = std::max(1e-3, seconds(now - diag_last_));
-  const uint64_t received = tips_.received - tips_.reported_received, used = tips_.used - tips_.reported_used,
-                 refused = tips_.refused - tips_.reported_refused;
-  const double age = tips_.received > 0 ? seconds(now - tips_.last) : -1;
+  const InputCounts::Window w = tips_.window(now);
   using diagnostic_msgs::DiagnosticStatus;
   if (tips_.received == 0) {
     stat.summary(DiagnosticStatus::WARN, "no tool tip received yet");
-  } else if (received > 0 && used == 0) {
+  } else if (w.received > 0 && w.used == 0) {
     stat.summaryf(DiagnosticStatus::ERROR, "all %llu tips since the last report refused (last: %s)",
-                  static_cast<unsigned long long>(received), tips_.last_refusal.c_str());
-  } else if (refused > 0) {
+                  static_cast<unsigned long long>(w.received), tips_.last_refusal.c_str());
+  } else if (w.refused > 0) {
     stat.summaryf(DiagnosticStatus::WARN, "%llu of %llu tips since the last report refused (last: %s)",
-                  static_cast<unsigned long long>(refused), static_cast<unsigned long long>(received),
+                  static_cast<unsigned long long>(w.refused), static_cast<unsigned long long>(w.received),
                   tips_.last_refusal.c_str());
-  } else if (received == 0) {
-    stat.summaryf(DiagnosticStatus::OK, "no tip since the last report; the last %.1f s ago", age);
+  } else if (w.received == 0) {
+    stat.summaryf(DiagnosticStatus::OK, "no tip since the last report; the last %.1f s ago", w.age);
   } else {
-    stat.summaryf(DiagnosticStatus::OK, "pairing tips at %.1f Hz", static_cast<double>(used) / period);
+    stat.summaryf(DiagnosticStatus::OK, "pairing tips at %.1f Hz", static_cast<double>(w.used) / period);
   }
-  stat.add("rate [Hz]", static_cast<double>(received) / period);
-  stat.add("age of the last tip [s]", age);
-  stat.add("received", tips_.received);
-  stat.add("paired", tips_.used);
-  stat.add("refused", tips_.refused);
+  tips_.add(stat, w, period, "tip", "paired");
   stat.add("refused: not newer than the last", tips_not_newer_);
   stat.add("refused: stale", tips_stale_);
   stat.add("refused: unpaired", tips_unpaired_);
@@ -820,9 +832,6 @@ void LearningNode::diagnoseTips(diagnostic_updater::DiagnosticStatusWrapper& sta
   stat.add("refused: tf", tips_tf_);
   stat.add("last refusal", tips_.last_refusal);
   stat.add("samples collected", samples_collected_);
-  tips_.reported_received = tips_.received;
-  tips_.reported_used = tips_.used;
-  tips_.reported_refused = tips_.refused;
   // the rate window: this is the first task of each report
   diag_last_ = now;
   diag_period_ = period;
@@ -832,30 +841,24 @@ void LearningNode::diagnoseCommands(diagnostic_updater::DiagnosticStatusWrapper&
   std::lock_guard<std::mutex> lock(mutex_);
   const auto now = Clock::now();
   const double period = diag_period_;
-  const uint64_t received = commands_.received - commands_.reported_received,
-                 refused = commands_.refused - commands_.reported_refused;
-  const double age = commands_.received > 0 ? seconds(now - commands_.last) : -1;
+  const InputCounts::Window w = commands_.window(now);
   const bool joint_states = command_source_ == CommandSource::kJointStates;
   const char* what = joint_states ? "joint state" : "command";
   using diagnostic_msgs::DiagnosticStatus;
   if (commands_.received == 0) {
     stat.summaryf(DiagnosticStatus::WARN, "no %s naming the model's joints received yet", what);
-  } else if (refused > 0) {
+  } else if (w.refused > 0) {
     stat.summaryf(DiagnosticStatus::WARN, "%llu of %llu %ss since the last report refused (last: %s)",
-                  static_cast<unsigned long long>(refused), static_cast<unsigned long long>(received), what,
+                  static_cast<unsigned long long>(w.refused), static_cast<unsigned long long>(w.received), what,
                   commands_.last_refusal.c_str());
-  } else if (joint_states && age > pairing_->maxTipAge()) {
+  } else if (joint_states && w.age > pairing_->maxTipAge()) {
     // tips are paired with joint states within ~pairing_tolerance: none can be now
-    stat.summaryf(DiagnosticStatus::WARN, "the last joint state is %.1f s old", age);
+    stat.summaryf(DiagnosticStatus::WARN, "the last joint state is %.1f s old", w.age);
   } else {
-    stat.summaryf(DiagnosticStatus::OK, "receiving %ss at %.1f Hz", what, static_cast<double>(received) / period);
+    stat.summaryf(DiagnosticStatus::OK, "receiving %ss at %.1f Hz", what, static_cast<double>(w.received) / period);
   }
   stat.add("source", commandSourceName(command_source_));
-  stat.add("rate [Hz]", static_cast<double>(received) / period);
-  stat.add(std::string("age of the last ") + what + " [s]", age);
-  stat.add("received", commands_.received);
-  stat.add("used", commands_.used);
-  stat.add("refused", commands_.refused);
+  commands_.add(stat, w, period, what, "used");
   stat.add("refused: wrong sizes", commands_size_);
   stat.add("refused: a joint missing", commands_missing_joint_);
   stat.add("refused: NaN or Inf", commands_non_finite_);
@@ -863,8 +866,6 @@ void LearningNode::diagnoseCommands(diagnostic_updater::DiagnosticStatusWrapper&
   if (joint_states) stat.add("ignored: none of the model's joints", joint_states_foreign_);
   stat.add("last refusal", commands_.last_refusal);
   stat.add("kept for pairing", pairing_->commands());
-  commands_.reported_received = commands_.received;
-  commands_.reported_refused = commands_.refused;
 }
 
 void LearningNode::diagnoseModel(diagnostic_updater::DiagnosticStatusWrapper& stat) {

@@ -26,11 +26,11 @@ import unittest
 
 import rospy
 import rostest
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PointStamped
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
+from tbnpb_msgs.diagnostics_reader import OK, WARN, DiagnosticsReader
 from tbnpb_msgs.msg import GraspingState
 from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, SetParametricBias, UpdateGraspingState
 
@@ -38,7 +38,6 @@ WAIT = 10.0  # [s] wall, per wait: reports come every ~diagnostic_period (0.25 s
 INITIAL_LABEL = 'l500_phi0'
 # the node's float32 network against the same network evaluated at the same input: rounding only
 RESIDUAL_TOLERANCE = 1e-5  # [m]
-OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
 
 
 class LearningNodeDiagnostics(unittest.TestCase):
@@ -52,10 +51,9 @@ class LearningNodeDiagnostics(unittest.TestCase):
         cls.TIPS, cls.COMMANDS, cls.MODEL = (prefix + 'tool tips', prefix + 'commands',
                                              prefix + 'model and grasping state')
         cls.lock = threading.Lock()
-        cls.reports = {}  # status name -> list of (arrival, DiagnosticStatus)
+        cls.diag = DiagnosticsReader(WAIT)
         cls.state = None
         cls.first_state = None  # the latched one the node published at start-up
-        rospy.Subscriber('/diagnostics', DiagnosticArray, cls.on_diagnostics, queue_size=50)
         rospy.Subscriber('/tbnpb/grasping_state', GraspingState, cls.on_state, queue_size=50)
         cls.command_pub = rospy.Publisher('/tbnpb/command', JointTrajectory, queue_size=50)
         cls.tip_pub = rospy.Publisher('/tbnpb/tool_tip/measured', PointStamped, queue_size=50)
@@ -63,11 +61,10 @@ class LearningNodeDiagnostics(unittest.TestCase):
             rospy.wait_for_service(cls.ns + s, timeout=WAIT)
         cls.state_path = rospy.get_param('~state_path')
         # before any call that persists p (set_parametric_bias in setUp): the start-up's report
+        cls.startup_model = cls.diag.first(cls.MODEL, lambda s: True)
         deadline = time.monotonic() + WAIT
-        while time.monotonic() < deadline and (cls.first_state is None or cls.MODEL not in cls.reports):
+        while time.monotonic() < deadline and cls.first_state is None:
             time.sleep(0.05)
-        with cls.lock:
-            cls.startup_model = cls.reports[cls.MODEL][0][1] if cls.MODEL in cls.reports else None
         cls.update = rospy.ServiceProxy(cls.ns + 'update', UpdateGraspingState)
         cls.estimate = rospy.ServiceProxy(cls.ns + 'estimate', EstimateToolTip)
         cls.set_pb = rospy.ServiceProxy(cls.ns + 'set_parametric_bias', SetParametricBias)
@@ -80,12 +77,6 @@ class LearningNodeDiagnostics(unittest.TestCase):
         while time.monotonic() < deadline and (cls.command_pub.get_num_connections() == 0 or
                                                cls.tip_pub.get_num_connections() == 0):
             time.sleep(0.05)
-
-    @classmethod
-    def on_diagnostics(cls, msg):
-        with cls.lock:
-            for s in msg.status:
-                cls.reports.setdefault(s.name, []).append((time.monotonic(), s))
 
     @classmethod
     def on_state(cls, msg):
@@ -103,52 +94,6 @@ class LearningNodeDiagnostics(unittest.TestCase):
         type(self).next_stamp = self.t0 + 10.0
 
     # ---- helpers ----
-
-    def latest(self, name, after=0.0):
-        with self.lock:
-            for arrival, s in reversed(self.reports.get(name, [])):
-                if arrival > after:
-                    return s
-        return None
-
-    def wait_status(self, name, predicate, what, after=0.0):
-        """The first report of `name` arriving after `after` (time.monotonic()) that satisfies
-        predicate(status); fails after WAIT with the last one seen."""
-        deadline = time.monotonic() + WAIT
-        seen = 0
-        while time.monotonic() < deadline:
-            with self.lock:
-                fresh = [s for arrival, s in self.reports.get(name, []) if arrival > after][seen:]
-            for s in fresh:
-                seen += 1
-                if predicate(s):
-                    return s
-            time.sleep(0.02)
-        self.fail('no report of %r with %s within %.0f s; the last: %s' % (name, what, WAIT, self.latest(name)))
-
-    @staticmethod
-    def value(status, key):
-        for kv in status.values:
-            if kv.key == key:
-                return kv.value
-        raise AssertionError('no %r in %r: %s' % (key, status.name, [kv.key for kv in status.values]))
-
-    def count(self, name, key):
-        """The counter `key` in the latest report of `name` (waiting for the first one)."""
-        s = self.latest(name) or self.wait_status(name, lambda s: True, 'any report')
-        return int(self.value(s, key))
-
-    def expect_counted(self, name, key, action, levels=(WARN, ERROR), by=1):
-        """Runs action(); the counter `key` of `name` must rise by `by`, and the first report that
-        shows it must have one of `levels`."""
-        before = self.count(name, key)
-        start = time.monotonic()
-        action()
-        s = self.wait_status(name, lambda s: int(self.value(s, key)) >= before + by,
-                             '%r risen from %d by %d' % (key, before, by), after=start)
-        self.assertEqual(int(self.value(s, key)), before + by, '%s: %r rose by more than %d' % (name, key, by))
-        self.assertIn(s.level, levels, '%s: level %d (%s) with %r risen' % (name, s.level, s.message, key))
-        return s
 
     def command(self, positions, due, stamp=None):
         """A trajectory whose last point is `positions`, due at `due` [s] (header + time_from_start)."""
@@ -186,6 +131,16 @@ class LearningNodeDiagnostics(unittest.TestCase):
         """A posture of the model's joints, different for every k (the collection rule needs it)."""
         return [0.1 * k + 0.05 * j for j in range(len(self.joints))]
 
+    def pair_one_tip(self, k):
+        """Commands posture(k) and sends the tip the model puts there; waits until it is the one
+        sample in the buffer. Returns the posture."""
+        u = self.posture(k)
+        self.command(u, due=self.t0)
+        time.sleep(0.3)  # the command arrives before the tip (separate connections)
+        self.tip(self.model_tip(u), self.t0 + 0.5)
+        self.wait_buffered(1)
+        return u
+
     # ---- 1. pairing with the command in effect ----
 
     def test_tip_paired_with_the_command_in_effect(self):
@@ -207,30 +162,26 @@ class LearningNodeDiagnostics(unittest.TestCase):
         self.assertLess(s.mean_residual, RESIDUAL_TOLERANCE,
                         'the second tip was not paired with b (residual %.4f m)' % s.mean_residual)
         # both counted as paired on /diagnostics, their age fresh
-        r = self.wait_status(self.TIPS, lambda r: int(self.value(r, 'paired')) >= 2, '2 paired tips')
-        self.assertGreaterEqual(float(self.value(r, 'age of the last tip [s]')), 0.0)
-        self.assertLess(float(self.value(r, 'age of the last tip [s]')), WAIT)
-        c = self.wait_status(self.COMMANDS, lambda c: int(self.value(c, 'used')) >= 2, '2 used commands')
-        self.assertEqual(self.value(c, 'source'), 'command')
-        self.assertLess(float(self.value(c, 'age of the last command [s]')), WAIT)
+        r = self.diag.expect(self, self.TIPS, lambda r: int(self.diag.value(r, 'paired')) >= 2, '2 paired tips')
+        self.assertGreaterEqual(float(self.diag.value(r, 'age of the last tip [s]')), 0.0)
+        self.assertLess(float(self.diag.value(r, 'age of the last tip [s]')), WAIT)
+        c = self.diag.expect(self, self.COMMANDS, lambda c: int(self.diag.value(c, 'used')) >= 2, '2 used commands')
+        self.assertEqual(self.diag.value(c, 'source'), 'command')
+        self.assertLess(float(self.diag.value(c, 'age of the last command [s]')), WAIT)
 
     # ---- 2. refused tips ----
 
     def test_nan_tip_refused_and_counted(self):
         self.command(self.posture(2), due=self.t0)
-        s = self.expect_counted(self.TIPS, 'refused: NaN or Inf',
-                                lambda: self.tip((float('nan'), 0.5, 0.8), self.t0 + 0.5))
-        self.assertIn('NaN', self.value(s, 'last refusal'))
+        s = self.diag.expect_counted(self, self.TIPS, 'refused: NaN or Inf',
+                                     lambda: self.tip((float('nan'), 0.5, 0.8), self.t0 + 0.5))
+        self.assertIn('NaN', self.diag.value(s, 'last refusal'))
 
     def test_tip_not_newer_refused_and_counted(self):
-        u = self.posture(3)
-        self.command(u, due=self.t0)
-        time.sleep(0.3)
-        self.tip(self.model_tip(u), self.t0 + 0.5)
-        self.wait_buffered(1)
-        s = self.expect_counted(self.TIPS, 'refused: not newer than the last',
-                                lambda: self.tip(self.model_tip(u), self.t0 + 0.2))
-        self.assertIn('not newer', self.value(s, 'last refusal'))
+        u = self.pair_one_tip(3)
+        s = self.diag.expect_counted(self, self.TIPS, 'refused: not newer than the last',
+                                     lambda: self.tip(self.model_tip(u), self.t0 + 0.2))
+        self.assertIn('not newer', self.diag.value(s, 'last refusal'))
         time.sleep(0.5)
         with self.lock:
             self.assertEqual(self.state.buffered_samples, 1, 'the refused tip went into the buffer')
@@ -243,9 +194,9 @@ class LearningNodeDiagnostics(unittest.TestCase):
         self.command(self.posture(6), due=far + 1.0)
         self.command(self.posture(7), due=far + 2.0)
         time.sleep(0.3)
-        s = self.expect_counted(self.TIPS, 'refused: unpaired',
-                                lambda: self.tip(self.model_tip(self.posture(5)), self.t0 + 0.5))
-        self.assertIn('no command within 0.100 s', self.value(s, 'last refusal'))
+        s = self.diag.expect_counted(self, self.TIPS, 'refused: unpaired',
+                                     lambda: self.tip(self.model_tip(self.posture(5)), self.t0 + 0.5))
+        self.assertIn('no command within 0.100 s', self.diag.value(s, 'last refusal'))
 
     # ---- 3. refused commands ----
 
@@ -273,9 +224,9 @@ class LearningNodeDiagnostics(unittest.TestCase):
 
         for key, action in (('refused: no points', empty), ('refused: NaN or Inf', nan),
                             ('refused: a joint missing', missing), ('refused: wrong sizes', sizes)):
-            before = self.count(self.COMMANDS, 'refused')
-            s = self.expect_counted(self.COMMANDS, key, action, levels=(WARN,))
-            self.assertEqual(int(self.value(s, 'refused')), before + 1, key)
+            before = self.diag.count(self.COMMANDS, 'refused')
+            s = self.diag.expect_counted(self, self.COMMANDS, key, action, levels=(WARN,))
+            self.assertEqual(int(self.diag.value(s, 'refused')), before + 1, key)
 
     # ---- 4. refused service calls, the model file ----
 
@@ -285,37 +236,33 @@ class LearningNodeDiagnostics(unittest.TestCase):
             self.assertFalse(r.success, 'an update of an empty buffer succeeded')
             self.assertIn('buffer is empty', r.message)
 
-        s = self.expect_counted(self.MODEL, 'refused service calls', update_nothing, levels=(WARN,))
-        self.assertIn('update', self.value(s, 'last refused call'))
+        s = self.diag.expect_counted(self, self.MODEL, 'refused service calls', update_nothing, levels=(WARN,))
+        self.assertIn('update', self.diag.value(s, 'last refused call'))
 
         def unknown_label():
             r = self.set_pb(p=[], label='no_such_grasp', clear_buffer=False)
             self.assertFalse(r.success)
 
-        s = self.expect_counted(self.MODEL, 'refused service calls', unknown_label, levels=(WARN,))
-        self.assertIn('set_parametric_bias', self.value(s, 'last refused call'))
+        s = self.diag.expect_counted(self, self.MODEL, 'refused service calls', unknown_label, levels=(WARN,))
+        self.assertIn('set_parametric_bias', self.diag.value(s, 'last refused call'))
 
     def test_model_status_names_the_file_and_its_age(self):
-        s = self.wait_status(self.MODEL, lambda s: True, 'any report')
-        path = self.value(s, 'model file')
+        s = self.diag.expect(self, self.MODEL, lambda s: True, 'any report')
+        path = self.diag.value(s, 'model file')
         self.assertEqual(path, self.info.model_path)
-        age = float(self.value(s, 'age of the model file [s]'))
+        age = float(self.diag.value(s, 'age of the model file [s]'))
         self.assertAlmostEqual(age, time.time() - os.path.getmtime(path), delta=3.0)
-        self.assertEqual(int(self.value(s, 'dim(u)')), len(self.joints))
-        self.assertEqual(self.value(s, 'state file'), self.state_path)
+        self.assertEqual(int(self.diag.value(s, 'dim(u)')), len(self.joints))
+        self.assertEqual(self.diag.value(s, 'state file'), self.state_path)
         self.assertEqual(s.hardware_id, self.ns.rstrip('/'), 'hardware id = node name')
 
     # ---- 5. back to OK ----
 
     def test_statuses_return_to_ok(self):
-        u = self.posture(8)
-        self.command(u, due=self.t0)
-        time.sleep(0.3)
-        self.tip(self.model_tip(u), self.t0 + 0.5)
-        self.wait_buffered(1)
+        self.pair_one_tip(8)
         start = time.monotonic() + 0.3  # after the window holding the tip's report
         for name in (self.TIPS, self.COMMANDS, self.MODEL):
-            s = self.wait_status(name, lambda s: s.level == OK, 'level OK', after=start)
+            s = self.diag.expect(self, name, lambda s: s.level == OK, 'level OK', after=start)
             self.assertTrue(s.message, name)
 
     # ---- 6. the state file cut short ----
@@ -326,7 +273,7 @@ class LearningNodeDiagnostics(unittest.TestCase):
         self.assertEqual(s.level, WARN, s.message)
         self.assertIn('refused at start-up', s.message)
         self.assertIn('cut short', s.message)
-        self.assertIn(self.state_path, self.value(s, 'state file at start-up'))
+        self.assertIn(self.state_path, self.diag.value(s, 'state file at start-up'))
         # p started from the initial label (setUp's answer), not from the file's 0.25, -0.7...
         self.assertIsNotNone(self.first_state)
         self.assertEqual(list(self.first_state.p), self.p)
@@ -339,9 +286,9 @@ class LearningNodeDiagnostics(unittest.TestCase):
         line = next(x for x in text.splitlines() if x.startswith('p:'))
         self.assertEqual([float(v) for v in line[line.index('[') + 1:line.index(']')].split(',')], self.p)
         # and the model's status no longer reports the refused file
-        after = self.wait_status(self.MODEL, lambda r: 'refused at start-up' not in r.message, 'the refusal cleared',
-                                 after=time.monotonic())
-        self.assertIn('refused at start-up', self.value(after, 'state file at start-up'), 'kept for the record')
+        after = self.diag.expect(self, self.MODEL, lambda r: 'refused at start-up' not in r.message,
+                                 'the refusal cleared', after=time.monotonic())
+        self.assertIn('refused at start-up', self.diag.value(after, 'state file at start-up'), 'kept for the record')
 
 
 if __name__ == '__main__':

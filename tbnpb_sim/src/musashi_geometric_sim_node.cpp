@@ -31,6 +31,7 @@
 
 #include "tbnpb_sim/input_stats.h"
 #include "tbnpb_sim/kinematic_tool.h"
+#include "tbnpb_sim/sim_diagnostics.h"
 #include "tbnpb_sim/sim_ros.h"
 
 namespace tbnpb_sim {
@@ -78,13 +79,8 @@ class GeometricSimNode {
       std::lock_guard<std::mutex> lock(mutex_);
       publish();
     });
-    double diagnostic_period = 1.0;
-    pnh_.param("diagnostic_period", diagnostic_period, 1.0);
-    if (!(diagnostic_period > 0)) throw std::runtime_error("'~diagnostic_period' must be > 0 [s]");
-    diag_.setHardwareID(ros::this_node::getName());
     diag_.add("simulator", this, &GeometricSimNode::diagnose);
-    diag_timer_ = nh_.createWallTimer(ros::WallDuration(diagnostic_period),
-                                      [this](const ros::WallTimerEvent&) { diag_.force_update(); });
+    diag_timer_ = reportOnWallClock(nh_, pnh_, diag_);
     std::lock_guard<std::mutex> lock(mutex_);
     publish();
     ROS_INFO("musashi_geometric_sim: %zu joints, a rigid stick in %s, grasp %s", kin_->joints().size(),
@@ -218,11 +214,7 @@ class GeometricSimNode {
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     const InputStats::Window w = calls_.window();
     using diagnostic_msgs::DiagnosticStatus;
-    if (w.refused > 0) {
-      stat.summaryf(DiagnosticStatus::WARN, "%llu of %llu service calls since the last report refused (last: %s)",
-                    static_cast<unsigned long long>(w.refused), static_cast<unsigned long long>(w.received),
-                    w.last_refusal.c_str());
-    } else {
+    if (!calls_.summarizeRefusals(stat, w)) {
       stat.summaryf(DiagnosticStatus::OK, "%llu moves", static_cast<unsigned long long>(moves_.load()));
     }
     {

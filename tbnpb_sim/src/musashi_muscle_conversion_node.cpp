@@ -22,6 +22,7 @@
 #include "tbnpb_kinematics/tree_kinematics.h"
 #include "tbnpb_sim/input_stats.h"
 #include "tbnpb_sim/musashi_muscles.h"
+#include "tbnpb_sim/sim_diagnostics.h"
 
 namespace tbnpb_sim {
 
@@ -44,15 +45,9 @@ class MuscleConversionNode {
     } catch (const std::exception& e) {
       throw std::runtime_error(std::string("cannot build the muscle model from the URDF: ") + e.what());
     }
-    double diagnostic_period = 1.0;
-    pnh.param("diagnostic_period", diagnostic_period, 1.0);
-    if (!(diagnostic_period > 0)) throw std::runtime_error("'~diagnostic_period' must be > 0 [s]");
     server_ = pnh.advertiseService("joint_to_muscle", &MuscleConversionNode::convert, this);
-    diag_.setHardwareID(ros::this_node::getName());
     diag_.add("conversions", this, &MuscleConversionNode::diagnose);
-    // forced on a wall timer: the updater's own schedule is in ROS time, which stops with /clock
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(diagnostic_period),
-                                     [this](const ros::WallTimerEvent&) { diag_.force_update(); });
+    diag_timer_ = reportOnWallClock(nh, pnh, diag_);
     ROS_INFO("musashi_muscle_conversion: %zu muscles over %zu joints, margin %.2f mm, on %s", geometry_->size(),
              geometry_->kinematics().joints().size(), margin * 1e3, server_.getService().c_str());
   }
@@ -90,10 +85,8 @@ class MuscleConversionNode {
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     const InputStats::Window w = calls_.window();
     using diagnostic_msgs::DiagnosticStatus;
-    if (w.refused > 0) {
-      stat.summaryf(DiagnosticStatus::WARN, "%llu of %llu conversions since the last report refused (last: %s)",
-                    static_cast<unsigned long long>(w.refused), static_cast<unsigned long long>(w.received),
-                    w.last_refusal.c_str());
+    if (calls_.summarizeRefusals(stat, w)) {
+      // the refusals are the summary
     } else if (w.total_received == 0) {
       stat.summaryf(DiagnosticStatus::OK, "no conversion asked for on %s yet", server_.getService().c_str());
     } else {

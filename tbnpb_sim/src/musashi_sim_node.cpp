@@ -42,6 +42,7 @@
 #include "tbnpb_sim/musashi_lcm.h"
 #include "tbnpb_sim/musashi_sim.h"
 #include "tbnpb_sim/settle.h"
+#include "tbnpb_sim/sim_diagnostics.h"
 #include "tbnpb_sim/sim_ros.h"
 
 namespace tbnpb_sim {
@@ -137,16 +138,10 @@ class MusashiSimNode {
     srvs_.push_back(pnh_.advertiseService("step", &MusashiSimNode::step, this));
     srvs_.push_back(pnh_.advertiseService("move_and_settle", &MusashiSimNode::moveAndSettle, this));
     pnh_.param("step_duration", step_duration_, 0.1);
-    double diagnostic_period = 1.0;
-    pnh_.param("diagnostic_period", diagnostic_period, 1.0);
-    if (!(diagnostic_period > 0)) throw std::runtime_error("'~diagnostic_period' must be > 0 [s]");
-    diag_.setHardwareID(ros::this_node::getName());
     diag_.add("muscle commands", this, &MusashiSimNode::diagnoseCommands);
     diag_.add("simulation", this, &MusashiSimNode::diagnoseSimulation);
-    diag_last_ = PaceClock::now();
-    // forced on a wall timer: the updater's own schedule is in ROS time, which stops with /clock
-    diag_timer_ = nh_.createWallTimer(ros::WallDuration(diagnostic_period),
-                                      [this](const ros::WallTimerEvent&) { diag_.force_update(); });
+    sim_stats_.start();
+    diag_timer_ = reportOnWallClock(nh_, pnh_, diag_);
     ROS_INFO(
         "musashi_sim: %zu muscles over LCM %s (command %s, state %s at %.0f Hz), grasp %s, camera %dx%d at %.0f Hz, %s",
         sim_->muscles().size(), url.c_str(), command_channel_.c_str(), state_channel_.c_str(), state_rate,
@@ -172,7 +167,7 @@ class MusashiSimNode {
         paused = paused_ && pending_steps_ == 0;
         if (!paused) {
           sim_->step();
-          sim_seconds_ = sim_->time();
+          sim_stats_.setTime(sim_->time());
           if (pending_steps_ > 0) --pending_steps_;
           publishAll(false);
         }
@@ -326,7 +321,7 @@ class MusashiSimNode {
       if (!req.tool_type.empty() && req.tool_type != "normal") {
         res.success = false;
         res.message = "the MusashiLarm holds the normal duster only, not '" + req.tool_type + "'";
-        refuseCall("set_grasp_state", res.message);
+        sim_stats_.refuseCall("set_grasp_state", res.message);
         return true;
       }
       GraspState g;
@@ -336,7 +331,7 @@ class MusashiSimNode {
       res.success = sim_->setGrasp(g, why);
     }
     res.message = res.success ? "grasp set to " + sim_->grasp().label() : why;
-    if (!res.success) refuseCall("set_grasp_state", why);
+    if (!res.success) sim_stats_.refuseCall("set_grasp_state", why);
     return true;
   }
 
@@ -360,7 +355,7 @@ class MusashiSimNode {
         if (sim_->kinematics().linkIndex(frame) < 0) {
           res.success = false;
           res.message = "unknown frame '" + frame + "' (give the force in a link of the robot, e.g. base_link)";
-          refuseCall("apply_disturbance", res.message);
+          sim_stats_.refuseCall("apply_disturbance", res.message);
           return true;
         }
         const Eigen::Vector3d f =
@@ -371,13 +366,13 @@ class MusashiSimNode {
       if (res.success && waitUntil(
                              mutex_, [this] { return pushOver(*sim_->duster(), paused_); },
                              pushWaitTimeout(req.duration, rtf_), [] { return ros::ok(); }) == WaitOutcome::kTimedOut) {
-        ++push_timeouts_;
+        sim_stats_.pushTimedOut();
         ROS_WARN(
             "musashi_sim: the push of %.2f s is not over after %.1f s of wall time%s; answering with the grasp now",
-            req.duration, pushWaitTimeout(req.duration, rtf_), paused_flag_.load() ? " (paused)" : "");
+            req.duration, pushWaitTimeout(req.duration, rtf_), sim_stats_.paused() ? " (paused)" : "");
       }
     }
-    if (!res.success) refuseCall("apply_disturbance", why);
+    if (!res.success) sim_stats_.refuseCall("apply_disturbance", why);
     std::lock_guard<std::mutex> lock(mutex_);
     const GraspState after = sim_->grasp();
     res.slipped = std::abs(after.l_tool - before.l_tool) > 0.005 || std::abs(after.phi_tool - before.phi_tool) > 0.02 ||
@@ -393,7 +388,7 @@ class MusashiSimNode {
   bool reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     sim_->reset();
-    sim_seconds_ = sim_->time();
+    sim_stats_.setTime(sim_->time());
     std::string why;
     if (!initial_grasp_name_.empty()) sim_->setFreeGrasp(initial_grasp_name_, why);
     next_state_ = next_cam_ = next_gt_ = next_clock_ = next_marker_ = 0;
@@ -407,7 +402,7 @@ class MusashiSimNode {
   bool pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     paused_ = req.data;
-    paused_flag_ = paused_;
+    sim_stats_.setPaused(paused_);
     // pace from here on: the paused wall time is not simulated time to catch up
     pace_wall0_ = PaceClock::now();
     pace_sim0_ = sim_->time();
@@ -421,7 +416,7 @@ class MusashiSimNode {
     if (!paused_) {
       res.success = false;
       res.message = "not paused: pause first (~pause true)";
-      refuseCall("step", res.message);
+      sim_stats_.refuseCall("step", res.message);
       return true;
     }
     pending_steps_ += static_cast<int>(std::lround(step_duration_ / sim_->params().dt));
@@ -437,7 +432,7 @@ class MusashiSimNode {
     if (!(req.move_time > 0 && req.settle_time >= 0 && req.move_time + req.settle_time <= 30.0)) {
       res.success = false;
       res.message = "need move_time > 0, settle_time >= 0 and move_time + settle_time <= 30 s";
-      refuseCall("move_and_settle", res.message);
+      sim_stats_.refuseCall("move_and_settle", res.message);
       return true;
     }
     std::lock_guard<std::mutex> lock(mutex_);
@@ -445,15 +440,15 @@ class MusashiSimNode {
     if (!sim_->commandJoints(req.joint_names, req.positions, why)) {
       res.success = false;
       res.message = "cannot move: " + why;
-      refuseCall("move_and_settle", res.message);
+      sim_stats_.refuseCall("move_and_settle", res.message);
       return true;
     }
     const SettleReport settle = stepAndSettle(*sim_, req.move_time + req.settle_time, [&] {
-      sim_seconds_ = sim_->time();
+      sim_stats_.setTime(sim_->time());
       if (!req.quiet) publishAll(false, /*camera=*/false);
       return ros::ok();
     });
-    if (!settle.settled) ++not_settled_;
+    if (!settle.settled) sim_stats_.moveNotSettled();
     publishAll(/*force=*/true, /*camera=*/false);
     pace_wall0_ = PaceClock::now();
     pace_sim0_ = sim_->time();
@@ -492,21 +487,13 @@ class MusashiSimNode {
   ros::Publisher cloud_pub_, tip_pub_, grasp_pub_, clock_pub_, marker_pub_, muscle_pub_;
   std::vector<ros::ServiceServer> srvs_;
 
-  // Counts a service call answered with success false.
-  void refuseCall(const char* service, const std::string& why) {
-    calls_.received();
-    calls_.refused(service, why);
-  }
-
   // ---- diagnostics (a spinner thread, on a wall timer; never under mutex_) ----
 
   void diagnoseCommands(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     const InputStats::Window w = commands_.window();
     using diagnostic_msgs::DiagnosticStatus;
-    if (w.refused > 0) {
-      stat.summaryf(DiagnosticStatus::WARN, "%llu of %llu muscle commands since the last report dropped (last: %s)",
-                    static_cast<unsigned long long>(w.refused), static_cast<unsigned long long>(w.received),
-                    w.last_refusal.c_str());
+    if (commands_.summarizeRefusals(stat, w, "dropped")) {
+      // the refusals are the summary
     } else if (w.total_received == 0) {
       stat.summaryf(DiagnosticStatus::OK, "no muscle command on %s yet: holding the initial posture",
                     command_channel_.c_str());
@@ -518,52 +505,22 @@ class MusashiSimNode {
   }
 
   void diagnoseSimulation(diagnostic_updater::DiagnosticStatusWrapper& stat) {
-    const InputStats::Window calls = calls_.window();
-    const auto now = PaceClock::now();
-    const double wall = std::max(1e-3, std::chrono::duration<double>(now - diag_last_).count());
-    const double t = sim_seconds_.load();
-    const double factor = (t - diag_sim_) / wall;
-    const uint64_t states = states_sent_.load(), unsettled = not_settled_.load(), push_timeouts = push_timeouts_.load();
-    const bool paused = paused_flag_.load();
-    using diagnostic_msgs::DiagnosticStatus;
-    if (calls.refused > 0) {
-      stat.summaryf(DiagnosticStatus::WARN, "%llu service calls since the last report refused (last: %s)",
-                    static_cast<unsigned long long>(calls.refused), calls.last_refusal.c_str());
-    } else if (push_timeouts > diag_push_timeouts_) {
-      stat.summary(DiagnosticStatus::WARN, "a push was not over within its wall-clock time-out");
-    } else if (paused) {
-      stat.summaryf(DiagnosticStatus::OK, "paused at %.3f s of simulated time", t);
-    } else {
-      stat.summaryf(DiagnosticStatus::OK, "running at %.2fx real time", factor);
-    }
-    stat.add("simulated time [s]", t);
-    stat.add("real-time factor", factor);
-    stat.add("~real_time_factor", rtf_);
-    stat.add("paused", paused);
-    stat.add("state channel", state_channel_);
-    stat.add("muscle state rate [Hz]", static_cast<double>(states - diag_states_) / wall);
-    stat.add("muscle states published", states);
-    stat.add("moves not settled", unsettled);
-    stat.add("push waits timed out", push_timeouts);
-    calls_.add(stat, calls);
-    diag_last_ = now;
-    diag_sim_ = t;
+    const uint64_t states = states_sent_.load();
+    sim_stats_.report(stat, rtf_, nullptr, [&](diagnostic_updater::DiagnosticStatusWrapper& s, double wall) {
+      s.add("state channel", state_channel_);
+      s.add("muscle state rate [Hz]", static_cast<double>(states - diag_states_) / wall);
+      s.add("muscle states published", states);
+    });
     diag_states_ = states;
-    diag_push_timeouts_ = push_timeouts;
   }
 
   // diagnostics: counted without mutex_ (a synchronous move holds it for seconds)
   diagnostic_updater::Updater diag_;
   ros::WallTimer diag_timer_;
   InputStats commands_{"muscle command", {"undecodable", "counts disagree", "invalid"}};
-  InputStats calls_{"service call", {"set_grasp_state", "apply_disturbance", "move_and_settle", "step"}};
-  std::atomic<uint64_t> states_sent_{0}, not_settled_{0}, push_timeouts_{0};
-  std::atomic<double> sim_seconds_{0};  // sim_->time(), readable without mutex_
-  std::atomic<bool> paused_flag_{false};
-  // at the last report (the diagnostics' thread only)
-  PaceClock::time_point diag_last_;
-  double diag_sim_ = 0;
-  uint64_t diag_states_ = 0, diag_push_timeouts_ = 0;
+  SimulationStats sim_stats_;
+  std::atomic<uint64_t> states_sent_{0};
+  uint64_t diag_states_ = 0;  // at the last report (the diagnostics' thread only)
 };
 
 }  // namespace tbnpb_sim

@@ -40,6 +40,7 @@
 #include "tbnpb_sim/lock_step.h"
 #include "tbnpb_sim/pr2_sim.h"
 #include "tbnpb_sim/settle.h"
+#include "tbnpb_sim/sim_diagnostics.h"
 #include "tbnpb_sim/sim_ros.h"
 
 namespace tbnpb_sim {
@@ -131,16 +132,10 @@ class Pr2SimNode {
       gate_ = std::make_unique<LockStepGate>(timeout);
       ack_sub_ = nh_.subscribe("/lock_step/ack", 100, &Pr2SimNode::onAck, this, ros::TransportHints().tcpNoDelay());
     }
-    double diagnostic_period = 1.0;
-    pnh_.param("diagnostic_period", diagnostic_period, 1.0);
-    if (!(diagnostic_period > 0)) throw std::runtime_error("'~diagnostic_period' must be > 0 [s]");
-    diag_.setHardwareID(ros::this_node::getName());
     diag_.add("arm commands", this, &Pr2SimNode::diagnoseCommands);
     diag_.add("simulation", this, &Pr2SimNode::diagnoseSimulation);
-    diag_last_ = PaceClock::now();
-    // forced on a wall timer: the updater's own schedule is in ROS time, which stops with /clock
-    diag_timer_ = nh_.createWallTimer(ros::WallDuration(diagnostic_period),
-                                      [this](const ros::WallTimerEvent&) { diag_.force_update(); });
+    sim_stats_.start();
+    diag_timer_ = reportOnWallClock(nh_, pnh_, diag_);
     ROS_INFO("pr2_sim: %s control, %s duster (l %.2f m, phi %.0f deg), camera %dx%d at %.0f Hz, %s",
              sp.control_mode.c_str(), g.tool_type.c_str(), g.l_tool, g.phi_tool * 180 / M_PI, w, h, cam_rate,
              sim_time_ ? (gate_ ? "simulated time in lock step" : "simulated time") : "wall time");
@@ -158,7 +153,7 @@ class Pr2SimNode {
         paused = paused_ && pending_steps_ == 0;
         if (!paused) {
           sim_->step();
-          sim_seconds_ = sim_->time();
+          sim_stats_.setTime(sim_->time());
           if (pending_steps_ > 0) --pending_steps_;
           due = dueNow(false, true);
         }
@@ -328,21 +323,13 @@ class Pr2SimNode {
     return "sizes";
   }
 
-  // Counts a service call answered with success false.
-  void refuseCall(const char* service, const std::string& why) {
-    calls_.received();
-    calls_.refused(service, why);
-  }
-
   // ---- diagnostics (a spinner thread, on a wall timer; never under mutex_) ----
 
   void diagnoseCommands(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     const InputStats::Window w = commands_.window();
     using diagnostic_msgs::DiagnosticStatus;
-    if (w.refused > 0) {
-      stat.summaryf(DiagnosticStatus::WARN, "%llu of %llu arm commands since the last report refused (last: %s)",
-                    static_cast<unsigned long long>(w.refused), static_cast<unsigned long long>(w.received),
-                    w.last_refusal.c_str());
+    if (commands_.summarizeRefusals(stat, w)) {
+      // the refusals are the summary
     } else if (w.total_received == 0) {
       stat.summary(DiagnosticStatus::OK, "no arm command yet: holding the initial posture");
     } else {
@@ -354,44 +341,22 @@ class Pr2SimNode {
   }
 
   void diagnoseSimulation(diagnostic_updater::DiagnosticStatusWrapper& stat) {
-    const InputStats::Window calls = calls_.window();
-    const auto now = PaceClock::now();
-    const double wall = std::max(1e-3, std::chrono::duration<double>(now - diag_last_).count());
-    const double t = sim_seconds_.load();
-    const double factor = (t - diag_sim_) / wall;
-    const uint64_t js = joint_states_sent_.load(), timeouts = lock_step_timeouts_.load(),
-                   unsettled = not_settled_.load(), push_timeouts = push_timeouts_.load();
-    const bool paused = paused_flag_.load();
-    using diagnostic_msgs::DiagnosticStatus;
-    if (calls.refused > 0) {
-      stat.summaryf(DiagnosticStatus::WARN, "%llu service calls since the last report refused (last: %s)",
-                    static_cast<unsigned long long>(calls.refused), calls.last_refusal.c_str());
-    } else if (push_timeouts > diag_push_timeouts_) {
-      stat.summary(DiagnosticStatus::WARN, "a push was not over within its wall-clock time-out");
-    } else if (timeouts > diag_lock_step_timeouts_) {
-      stat.summaryf(DiagnosticStatus::WARN, "lock step: %llu nodes did not acknowledge in time",
-                    static_cast<unsigned long long>(timeouts - diag_lock_step_timeouts_));
-    } else if (paused) {
-      stat.summaryf(DiagnosticStatus::OK, "paused at %.3f s of simulated time", t);
-    } else {
-      stat.summaryf(DiagnosticStatus::OK, "running at %.2fx real time", factor);
-    }
-    stat.add("simulated time [s]", t);
-    stat.add("real-time factor", factor);
-    stat.add("~real_time_factor", rtf_);
-    stat.add("paused", paused);
-    stat.add("lock step", static_cast<bool>(gate_));
-    stat.add("joint state rate [Hz]", static_cast<double>(js - diag_joint_states_) / wall);
-    stat.add("joint states published", js);
-    stat.add("lock-step time-outs", timeouts);
-    stat.add("moves not settled", unsettled);
-    stat.add("push waits timed out", push_timeouts);
-    calls_.add(stat, calls);
-    diag_last_ = now;
-    diag_sim_ = t;
+    using Status = diagnostic_updater::DiagnosticStatusWrapper;
+    const uint64_t js = joint_states_sent_.load(), timeouts = lock_step_timeouts_.load();
+    auto lock_step_warning = [&](Status& s) {
+      if (timeouts <= diag_lock_step_timeouts_) return false;
+      s.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "lock step: %llu nodes did not acknowledge in time",
+                 static_cast<unsigned long long>(timeouts - diag_lock_step_timeouts_));
+      return true;
+    };
+    sim_stats_.report(stat, rtf_, lock_step_warning, [&](Status& s, double wall) {
+      s.add("lock step", static_cast<bool>(gate_));
+      s.add("joint state rate [Hz]", static_cast<double>(js - diag_joint_states_) / wall);
+      s.add("joint states published", js);
+      s.add("lock-step time-outs", timeouts);
+    });
     diag_joint_states_ = js;
     diag_lock_step_timeouts_ = timeouts;
-    diag_push_timeouts_ = push_timeouts;
   }
 
   bool setGrasp(tbnpb_msgs::SetGraspState::Request& req, tbnpb_msgs::SetGraspState::Response& res) {
@@ -404,7 +369,7 @@ class Pr2SimNode {
     std::string why;
     res.success = sim_->setGrasp(g, why);
     res.message = res.success ? "grasp set to " + g.label() + " (" + g.tool_type + ")" : why;
-    if (!res.success) refuseCall("set_grasp_state", why);
+    if (!res.success) sim_stats_.refuseCall("set_grasp_state", why);
     return true;
   }
 
@@ -430,7 +395,7 @@ class Pr2SimNode {
         if (!sim_->model().hasLink(frame)) {
           res.success = false;
           res.message = "unknown frame '" + frame + "' (give the force in a link of the robot, e.g. base_link)";
-          refuseCall("apply_disturbance", res.message);
+          sim_stats_.refuseCall("apply_disturbance", res.message);
           return true;
         }
         const Eigen::Vector3d f =
@@ -441,12 +406,12 @@ class Pr2SimNode {
       if (res.success && waitUntil(
                              mutex_, [this] { return pushOver(sim_->duster(), paused_); },
                              pushWaitTimeout(req.duration, rtf_), [] { return ros::ok(); }) == WaitOutcome::kTimedOut) {
-        ++push_timeouts_;
+        sim_stats_.pushTimedOut();
         ROS_WARN("pr2_sim: the push of %.2f s is not over after %.1f s of wall time%s; answering with the grasp now",
-                 req.duration, pushWaitTimeout(req.duration, rtf_), paused_flag_.load() ? " (paused)" : "");
+                 req.duration, pushWaitTimeout(req.duration, rtf_), sim_stats_.paused() ? " (paused)" : "");
       }
     }
-    if (!res.success) refuseCall("apply_disturbance", why);
+    if (!res.success) sim_stats_.refuseCall("apply_disturbance", why);
     std::lock_guard<std::mutex> lock(mutex_);
     const GraspState after = sim_->grasp();
     res.slipped = std::abs(after.l_tool - before.l_tool) > 0.005 || std::abs(after.phi_tool - before.phi_tool) > 0.01;
@@ -459,7 +424,7 @@ class Pr2SimNode {
   bool reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     sim_->reset();
-    sim_seconds_ = sim_->time();
+    sim_stats_.setTime(sim_->time());
     if (gate_) gate_->reset();
     next_js_ = next_cam_ = next_gt_ = next_clock_ = 0;
     pace_wall0_ = PaceClock::now();
@@ -472,7 +437,7 @@ class Pr2SimNode {
   bool pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     paused_ = req.data;
-    paused_flag_ = paused_;
+    sim_stats_.setPaused(paused_);
     // pace from here on: the paused wall time is not simulated time to catch up
     pace_wall0_ = PaceClock::now();
     pace_sim0_ = sim_->time();
@@ -486,7 +451,7 @@ class Pr2SimNode {
     if (!paused_) {
       res.success = false;
       res.message = "not paused: pause first (~pause true)";
-      refuseCall("step", res.message);
+      sim_stats_.refuseCall("step", res.message);
       return true;
     }
     pending_steps_ += static_cast<int>(std::lround(step_duration_ / sim_->params().dt));
@@ -502,7 +467,7 @@ class Pr2SimNode {
     if (!(req.move_time > 0 && req.settle_time >= 0 && req.move_time + req.settle_time <= 30.0)) {
       res.success = false;
       res.message = "need move_time > 0, settle_time >= 0 and move_time + settle_time <= 30 s";
-      refuseCall("move_and_settle", res.message);
+      sim_stats_.refuseCall("move_and_settle", res.message);
       return true;
     }
     Trajectory t;
@@ -515,15 +480,15 @@ class Pr2SimNode {
     if (!sim_->setTrajectory(t, why, &clamped)) {
       res.success = false;
       res.message = "cannot move: " + why;
-      refuseCall("move_and_settle", res.message);
+      sim_stats_.refuseCall("move_and_settle", res.message);
       return true;
     }
     const SettleReport settle = stepAndSettle(*sim_, req.move_time + req.settle_time, [&] {
-      sim_seconds_ = sim_->time();
+      sim_stats_.setTime(sim_->time());
       if (!req.quiet) publishAll(false, /*camera=*/false);
       return ros::ok();
     });
-    if (!settle.settled) ++not_settled_;
+    if (!settle.settled) sim_stats_.moveNotSettled();
     if (req.quiet) publishAll(/*force=*/true, /*camera=*/false);
     // the call ran ahead of the wall clock on purpose: pace from here on, not back to the old schedule
     pace_wall0_ = PaceClock::now();
@@ -565,14 +530,10 @@ class Pr2SimNode {
   diagnostic_updater::Updater diag_;
   ros::WallTimer diag_timer_;
   InputStats commands_{"arm command", {"unknown joint", "NaN or Inf", "sizes", "times"}};
-  InputStats calls_{"service call", {"set_grasp_state", "apply_disturbance", "move_and_settle", "step"}};
-  std::atomic<uint64_t> clamped_{0}, joint_states_sent_{0}, lock_step_timeouts_{0}, not_settled_{0}, push_timeouts_{0};
-  std::atomic<double> sim_seconds_{0};  // sim_->time(), readable without mutex_
-  std::atomic<bool> paused_flag_{false};
+  SimulationStats sim_stats_;
+  std::atomic<uint64_t> clamped_{0}, joint_states_sent_{0}, lock_step_timeouts_{0};
   // at the last report (the diagnostics' thread only)
-  PaceClock::time_point diag_last_;
-  double diag_sim_ = 0;
-  uint64_t diag_joint_states_ = 0, diag_lock_step_timeouts_ = 0, diag_push_timeouts_ = 0;
+  uint64_t diag_joint_states_ = 0, diag_lock_step_timeouts_ = 0;
 };
 
 }  // namespace tbnpb_sim

@@ -55,6 +55,17 @@ class LearningNode {
     uint64_t reported_received = 0, reported_used = 0, reported_refused = 0;  // at the last report
     Clock::time_point last;                                                   // of the last received
     std::string last_refusal;
+
+    // What came since the last report, and the age [s] of the last received (-1: none yet).
+    struct Window {
+      uint64_t received, used, refused;
+      double age;
+    };
+    // Closes the report's window at `now`.
+    Window window(Clock::time_point now);
+    // rate [Hz] (over `period` [s]), "age of the last <noun> [s]", received, `used_key`, refused.
+    void add(diagnostic_updater::DiagnosticStatusWrapper& stat, const Window& w, double period, const std::string& noun,
+             const char* used_key) const;
   };
 
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg);

@@ -81,6 +81,17 @@ class InputStats {
     stat.add("last refused " + noun_, w.last_refusal);
   }
 
+  // The WARN summary of a window that refused any: "<n> of <m> <noun>s since the last report <verb>
+  // (last: <reason>: <why>)"; true when it set it, false (nothing set) when the window refused none.
+  bool summarizeRefusals(diagnostic_updater::DiagnosticStatusWrapper& stat, const Window& w,
+                         const char* verb = "refused") const {
+    if (w.refused == 0) return false;
+    stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "%llu of %llu %ss since the last report %s (last: %s)",
+                  static_cast<unsigned long long>(w.refused), static_cast<unsigned long long>(w.received),
+                  noun_.c_str(), verb, w.last_refusal.c_str());
+    return true;
+  }
+
   const std::string& noun() const { return noun_; }
 
  private:

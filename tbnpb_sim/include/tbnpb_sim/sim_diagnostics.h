@@ -1,0 +1,108 @@
+// What the simulator nodes' /diagnostics share: the updater's schedule on the wall clock, and the
+// "simulation" status of the physical simulators (pr2_sim, musashi_sim), each of which states
+// only its own warning and values.
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <ros/ros.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include "tbnpb_sim/input_stats.h"
+
+namespace tbnpb_sim {
+
+// Reports `diag` every ~diagnostic_period [s, wall] (1; must be > 0, else std::runtime_error)
+// under the node's name as hardware id. Forced on the returned wall timer: the updater's own
+// schedule is in ROS time, which stops with /clock. Call after adding the tasks.
+inline ros::WallTimer reportOnWallClock(ros::NodeHandle& nh, const ros::NodeHandle& pnh,
+                                        diagnostic_updater::Updater& diag) {
+  double diagnostic_period = 1.0;
+  pnh.param("diagnostic_period", diagnostic_period, 1.0);
+  if (!(diagnostic_period > 0)) throw std::runtime_error("'~diagnostic_period' must be > 0 [s]");
+  diag.setHardwareID(ros::this_node::getName());
+  return nh.createWallTimer(ros::WallDuration(diagnostic_period),
+                            [&diag](const ros::WallTimerEvent&) { diag.force_update(); });
+}
+
+// The physical simulators' "simulation" status: simulated time and the real-time factor reached
+// over each report's window of wall time, whether paused, refused service calls by service,
+// moves that did not settle, push waits timed out. Counted from any thread without the
+// simulation's lock (a synchronous move holds it for seconds); reported from the diagnostics'
+// thread only.
+class SimulationStats {
+ public:
+  using Clock = std::chrono::steady_clock;
+  using Status = diagnostic_updater::DiagnosticStatusWrapper;
+  // A node's own warning, checked after the refused calls and the push time-outs: true when it
+  // set the summary.
+  using Warning = std::function<bool(Status&)>;
+  // A node's own key-values (after "paused"), with the report's window [s, wall].
+  using Values = std::function<void(Status&, double wall)>;
+
+  // The first report's window starts now.
+  void start() { last_ = Clock::now(); }
+
+  void setTime(double t) { sim_seconds_ = t; }  // [s] simulated
+  void setPaused(bool paused) { paused_ = paused; }
+  bool paused() const { return paused_.load(); }
+  void moveNotSettled() { ++not_settled_; }
+  void pushTimedOut() { ++push_timeouts_; }
+  // A service call answered with success false.
+  void refuseCall(const char* service, const std::string& why) {
+    calls_.received();
+    calls_.refused(service, why);
+  }
+
+  void report(Status& stat, double real_time_factor, const Warning& warning, const Values& values) {
+    const InputStats::Window calls = calls_.window();
+    const Clock::time_point now = Clock::now();
+    const double wall = std::max(1e-3, std::chrono::duration<double>(now - last_).count());
+    const double t = sim_seconds_.load();
+    const double factor = (t - last_sim_) / wall;
+    const uint64_t unsettled = not_settled_.load(), push_timeouts = push_timeouts_.load();
+    const bool paused = paused_.load();
+    using diagnostic_msgs::DiagnosticStatus;
+    if (calls.refused > 0) {
+      stat.summaryf(DiagnosticStatus::WARN, "%llu service calls since the last report refused (last: %s)",
+                    static_cast<unsigned long long>(calls.refused), calls.last_refusal.c_str());
+    } else if (push_timeouts > last_push_timeouts_) {
+      stat.summary(DiagnosticStatus::WARN, "a push was not over within its wall-clock time-out");
+    } else if (!(warning && warning(stat))) {
+      if (paused) {
+        stat.summaryf(DiagnosticStatus::OK, "paused at %.3f s of simulated time", t);
+      } else {
+        stat.summaryf(DiagnosticStatus::OK, "running at %.2fx real time", factor);
+      }
+    }
+    stat.add("simulated time [s]", t);
+    stat.add("real-time factor", factor);
+    stat.add("~real_time_factor", real_time_factor);
+    stat.add("paused", paused);
+    if (values) values(stat, wall);
+    stat.add("moves not settled", unsettled);
+    stat.add("push waits timed out", push_timeouts);
+    calls_.add(stat, calls);
+    last_ = now;
+    last_sim_ = t;
+    last_push_timeouts_ = push_timeouts;
+  }
+
+ private:
+  InputStats calls_{"service call", {"set_grasp_state", "apply_disturbance", "move_and_settle", "step"}};
+  std::atomic<uint64_t> not_settled_{0}, push_timeouts_{0};
+  std::atomic<double> sim_seconds_{0};  // the simulation's time, readable without its lock
+  std::atomic<bool> paused_{false};
+  // at the last report (the diagnostics' thread only)
+  Clock::time_point last_ = Clock::now();
+  double last_sim_ = 0;
+  uint64_t last_push_timeouts_ = 0;
+};
+
+}  // namespace tbnpb_sim
