@@ -17,9 +17,9 @@
   <arg name="iterations" default="30"/>
   <arg name="state_path" default=""/>
   <arg name="initial_label" default="" doc="the trained state p starts at (empty: the PB table's centre)"/>
-  <arg name="mode" default="gauss_newton" doc="updater mode: gauss_newton (p fitted; the default, README &quot;Defaults&quot;), p (the paper's) or W (the baseline)"/>
-  <arg name="change_detection" default="true" doc="the updater drops the old grasp's samples on a detected change"/>
-  <arg name="controller_direction" default="gauss_newton" doc="the controller's: gauss_newton (the default) or gradient (the paper's)"/>
+  <arg name="mode" default="p" doc="updater mode: p (the paper's), W (the baseline) or gauss_newton (p fitted; the demo's default, README &quot;Defaults&quot;)"/>
+  <arg name="change_detection" default="false" doc="the updater drops the old grasp's samples on a detected change"/>
+  <arg name="controller_direction" default="gradient" doc="the controller's: gradient (the paper's) or gauss_newton (the demo's default)"/>
   <arg name="profile" default="sim" doc="simulator profile: sim or real"/>
   <arg name="tool_type" default="normal"/>
   <arg name="l_tool" default="0.5"/>
