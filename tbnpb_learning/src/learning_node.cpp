@@ -425,15 +425,11 @@ void LearningNode::saveAdaptedModel() {
   }
 }
 
-// The predicted tip's covariance at u, J_p Sigma_p J_p^T, from the Gauss-Newton fit's covariance
-// of p (false without one: the SGD modes, or too few samples for a fit).
-bool LearningNode::tipCovariance(const VectorD& u, MatrixD& tip_cov) const {
+// The Gauss-Newton fit's covariance of p, or null without one (the SGD modes, or too few samples
+// for a fit). The predicted tip's covariance is J_p Sigma_p J_p^T.
+const MatrixD* LearningNode::fitCovariance() const {
   const MatrixD& cov = updater_->pCovariance();
-  if (cov.rows() != updater_->model().dimP() || !cov.allFinite()) return false;
-  MatrixD j, jp;
-  updater_->model().estimate(u, updater_->p(), &j, &jp);
-  tip_cov = jp * cov * jp.transpose();
-  return true;
+  return cov.rows() == updater_->model().dimP() && cov.allFinite() ? &cov : nullptr;
 }
 
 void LearningNode::publishMarkers(const VectorD& u, const VectorD& estimated, const VectorD* measured) {
@@ -478,9 +474,10 @@ void LearningNode::publishMarkers(const VectorD& u, const VectorD& estimated, co
   // (translucent green; removed when the updater gives no covariance)
   visualization_msgs::Marker ell = sphere(3, estimated, 0.1f, 0.8f, 0.2f);
   ell.color.a = 0.3f;
-  MatrixD tip_cov;
-  if (tipCovariance(u, tip_cov) && tip_cov.rows() == 3) {
-    const Eigen::Matrix3d c3 = tip_cov;
+  if (const MatrixD* cov = fitCovariance()) {
+    MatrixD jp;
+    updater_->model().estimate(u, updater_->p(), nullptr, &jp);
+    const Eigen::Matrix3d c3 = jp * *cov * jp.transpose();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(c3);
     Eigen::Matrix3d axes = eig.eigenvectors();
     if (axes.determinant() < 0) axes.col(2) = -axes.col(2);  // a rotation
@@ -506,11 +503,14 @@ bool LearningNode::estimate(tbnpb_msgs::EstimateToolTip::Request& req, tbnpb_msg
   try {
     const VectorD u = toVector(req.u);
     const VectorD p = req.p.empty() ? updater_->p() : toVector(req.p);
-    MatrixD j, tip_cov;
-    const VectorD x = updater_->model().estimate(u, p, &j);
     // the covariance is the fit's: of the node's p, not of one given in the request
-    if (req.p.empty() && tipCovariance(u, tip_cov))
+    const MatrixD* cov = req.p.empty() ? fitCovariance() : nullptr;
+    MatrixD j, jp;
+    const VectorD x = updater_->model().estimate(u, p, &j, cov ? &jp : nullptr);
+    if (cov) {
+      const MatrixD tip_cov = jp * *cov * jp.transpose();
       res.tip_covariance.assign(tip_cov.data(), tip_cov.data() + tip_cov.size());  // symmetric: either order
+    }
     res.success = true;
     res.tip.x = x[0];
     res.tip.y = x[1];

@@ -94,7 +94,7 @@ class LearningNode {
   bool persistState();      // caller holds mutex_; false (state_save_error_ says why) when the write failed
   void saveAdaptedModel();  // caller holds mutex_
   void publishMarkers(const VectorD& u, const VectorD& estimated, const VectorD* measured);  // caller holds mutex_
-  bool tipCovariance(const VectorD& u, MatrixD& tip_cov) const;                              // caller holds mutex_
+  const MatrixD* fitCovariance() const;                                                      // caller holds mutex_
   void refuseCommand(InputError error, const std::string& why);                              // caller holds mutex_
   void refuseTip(uint64_t& counter, const std::string& why);                                 // caller holds mutex_
   void refuseCall(const char* service, const std::string& why);                              // caller holds mutex_
