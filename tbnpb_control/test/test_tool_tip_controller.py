@@ -199,11 +199,7 @@ class Controller(unittest.TestCase):
         msg.header.frame_id = 'base_link'
         start = self.truth.point
         d0 = math.dist((start.x, start.y, start.z), (target.x, target.y, target.z))
-        end = rospy.Time.now() + rospy.Duration(10.0)
-        while rospy.Time.now() < end:
-            msg.header.stamp = rospy.Time.now()
-            pub.publish(msg)
-            rospy.sleep(0.2)
+        self.stream(pub, msg, 10.0)
         t = self.truth.point
         d = math.dist((t.x, t.y, t.z), (target.x, target.y, target.z))
         # the paper's 10 x 30 per cycle, re-solved from wherever the arm is: it closes in
@@ -220,6 +216,23 @@ class Controller(unittest.TestCase):
         # (as test_1: the target reached within TRUTH_TOLERANCE on the true tip)
         self.assertLess(d_other, TRUTH_TOLERANCE,
                         'the arm left the goal for the old streamed target: %.1f mm from the goal' % (1e3 * d_other))
+        # the positive control: the stream was alive through that wait, the same target streamed
+        # again is tracked at once (the arm closes in on it, away from the goal)
+        d_before = math.dist((t.x, t.y, t.z), (target.x, target.y, target.z))
+        self.stream(pub, msg, 10.0)  # as long as the first stream above, under the same bound
+        t = self.truth.point
+        d_again = math.dist((t.x, t.y, t.z), (target.x, target.y, target.z))
+        self.assertLess(d_again, 0.5 * d_before, 'streamed again: %.1f mm from the target (was %.1f mm)' % (
+            1e3 * d_again, 1e3 * d_before))
+
+    @staticmethod
+    def stream(pub, msg, duration):
+        """Publishes msg on ~target at 5 Hz for duration [s], stamped now each time."""
+        end = rospy.Time.now() + rospy.Duration(duration)
+        while rospy.Time.now() < end:
+            msg.header.stamp = rospy.Time.now()
+            pub.publish(msg)
+            rospy.sleep(0.2)
 
     def test_7_diagnostics(self):
         # /diagnostics: a refused NaN goal counts once and turns the goals' status to WARN for one report
