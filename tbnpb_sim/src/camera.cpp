@@ -136,6 +136,12 @@ double Primitive::intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, 
   return kInf;
 }
 
+double quantizeDepth(double z, double step_at_1m) {
+  if (!(step_at_1m > 0) || !(z > 0)) return z;
+  const double level = std::round(1.0 / (z * step_at_1m));
+  return level > 0 ? 1.0 / (level * step_at_1m) : z;
+}
+
 CameraParams CameraParams::scaled(int w, int h) const {
   CameraParams p = *this;
   const double sx = static_cast<double>(w) / width, sy = static_cast<double>(h) / height;
@@ -245,7 +251,8 @@ void DepthCamera::render(const std::vector<Primitive>& scene, const Eigen::Isome
         }
         if (uni(rng_) < p_.dropout) continue;
       }
-      const double zn = noise ? z + (p_.noise_a + p_.noise_b * (z - 0.4) * (z - 0.4)) * gauss(rng_) : z;
+      double zn = noise ? z + (p_.noise_a + p_.noise_b * (z - 0.4) * (z - 0.4)) * gauss(rng_) : z;
+      if (noise) zn = quantizeDepth(zn, p_.depth_step_at_1m);
       out.xyz[3 * k] = static_cast<float>((u - p_.cx) / p_.fx * zn);
       out.xyz[3 * k + 1] = static_cast<float>((v - p_.cy) / p_.fy * zn);
       out.xyz[3 * k + 2] = static_cast<float>(zn);

@@ -303,6 +303,39 @@ Eigen::Vector3d DusterWorld::tip() const {
   return c / static_cast<double>(cloth_.size());
 }
 
+namespace {
+// every body of the tool, with its mass
+template <typename F>
+void forEachToolBody(dBodyID stick, dBodyID stick2, const std::vector<dBodyID>& cloth, F f) {
+  for (dBodyID b : {stick, stick2}) {
+    if (b) f(b);
+  }
+  for (dBodyID b : cloth) f(b);
+}
+double bodyMass(dBodyID b) {
+  dMass m;
+  dBodyGetMass(b, &m);
+  return m.mass;
+}
+}  // namespace
+
+double DusterWorld::mass() const {
+  double m = 0;
+  forEachToolBody(stick_, stick2_, cloth_, [&](dBodyID b) { m += bodyMass(b); });
+  return m;
+}
+
+Eigen::Vector3d DusterWorld::centreOfMass() const {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double m = 0;
+  forEachToolBody(stick_, stick2_, cloth_, [&](dBodyID b) {
+    const double mb = bodyMass(b);
+    c += mb * pos(b);
+    m += mb;
+  });
+  return m > 0 ? Eigen::Vector3d(c / m) : handPose().translation();
+}
+
 double DusterWorld::bendAngle() const {
   if (!stick2_) return 0.0;
   return std::acos(std::max(-1.0, std::min(1.0, axisZ(stick_).dot(axisZ(stick2_)))));

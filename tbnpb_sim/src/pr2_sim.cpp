@@ -55,8 +55,55 @@ Pr2Sim::Pr2Sim(const RobotModel& model, const SimParams& params, const DusterPar
     carried += model_.mass(j->child_link);
     inertia_[*it] = std::max(0.02, 0.05 * carried);
   }
+  for (const auto& kv : params_.pid) {
+    const JointInfo* j = model_.joint(kv.first);
+    if (!j || !j->movable()) throw std::invalid_argument("pid gains for " + kv.first + ", not a movable joint");
+    const SimParams::PidGains& g = kv.second;
+    if (!(g.p > 0 && g.i >= 0 && g.i_clamp >= 0 && std::isfinite(g.i) && std::isfinite(g.i_clamp))) {
+      throw std::invalid_argument("pid gains of " + kv.first + ": p must be > 0, i and i_clamp >= 0");
+    }
+  }
+  for (const auto& kv : params_.counterbalance_residual) {
+    if (!params_.pid.count(kv.first) || !std::isfinite(kv.second)) {
+      throw std::invalid_argument("counterbalance_residual of " + kv.first + " needs pid gains and a finite value");
+    }
+  }
   static_scene_ = makeWorld(params_.scene_objects);
   reset();
+  if (!params_.camera_mount_joint.empty()) camera_error_ = cameraMountError();
+}
+
+Eigen::Isometry3d Pr2Sim::cameraMountError() const {
+  // the joint must be a fixed one between the root and the camera frame
+  const JointInfo* mount = model_.joint(params_.camera_mount_joint);
+  if (!mount || mount->movable()) {
+    throw std::invalid_argument("camera_mount_joint " + params_.camera_mount_joint + " is not a fixed joint");
+  }
+  bool on_chain = false;
+  for (std::string link = params_.camera_frame; !on_chain;) {
+    const auto j = std::find_if(model_.joints().begin(), model_.joints().end(),
+                                [&](const JointInfo& ji) { return ji.child_link == link; });
+    if (j == model_.joints().end()) break;
+    on_chain = j->name == mount->name;
+    link = j->parent_link;
+  }
+  if (!on_chain) {
+    throw std::invalid_argument("camera_mount_joint " + mount->name + " does not carry " + params_.camera_frame);
+  }
+  if (!params_.camera_mount_xyz.allFinite() || !params_.camera_mount_rpy.allFinite()) {
+    throw std::invalid_argument("camera_mount_xyz and camera_mount_rpy must be finite");
+  }
+  const Eigen::Vector3d& r = params_.camera_mount_rpy;
+  Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
+  moved.linear() =
+      (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
+          .toRotationMatrix() *
+      mount->origin.linear();
+  moved.translation() = mount->origin.translation() + params_.camera_mount_xyz;
+  // the optical frame in the mount's child, fixed
+  const Eigen::Isometry3d child_to_optical = linkPose(mount->child_link).inverse() * linkPose(params_.camera_frame);
+  return child_to_optical.inverse() * mount->origin.inverse() * moved * child_to_optical;
 }
 
 void Pr2Sim::reset() {
@@ -69,16 +116,66 @@ void Pr2Sim::reset() {
     qd_[j.name] = 0.0;
   }
   target_ = q_;
+  q_meas_ = q_;
+  sag_.clear();
+  i_term_.clear();
+  load_.clear();
   has_traj_ = false;
   t_ = 0;
   updateFk();
   duster_.setGrasp(initial_grasp_, linkPose(params_.tool_frame));
+  if (!params_.pid.empty()) {
+    // the arm starts at rest, its integral terms holding the load (no deflection)
+    updateLoad(0.0);
+    for (const auto& kv : load_) {
+      const double clamp = params_.pid.at(kv.first).i_clamp;
+      i_term_[kv.first] = std::max(-clamp, std::min(clamp, -kv.second));
+    }
+    updateLoad(0.0);
+    updateFk();
+  }
 }
 
 void Pr2Sim::updateFk() {
-  std::map<std::string, double> q = q_;
-  for (const auto& name : params_.arm_joints) q[name] = achieved(name, q_[name]);
+  std::map<std::string, double> q = q_meas_;
+  for (const auto& name : params_.arm_joints) q[name] = achieved(name, q_meas_[name]);
   fk_ = model_.forwardKinematics(q);
+}
+
+void Pr2Sim::updateLoad(double dt) {
+  const Eigen::Vector3d g(0, 0, -9.81);
+  const double m_tool = duster_.mass();
+  const Eigen::Vector3d c_tool = duster_.centreOfMass();
+  const auto& kin = model_.kinematics();
+  for (const auto& kv : params_.pid) {
+    const JointInfo& j = *model_.joint(kv.first);
+    const Eigen::Isometry3d frame = linkPose(j.parent_link) * j.origin;
+    const Eigen::Vector3d a = frame.linear() * j.axis, o = frame.translation();
+    // torque of a weight m g at c about the joint's axis
+    auto torque = [&](double m, const Eigen::Vector3d& c) { return a.dot((c - o).cross(m * g)); };
+    double load = torque(m_tool, c_tool);
+    const auto residual = params_.counterbalance_residual.find(kv.first);
+    if (residual != params_.counterbalance_residual.end()) {
+      // along the torque of the arm's own weight beyond the joint (its links' masses at their frames)
+      double arm = 0;
+      const int ji = kin.jointIndex(kv.first);
+      for (const auto& link : kin.linkNames()) {
+        if (kin.moves(ji, kin.linkIndex(link))) arm += torque(model_.mass(link), linkPose(link).translation());
+      }
+      load += arm >= 0 ? residual->second : -residual->second;
+    }
+    load_[kv.first] = load;
+    const SimParams::PidGains& gains = kv.second;
+    double& i_term = i_term_[kv.first];
+    double& sag = sag_[kv.first];
+    if (dt > 0) {
+      // the loop's error: the command against the joint where it is (tracked and deflected)
+      i_term += gains.i * (target_.at(kv.first) - (q_.at(kv.first) + sag)) * dt;
+      i_term = std::max(-gains.i_clamp, std::min(gains.i_clamp, i_term));
+    }
+    sag = (load + i_term) / gains.p;
+    q_meas_[kv.first] = q_.at(kv.first) + sag;
+  }
 }
 
 double Pr2Sim::achieved(const std::string& joint, double q) const {
@@ -228,7 +325,9 @@ void Pr2Sim::step() {
       q = c;
       qd = 0;
     }
+    q_meas_[j.name] = q;
   }
+  if (!params_.pid.empty()) updateLoad(dt);
   updateFk();
   duster_.step(linkPose(params_.tool_frame), dt);
   t_ += dt;
@@ -254,7 +353,7 @@ std::vector<Primitive> Pr2Sim::scene() const {
 }
 
 void Pr2Sim::render(DepthCamera& camera, DepthImage& out, bool noise) const {
-  camera.render(scene(), linkPose(params_.camera_frame), out, noise);
+  camera.render(scene(), cameraPose(), out, noise);
 }
 
 }  // namespace tbnpb_sim

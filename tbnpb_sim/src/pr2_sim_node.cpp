@@ -33,6 +33,7 @@
 #include <chrono>
 #include <memory>
 #include <mutex>
+#include <random>
 #include <thread>
 
 #include "tbnpb_msgs/LockStepAck.h"
@@ -63,6 +64,7 @@ class Pr2SimNode {
     if (!sp.initial.count("head_tilt_joint")) sp.initial["head_tilt_joint"] = 0.5;
     m.clear();
     if (pnh_.getParam("joint_offsets", m)) sp.joint_offsets = m;
+    readRealRobotErrors(sp);
     DusterParams dp;
     pnh_.param("cloth_length", dp.cloth_length, dp.cloth_length);
     pnh_.param("cloth_mass", dp.cloth_mass, dp.cloth_mass);
@@ -99,7 +101,15 @@ class Pr2SimNode {
     pnh_.param("seed", seed, 1);
     if (!((w == 640 && h == 480) || (w == 320 && h == 240))) throw std::runtime_error("camera: 640x480 or 320x240");
     cp.seed = static_cast<uint64_t>(seed);
+    pnh_.param("depth_step_at_1m", cp.depth_step_at_1m, 0.0);
+    if (!(cp.depth_step_at_1m >= 0 && cp.depth_step_at_1m < 0.1)) {
+      throw std::runtime_error("'~depth_step_at_1m' must be within [0, 0.1) m");
+    }
     camera_ = std::make_unique<DepthCamera>(cp.scaled(w, h));
+    pnh_.param("joint_noise", joint_noise_, 0.0);
+    if (!(joint_noise_ >= 0 && joint_noise_ < 0.1))
+      throw std::runtime_error("'~joint_noise' must be within [0, 0.1) rad");
+    joint_rng_.seed(static_cast<uint64_t>(seed) * 7919u + 17u);
     try {
       model_ = std::make_unique<RobotModel>(urdf);
       sim_ = std::make_unique<Pr2Sim>(*model_, sp, dp, g);
@@ -220,6 +230,51 @@ class Pr2SimNode {
     }
   }
 
+  // The real robot's profile beyond the joint offsets (tbnpb_sim/config/real_profile.yaml):
+  // ~pid_gains {joint: {p, i, i_clamp}}, ~counterbalance_residual {joint: N m} and
+  // ~camera_mount_error {joint, xyz [m], rpy [rad]}. A malformed entry stops the node with why.
+  void readRealRobotErrors(SimParams& sp) {
+    XmlRpc::XmlRpcValue v;
+    auto number = [](XmlRpc::XmlRpcValue& x, const std::string& what) {
+      if (x.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(x);
+      if (x.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<double>(static_cast<int>(x));
+      throw std::runtime_error(what + " must be a number");
+    };
+    if (pnh_.getParam("pid_gains", v)) {
+      if (v.getType() != XmlRpc::XmlRpcValue::TypeStruct) throw std::runtime_error("'~pid_gains' must be a dictionary");
+      for (auto& kv : v) {
+        if (kv.second.getType() != XmlRpc::XmlRpcValue::TypeStruct) {
+          throw std::runtime_error("'~pid_gains/" + kv.first + "' must be {p, i, i_clamp}");
+        }
+        SimParams::PidGains g;
+        for (const char* key : {"p", "i", "i_clamp"}) {
+          if (!kv.second.hasMember(key)) throw std::runtime_error("'~pid_gains/" + kv.first + "' has no " + key);
+        }
+        g.p = number(kv.second["p"], "'~pid_gains/" + kv.first + "/p'");
+        g.i = number(kv.second["i"], "'~pid_gains/" + kv.first + "/i'");
+        g.i_clamp = number(kv.second["i_clamp"], "'~pid_gains/" + kv.first + "/i_clamp'");
+        sp.pid[kv.first] = g;
+      }
+    }
+    std::map<std::string, double> m;
+    if (pnh_.getParam("counterbalance_residual", m)) sp.counterbalance_residual = m;
+    if (pnh_.getParam("camera_mount_error", v)) {
+      if (v.getType() != XmlRpc::XmlRpcValue::TypeStruct || !v.hasMember("joint") || !v.hasMember("xyz") ||
+          !v.hasMember("rpy") || v["joint"].getType() != XmlRpc::XmlRpcValue::TypeString) {
+        throw std::runtime_error("'~camera_mount_error' must be {joint, xyz: [x, y, z], rpy: [r, p, y]}");
+      }
+      sp.camera_mount_joint = static_cast<std::string>(v["joint"]);
+      for (const char* key : {"xyz", "rpy"}) {
+        XmlRpc::XmlRpcValue& a = v[key];
+        if (a.getType() != XmlRpc::XmlRpcValue::TypeArray || a.size() != 3) {
+          throw std::runtime_error(std::string("'~camera_mount_error/") + key + "' must be a list of 3 numbers");
+        }
+        Eigen::Vector3d& out = std::string(key) == "xyz" ? sp.camera_mount_xyz : sp.camera_mount_rpy;
+        for (int i = 0; i < 3; ++i) out[i] = number(a[i], std::string("'~camera_mount_error/") + key + "'");
+      }
+    }
+  }
+
   void onAck(const tbnpb_msgs::LockStepAck::ConstPtr& msg) {
     gate_->ack(msg->node, msg->input, msg->stamp.toSec(), msg->passed_on);
   }
@@ -237,9 +292,10 @@ class Pr2SimNode {
       next_js_ = t + js_period_;
       sensor_msgs::JointState js;
       js.header.stamp = now;
+      std::normal_distribution<double> noise(0.0, 1.0);
       for (const auto& kv : sim_->positions()) {
         js.name.push_back(kv.first);
-        js.position.push_back(kv.second);
+        js.position.push_back(joint_noise_ > 0 ? kv.second + joint_noise_ * noise(joint_rng_) : kv.second);
         js.velocity.push_back(sim_->velocities().at(kv.first));
       }
       js_pub_.publish(js);
@@ -514,6 +570,8 @@ class Pr2SimNode {
   DepthImage image_;
   std::mutex mutex_;
   bool sim_time_ = false, paused_ = false, camera_noise_ = true;
+  double joint_noise_ = 0;     // [rad] std of the published joint positions
+  std::mt19937_64 joint_rng_;  // seeded by ~seed
   int pending_steps_ = 0;
   double rtf_ = 1.0, js_period_ = 0.01, cam_period_ = 1.0 / 15, gt_period_ = 0.02, step_duration_ = 0.1;
   double clock_period_ = 0.001, next_clock_ = 0;

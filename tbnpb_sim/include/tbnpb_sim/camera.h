@@ -38,10 +38,19 @@ struct CameraParams {
   double noise_a = 0.0012, noise_b = 0.0019;
   double dropout = 0.005;   // fraction of pixels randomly invalid
   double edge_jump = 0.05;  // [m] depth jump to a neighbour that makes a pixel invalid
+  // [m] step between the depths the sensor can report, at 1 m; it grows with the square of the
+  // depth (a structured-light camera measures disparity in sub-pixel steps). 0: continuous depth.
+  // Applied with the noise (render(..., noise = true)), after it.
+  double depth_step_at_1m = 0.0;
   uint64_t seed = 1;
   // The same camera at another resolution (intrinsics scaled).
   CameraParams scaled(int w, int h) const;
 };
+
+// The depth the sensor reports for a depth z [m] > 0: the nearest of the levels whose inverse
+// depths are multiples of step_at_1m [1/m], i.e. steps of step_at_1m * z^2 (step_at_1m at 1 m);
+// z itself when step_at_1m <= 0.
+double quantizeDepth(double z, double step_at_1m);
 
 struct DepthImage {
   int width = 0, height = 0;

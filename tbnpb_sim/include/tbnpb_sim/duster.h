@@ -102,6 +102,10 @@ class DusterWorld {
   Eigen::Vector3d stickEnd() const;
   // Bending of the connected tool's joint [rad] (0 for the normal tool).
   double bendAngle() const;
+  // The tool's mass [kg] (sticks and cloth) and its centre of mass in the world: the load its
+  // weight puts on the arm that holds it.
+  double mass() const;
+  Eigen::Vector3d centreOfMass() const;
 
   std::vector<Capsule> shapes() const;
   const DusterParams& params() const { return params_; }

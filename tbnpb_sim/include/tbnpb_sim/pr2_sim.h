@@ -26,10 +26,30 @@ struct SimParams {
   std::string tool_frame = "r_gripper_tool_frame";
   std::string camera_frame = "head_mount_kinect_rgb_optical_frame";
   std::string model_frame = "base_link";
-  // A "real robot" profile: the arm reaches command + offset, with a dead band of backlash.
+  // A "real robot" profile (config/real_profile.yaml gives each value its source): the arm
+  // reaches command + offset (a joint's zero where the robot's calibration puts it), with a dead
+  // band of backlash.
   std::map<std::string, double> joint_offsets;
   double backlash = 0.0;      // [rad]
   bool scene_objects = true;  // the shelf with objects in front of the robot
+  // The load the joint loops hold, as the PR2's arm controllers hold it (PID on the joint error,
+  // no gravity feed-forward): a load torque tau [N m] deflects a joint with gains here by
+  // (tau + i_term) / p, the integral term (rate i times the error, clamped to +-i_clamp) taking
+  // it over with the time constant p / i; while the arm moves, its tracking error winds the
+  // integral up, so the arm settles off its command after each move until the integral unwinds.
+  // The load: the tool's weight, and the holding torque the counterbalance leaves
+  // (counterbalance_residual, along the arm's own gravity torque). No gains: no deflection.
+  struct PidGains {
+    double p = 0, i = 0, i_clamp = 0;  // [N m/rad], [N m/(rad s)], [N m]
+  };
+  std::map<std::string, PidGains> pid;
+  std::map<std::string, double> counterbalance_residual;  // [N m]
+  // The head camera where the robot's calibration puts it: the fixed joint camera_mount_joint on
+  // the camera frame's chain moved by camera_mount_xyz [m] and turned by camera_mount_rpy [rad]
+  // (roll, pitch, yaw about its parent's axes) against the URDF; the cloud is still published in
+  // the URDF's optical frame, so it is off by as much. Empty joint: the URDF's camera.
+  std::string camera_mount_joint;
+  Eigen::Vector3d camera_mount_xyz = Eigen::Vector3d::Zero(), camera_mount_rpy = Eigen::Vector3d::Zero();
 };
 
 // A joint trajectory in the arm's joints: waypoints at times from its start [s].
@@ -57,7 +77,8 @@ class Pr2Sim {
   double time() const { return t_; }
   bool settled(double tol = 1e-3) const;  // arm at its targets, not moving
 
-  const std::map<std::string, double>& positions() const { return q_; }
+  // The measured joint positions (with the load's deflection) and velocities.
+  const std::map<std::string, double>& positions() const { return q_meas_; }
   const std::map<std::string, double>& velocities() const { return qd_; }
   Eigen::Isometry3d linkPose(const std::string& link) const;  // in the URDF root (base_footprint)
   Eigen::Isometry3d modelFrame() const { return linkPose(params_.model_frame); }
@@ -68,18 +89,30 @@ class Pr2Sim {
   const SimParams& params() const { return params_; }
 
   std::vector<Primitive> scene() const;  // world + robot + tool, in the root frame
+  // What the head camera sees, from where the camera is (cameraPose()).
   void render(DepthCamera& camera, DepthImage& out, bool noise = true) const;
+  // The camera's optical frame where it is (camera_mount_*) and where the URDF puts it.
+  Eigen::Isometry3d cameraPose() const { return linkPose(params_.camera_frame) * camera_error_; }
+  // The load torque on each joint with gains [N m] and its deflection [rad] (SimParams::pid).
+  const std::map<std::string, double>& loadTorques() const { return load_; }
+  const std::map<std::string, double>& deflections() const { return sag_; }
 
  private:
   void updateFk();
   double achieved(const std::string& joint, double q_cmd) const;
+  // The load on the joints with gains, and their deflection and integral terms over dt.
+  void updateLoad(double dt);
+  Eigen::Isometry3d cameraMountError() const;
 
   RobotModel model_;
   SimParams params_;
   DusterWorld duster_;
   GraspState initial_grasp_;
   std::vector<Primitive> static_scene_;
-  std::map<std::string, double> q_, qd_, target_;
+  std::map<std::string, double> q_, qd_, target_;  // q_: the tracking (PD) state
+  std::map<std::string, double> q_meas_;           // q_ + sag_
+  std::map<std::string, double> sag_, i_term_, load_;
+  Eigen::Isometry3d camera_error_ = Eigen::Isometry3d::Identity();  // true optical frame in the URDF's
   std::map<std::string, double> inertia_;
   std::map<std::string, Eigen::Isometry3d> fk_;
   Trajectory traj_;

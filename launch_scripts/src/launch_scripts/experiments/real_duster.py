@@ -38,7 +38,7 @@ def run_one(session, args, out, run):
 
 
 def real_profile():
-    """tbnpb_sim's real profile (config/real_profile.yaml): the cloth, backlash and joint offsets."""
+    """tbnpb_sim's real profile (config/real_profile.yaml): its error sources, each with its source."""
     with open(os.path.join(rospkg.RosPack().get_path('tbnpb_sim'), 'config', 'real_profile.yaml')) as f:
         return yaml.safe_load(f)
 
@@ -64,13 +64,15 @@ def aggregate(results, args, out):
              (results['stage2']['push'] or 'not applied', results['stage1']['push'] or 'not applied'))
     if not (ok_s2 and ok_vs):
         real = real_profile()
+        mount = real.get('camera_mount_error', {})
         text += ('\nWhy a target was missed: stage 1, never trained on the real profile, starts at %.1f mm and '
-                 'adapts to %.1f mm here, so our real profile is near the simulator (calibration offsets of at '
-                 'most %.3f rad, a %.3f rad dead band, a %.2f m cloth) and fine-tuning has little to '
-                 'correct. Stage 2 is fitted to the tips perception measured (not the true tip the control '
+                 'adapts to %.1f mm here (the real profile: joint offsets of at most %.4f rad, the head camera '
+                 'moved by %s mm and turned by %s mrad, the joint loops\' settling under load, a %.2f m '
+                 'cloth). Stage 2 is fitted to the tips perception measured (not the true tip the control '
                  'error is scored on) over the duster motion\'s region only; that is the likely cost it pays.\n'
                  % (s1['initial'], s1['adapted'], max(abs(v) for v in real['joint_offsets'].values()),
-                    real['backlash'], real['cloth_length']))
+                    ', '.join('%.1f' % (1e3 * v) for v in mount.get('xyz', [0, 0, 0])),
+                    ', '.join('%.1f' % (1e3 * v) for v in mount.get('rpy', [0, 0, 0])), real['cloth_length']))
     text += '\n![control error](control_error.png)\n'
     figures = {'control_error_mean_m': {run: {k: common.metres(f[k]) for k, _ in adapt_push.PHASES}
                                         for run, f in (('stage2', s2), ('stage1', s1))},
