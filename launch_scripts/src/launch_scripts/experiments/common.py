@@ -9,6 +9,7 @@ import subprocess
 import threading
 import time
 
+import numpy as np
 import rospkg
 import yaml
 
@@ -199,3 +200,21 @@ def metres(mm):
 
 def verdict(ok):
     return 'met' if ok else '**missed**'
+
+
+def perception_offset(reaches):
+    """What the perceived tip's offset from the true one explains of the true control error, over
+    the reaches where the tip was seen after the arrival: {n, offset_mm (|mean(seen - true)|), true_mm
+    (mean |true - target|), without_offset_mm (mean |true + mean offset - target|: the true error
+    with that offset taken out), explained (1 - without / true)}; None when the tip was never seen."""
+    # Session.reaches: t, target (3), the model's tip (3), the true tip (3), the seen tip (3), ...
+    rows = np.array([[float(v) for v in r[1:13]] for r in reaches], dtype=float) if reaches else np.zeros((0, 12))
+    rows = rows[np.isfinite(rows).all(axis=1)] if len(rows) else rows
+    if not len(rows):
+        return None
+    target, true, seen = rows[:, 0:3], rows[:, 6:9], rows[:, 9:12]
+    d = (seen - true).mean(axis=0)
+    true_mm = 1000 * float(np.linalg.norm(true - target, axis=1).mean())
+    without = 1000 * float(np.linalg.norm(true + d - target, axis=1).mean())
+    return dict(n=len(rows), offset_mm=1000 * float(np.linalg.norm(d)), offset_m=[float(v) for v in d],
+                true_mm=true_mm, without_offset_mm=without, explained=1 - without / true_mm if true_mm > 0 else 0.0)
