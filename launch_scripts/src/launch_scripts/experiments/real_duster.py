@@ -92,9 +92,10 @@ def aggregate(results, args, out):
             continue
         share = ('the offset explains %.0f %% of it' % (100 * o['explained']) if o['explained'] > 0 else
                  'the offset does not explain it')
-        text += ('\n%s: the perceived tip lies %.1f mm from the true one on average over %d reaches (mean vector '
-                 '%s mm: what the camera\'s extrinsic error and perception put between them). With that offset taken '
-                 'out of the true tip, the true control error of %.1f mm would be %.1f mm: %s.\n' % (
+        text += ('\n%s: the perceived tip is offset from the true one by %.1f mm on average over the %d reaches where '
+                 'it was seen (the mean vector %s mm: what the camera\'s extrinsic error and perception put between '
+                 'them). Over those reaches the true control error is %.1f mm; with that offset taken out of the true '
+                 'tip it would be %.1f mm: %s.\n' % (
                      run, o['offset_mm'], o['n'], ', '.join('%+.1f' % (1e3 * v) for v in o['offset_m']), o['true_mm'],
                      o['without_offset_mm'], share))
     text += '\n![control error](control_error.png)\n'
