@@ -11,7 +11,7 @@
   <arg name="camera_width" default="640"/>
   <arg name="camera_height" default="480"/>
   <arg name="control_mode" default="pd" doc="pd or kinematic"/>
-  <arg name="profile" default="sim" doc="sim, or real: other cloth, joint offsets, backlash"/>
+  <arg name="profile" default="sim" doc="sim, or real: a real PR2 (config/real_profile.yaml)"/>
   <arg name="seed" default="1"/>
   <arg name="output" default="log"/>
 
