@@ -33,7 +33,8 @@ backlash: 0.0
 # The head camera where the calibration puts it. Source: the same calibrated URDF moves
 # head_mount_kinect_rgb_joint by (-4.7, +7.0, -22.9) mm and rotates it by (-7.7, -31.4, 3.4) mrad
 # (roll, pitch, yaw) against the nominal one. The cloud is still published in the URDF's
-# (nominal) optical frame, so what the robot sees at the tool, ~1 m away, is off by about 3 cm.
+# (nominal) optical frame. The tilt alone would move what the robot sees 1 m away by ~3 cm, but
+# the move down nearly cancels it at the tool: real_duster measured the perceived tip ~9 mm off.
 camera_mount_error:
   joint: head_mount_kinect_rgb_joint
   xyz: [-0.0047, 0.0070, -0.0229]
