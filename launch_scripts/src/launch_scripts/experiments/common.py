@@ -1,6 +1,7 @@
 """What every experiment needs: its own ROS master, the node graph, recorders and outputs."""
 import csv
 import datetime
+import math
 import os
 import re
 import signal
@@ -200,6 +201,11 @@ def metres(mm):
 
 def verdict(ok):
     return 'met' if ok else '**missed**'
+
+
+def seen_mm(mm):
+    """A figure on the perceived tip [mm] for a summary table: 'not seen' where the tip never was (NaN)."""
+    return '%.1f mm' % mm if math.isfinite(mm) else 'not seen'
 
 
 def perception_offset(reaches):

@@ -15,7 +15,6 @@ tip perception measures (what a real robot can score itself with). The paper (re
 about 410 / 260 / 120 / 180 mm. Targets: the paper's order (a) > (b) > (c); (c) at most 60 mm;
 (d) re-adapted at most 80 mm.
 """
-import math
 import os
 import random
 
@@ -97,8 +96,7 @@ def aggregate(results, args, out):
         seen = perceived[key] if key in perceived else s2['perceived'].get(key, float('nan'))
         # unseen: the tip stayed out of the camera's view whenever the arm had arrived (the
         # geometric model leaves it ~0.3 m above the targets, the cloth above the image's top edge)
-        seen = '%.1f mm' % seen if math.isfinite(seen) else 'not seen'
-        text += '| %s | %.1f mm | %s | %s | %s |\n' % (name, fig[key], seen, paper, tgt)
+        text += '| %s | %.1f mm | %s | %s | %s |\n' % (name, fig[key], common.seen_mm(seen), paper, tgt)
     text += '\nThe push: %s.\n\n![control error](control_error.png)\n' % (s2['push'] or 'not applied')
     keys = [key for key, _, _ in lines]
     figures = {'grasp': s2['grasp'], 'free_grasp_seed': FREE_GRASP_SEED,

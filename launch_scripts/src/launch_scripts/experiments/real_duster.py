@@ -70,8 +70,8 @@ def aggregate(results, args, out):
         elif k == 'readapted':
             tgt = 'stage 2 <= %.0f mm: %s' % (TARGET_READAPTED, common.verdict(ok_readapted))
         paper = 'about %.0f mm' % PAPER[k] if PAPER[k] == PAPER[k] else ''
-        text += '| %s | %s | %.1f mm | %s | %.1f mm | %s | %s |\n' % (name, mm(s2[k]), t2[k], mm(s1[k]), t1[k], paper,
-                                                                      tgt)
+        text += '| %s | %s | %.1f mm | %s | %.1f mm | %s | %s |\n' % (name, common.seen_mm(s2[k]), t2[k],
+                                                                      common.seen_mm(s1[k]), t1[k], paper, tgt)
     text += ('\nThe push: stage 2: %s; stage 1: %s.\n' %
              (results['stage2']['push'] or 'not applied', results['stage1']['push'] or 'not applied'))
     real = real_profile()
@@ -110,7 +110,3 @@ def aggregate(results, args, out):
                'stage2_readapted_target_met': bool(ok_readapted), 'stage2_better_than_stage1': bool(ok_vs),
                'push': {run: results[run]['push'] or None for run in ('stage2', 'stage1')}}
     return ok_adapted and ok_readapted and ok_vs, text, figures
-
-
-def mm(v):
-    return '%.1f mm' % v if v == v else 'not seen'
