@@ -296,7 +296,10 @@ void LearningNode::onCommandVector(const ros::Time& stamp, const VectorD& u) {
   const ros::Time now = ros::Time::now();
   if ((now - last_estimate_pub_).toSec() < estimate_period_ && !last_estimate_pub_.isZero()) return;
   last_estimate_pub_ = now;
-  const VectorD x = updater_->model().estimate(u, updater_->p());
+  // the tip, and dx/dp in the same pass where rviz is shown the estimate's confidence
+  const MatrixD* cov = marker_pub_.getNumSubscribers() > 0 ? fitCovariance() : nullptr;
+  MatrixD jp;
+  const VectorD x = updater_->model().estimate(u, updater_->p(), nullptr, cov ? &jp : nullptr);
   geometry_msgs::PointStamped out;
   out.header.stamp = stamp;
   out.header.frame_id = model_->frame_id;
@@ -304,7 +307,7 @@ void LearningNode::onCommandVector(const ros::Time& stamp, const VectorD& u) {
   out.point.y = x[1];
   out.point.z = x[2];
   estimate_pub_.publish(out);
-  publishMarkers(u, x, have_measured_ ? &last_measured_ : nullptr);
+  publishMarkers(x, cov ? MatrixD(jp * *cov * jp.transpose()) : MatrixD(), have_measured_ ? &last_measured_ : nullptr);
 }
 
 bool LearningNode::toModelFrame(const geometry_msgs::PointStamped& in, VectorD& x, std::string& why) const {
@@ -432,7 +435,7 @@ const MatrixD* LearningNode::fitCovariance() const {
   return cov.rows() == updater_->model().dimP() && cov.allFinite() ? &cov : nullptr;
 }
 
-void LearningNode::publishMarkers(const VectorD& u, const VectorD& estimated, const VectorD* measured) {
+void LearningNode::publishMarkers(const VectorD& estimated, const MatrixD& tip_cov, const VectorD* measured) {
   if (marker_pub_.getNumSubscribers() == 0) return;
   visualization_msgs::MarkerArray arr;
   auto sphere = [&](int id, const VectorD& x, float r, float g, float b) {
@@ -474,10 +477,8 @@ void LearningNode::publishMarkers(const VectorD& u, const VectorD& estimated, co
   // (translucent green; removed when the updater gives no covariance)
   visualization_msgs::Marker ell = sphere(3, estimated, 0.1f, 0.8f, 0.2f);
   ell.color.a = 0.3f;
-  if (const MatrixD* cov = fitCovariance()) {
-    MatrixD jp;
-    updater_->model().estimate(u, updater_->p(), nullptr, &jp);
-    const Eigen::Matrix3d c3 = jp * *cov * jp.transpose();
+  if (tip_cov.rows() == 3 && tip_cov.cols() == 3) {
+    const Eigen::Matrix3d c3 = tip_cov;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(c3);
     Eigen::Matrix3d axes = eig.eigenvectors();
     if (axes.determinant() < 0) axes.col(2) = -axes.col(2);  // a rotation

@@ -93,11 +93,13 @@ class LearningNode {
   void publishState();      // caller holds mutex_
   bool persistState();      // caller holds mutex_; false (state_save_error_ says why) when the write failed
   void saveAdaptedModel();  // caller holds mutex_
-  void publishMarkers(const VectorD& u, const VectorD& estimated, const VectorD* measured);  // caller holds mutex_
-  const MatrixD* fitCovariance() const;                                                      // caller holds mutex_
-  void refuseCommand(InputError error, const std::string& why);                              // caller holds mutex_
-  void refuseTip(uint64_t& counter, const std::string& why);                                 // caller holds mutex_
-  void refuseCall(const char* service, const std::string& why);                              // caller holds mutex_
+  // the estimated tip, its covariance J_p Sigma_p J_p^T (3 x 3; empty: none) and the last measured tip
+  void publishMarkers(const VectorD& estimated, const MatrixD& tip_cov,
+                      const VectorD* measured);                  // caller holds mutex_
+  const MatrixD* fitCovariance() const;                          // caller holds mutex_
+  void refuseCommand(InputError error, const std::string& why);  // caller holds mutex_
+  void refuseTip(uint64_t& counter, const std::string& why);     // caller holds mutex_
+  void refuseCall(const char* service, const std::string& why);  // caller holds mutex_
 
   // /diagnostics (ros::spin's thread, on a wall timer)
   void diagnoseTips(diagnostic_updater::DiagnosticStatusWrapper& stat);
