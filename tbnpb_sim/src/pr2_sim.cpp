@@ -55,6 +55,12 @@ Pr2Sim::Pr2Sim(const RobotModel& model, const SimParams& params, const DusterPar
     carried += model_.mass(j->child_link);
     inertia_[*it] = std::max(0.02, 0.05 * carried);
   }
+  for (const auto& kv : params_.counterbalance_residual) {
+    if (!params_.pid.count(kv.first) || !std::isfinite(kv.second)) {
+      throw std::invalid_argument("counterbalance_residual of " + kv.first + " needs pid gains and a finite value");
+    }
+  }
+  const auto& kin = model_.kinematics();
   for (const auto& kv : params_.pid) {
     const JointInfo* j = model_.joint(kv.first);
     if (!j || !j->movable()) throw std::invalid_argument("pid gains for " + kv.first + ", not a movable joint");
@@ -62,12 +68,23 @@ Pr2Sim::Pr2Sim(const RobotModel& model, const SimParams& params, const DusterPar
     if (!(g.p > 0 && g.i >= 0 && g.i_clamp >= 0 && std::isfinite(g.i) && std::isfinite(g.i_clamp))) {
       throw std::invalid_argument("pid gains of " + kv.first + ": p must be > 0, i and i_clamp >= 0");
     }
-  }
-  for (const auto& kv : params_.counterbalance_residual) {
-    if (!params_.pid.count(kv.first) || !std::isfinite(kv.second)) {
-      throw std::invalid_argument("counterbalance_residual of " + kv.first + " needs pid gains and a finite value");
+    LoadedJoint l;
+    l.joint = j;
+    l.gains = g;
+    const auto residual = params_.counterbalance_residual.find(kv.first);
+    if (residual != params_.counterbalance_residual.end()) {
+      l.residual = residual->second;
+      const int ji = kin.jointIndex(kv.first);
+      for (const auto& link : kin.linkNames()) {
+        if (kin.moves(ji, kin.linkIndex(link))) l.links.emplace_back(link, model_.mass(link));
+      }
     }
+    loaded_.push_back(l);
   }
+  if (!(params_.joint_noise >= 0 && params_.joint_noise < 0.1)) {
+    throw std::invalid_argument("joint_noise must be within [0, 0.1) rad");
+  }
+  joint_rng_.seed(params_.noise_seed * 7919u + 17u);
   static_scene_ = makeWorld(params_.scene_objects);
   reset();
   if (!params_.camera_mount_joint.empty()) camera_error_ = cameraMountError();
@@ -117,65 +134,75 @@ void Pr2Sim::reset() {
   }
   target_ = q_;
   q_meas_ = q_;
-  sag_.clear();
-  i_term_.clear();
-  load_.clear();
+  for (auto& l : loaded_) l.load = l.i_term = l.sag = 0;
   has_traj_ = false;
   t_ = 0;
   updateFk();
   duster_.setGrasp(initial_grasp_, linkPose(params_.tool_frame));
-  if (!params_.pid.empty()) {
+  if (!loaded_.empty()) {
     // the arm starts at rest, its integral terms holding the load (no deflection)
-    updateLoad(0.0);
-    for (const auto& kv : load_) {
-      const double clamp = params_.pid.at(kv.first).i_clamp;
-      i_term_[kv.first] = std::max(-clamp, std::min(clamp, -kv.second));
-    }
+    for (auto& l : loaded_) l.i_term = std::max(-l.gains.i_clamp, std::min(l.gains.i_clamp, -loadOn(l)));
     updateLoad(0.0);
     updateFk();
   }
 }
 
 void Pr2Sim::updateFk() {
-  std::map<std::string, double> q = q_meas_;
-  for (const auto& name : params_.arm_joints) q[name] = achieved(name, q_meas_[name]);
+  std::map<std::string, double> q = measured();
+  for (const auto& name : params_.arm_joints) q[name] = achieved(name, q[name]);
   fk_ = model_.forwardKinematics(q);
 }
 
-void Pr2Sim::updateLoad(double dt) {
+double Pr2Sim::loadOn(const LoadedJoint& l) const {
   const Eigen::Vector3d g(0, 0, -9.81);
-  const double m_tool = duster_.mass();
-  const Eigen::Vector3d c_tool = duster_.centreOfMass();
-  const auto& kin = model_.kinematics();
-  for (const auto& kv : params_.pid) {
-    const JointInfo& j = *model_.joint(kv.first);
-    const Eigen::Isometry3d frame = linkPose(j.parent_link) * j.origin;
-    const Eigen::Vector3d a = frame.linear() * j.axis, o = frame.translation();
-    // torque of a weight m g at c about the joint's axis
-    auto torque = [&](double m, const Eigen::Vector3d& c) { return a.dot((c - o).cross(m * g)); };
-    double load = torque(m_tool, c_tool);
-    const auto residual = params_.counterbalance_residual.find(kv.first);
-    if (residual != params_.counterbalance_residual.end()) {
-      // along the torque of the arm's own weight beyond the joint (its links' masses at their frames)
-      double arm = 0;
-      const int ji = kin.jointIndex(kv.first);
-      for (const auto& link : kin.linkNames()) {
-        if (kin.moves(ji, kin.linkIndex(link))) arm += torque(model_.mass(link), linkPose(link).translation());
-      }
-      load += arm >= 0 ? residual->second : -residual->second;
-    }
-    load_[kv.first] = load;
-    const SimParams::PidGains& gains = kv.second;
-    double& i_term = i_term_[kv.first];
-    double& sag = sag_[kv.first];
+  const Eigen::Isometry3d frame = linkPose(l.joint->parent_link) * l.joint->origin;
+  const Eigen::Vector3d a = frame.linear() * l.joint->axis, o = frame.translation();
+  // torque of a weight m g at c about the joint's axis
+  auto torque = [&](double m, const Eigen::Vector3d& c) { return a.dot((c - o).cross(m * g)); };
+  double load = torque(duster_.mass(), duster_.centreOfMass());
+  if (!l.links.empty()) {
+    // along the torque of the arm's own weight beyond the joint (its links' masses at their frames)
+    double arm = 0;
+    for (const auto& link : l.links) arm += torque(link.second, linkPose(link.first).translation());
+    load += arm >= 0 ? l.residual : -l.residual;
+  }
+  return load;
+}
+
+void Pr2Sim::updateLoad(double dt) {
+  q_meas_ = q_;
+  for (auto& l : loaded_) {
+    l.load = loadOn(l);
+    const double q = q_.at(l.joint->name);
     if (dt > 0) {
       // the loop's error: the command against the joint where it is (tracked and deflected)
-      i_term += gains.i * (target_.at(kv.first) - (q_.at(kv.first) + sag)) * dt;
-      i_term = std::max(-gains.i_clamp, std::min(gains.i_clamp, i_term));
+      l.i_term += l.gains.i * (target_.at(l.joint->name) - (q + l.sag)) * dt;
+      l.i_term = std::max(-l.gains.i_clamp, std::min(l.gains.i_clamp, l.i_term));
     }
-    sag = (load + i_term) / gains.p;
-    q_meas_[kv.first] = q_.at(kv.first) + sag;
+    l.sag = (l.load + l.i_term) / l.gains.p;
+    q_meas_[l.joint->name] = q + l.sag;
   }
+}
+
+std::map<std::string, double> Pr2Sim::loadTorques() const {
+  std::map<std::string, double> out;
+  for (const auto& l : loaded_) out[l.joint->name] = l.load;
+  return out;
+}
+
+std::map<std::string, double> Pr2Sim::deflections() const {
+  std::map<std::string, double> out;
+  for (const auto& l : loaded_) out[l.joint->name] = l.sag;
+  return out;
+}
+
+std::map<std::string, double> Pr2Sim::jointReadings() {
+  std::map<std::string, double> q = measured();
+  if (params_.joint_noise > 0) {
+    std::normal_distribution<double> noise(0.0, 1.0);
+    for (auto& kv : q) kv.second += params_.joint_noise * noise(joint_rng_);
+  }
+  return q;
 }
 
 double Pr2Sim::achieved(const std::string& joint, double q) const {
@@ -325,9 +352,8 @@ void Pr2Sim::step() {
       q = c;
       qd = 0;
     }
-    q_meas_[j.name] = q;
   }
-  if (!params_.pid.empty()) updateLoad(dt);
+  if (!loaded_.empty()) updateLoad(dt);
   updateFk();
   duster_.step(linkPose(params_.tool_frame), dt);
   t_ += dt;

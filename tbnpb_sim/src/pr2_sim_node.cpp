@@ -33,7 +33,6 @@
 #include <chrono>
 #include <memory>
 #include <mutex>
-#include <random>
 #include <thread>
 
 #include "tbnpb_msgs/LockStepAck.h"
@@ -106,10 +105,8 @@ class Pr2SimNode {
       throw std::runtime_error("'~depth_step_at_1m' must be within [0, 0.1) m");
     }
     camera_ = std::make_unique<DepthCamera>(cp.scaled(w, h));
-    pnh_.param("joint_noise", joint_noise_, 0.0);
-    if (!(joint_noise_ >= 0 && joint_noise_ < 0.1))
-      throw std::runtime_error("'~joint_noise' must be within [0, 0.1) rad");
-    joint_rng_.seed(static_cast<uint64_t>(seed) * 7919u + 17u);
+    pnh_.param("joint_noise", sp.joint_noise, 0.0);
+    sp.noise_seed = static_cast<uint64_t>(seed);
     try {
       model_ = std::make_unique<RobotModel>(urdf);
       sim_ = std::make_unique<Pr2Sim>(*model_, sp, dp, g);
@@ -292,10 +289,9 @@ class Pr2SimNode {
       next_js_ = t + js_period_;
       sensor_msgs::JointState js;
       js.header.stamp = now;
-      std::normal_distribution<double> noise(0.0, 1.0);
-      for (const auto& kv : sim_->positions()) {
+      for (const auto& kv : sim_->jointReadings()) {
         js.name.push_back(kv.first);
-        js.position.push_back(joint_noise_ > 0 ? kv.second + joint_noise_ * noise(joint_rng_) : kv.second);
+        js.position.push_back(kv.second);
         js.velocity.push_back(sim_->velocities().at(kv.first));
       }
       js_pub_.publish(js);
@@ -570,8 +566,6 @@ class Pr2SimNode {
   DepthImage image_;
   std::mutex mutex_;
   bool sim_time_ = false, paused_ = false, camera_noise_ = true;
-  double joint_noise_ = 0;     // [rad] std of the published joint positions
-  std::mt19937_64 joint_rng_;  // seeded by ~seed
   int pending_steps_ = 0;
   double rtf_ = 1.0, js_period_ = 0.01, cam_period_ = 1.0 / 15, gt_period_ = 0.02, step_duration_ = 0.1;
   double clock_period_ = 0.001, next_clock_ = 0;

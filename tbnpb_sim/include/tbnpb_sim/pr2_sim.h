@@ -50,6 +50,10 @@ struct SimParams {
   // the URDF's optical frame, so it is off by as much. Empty joint: the URDF's camera.
   std::string camera_mount_joint;
   Eigen::Vector3d camera_mount_xyz = Eigen::Vector3d::Zero(), camera_mount_rpy = Eigen::Vector3d::Zero();
+  // [rad] standard deviation of the joint encoders' readings (jointReadings()), a stream seeded
+  // by noise_seed.
+  double joint_noise = 0.0;
+  uint64_t noise_seed = 1;
 };
 
 // A joint trajectory in the arm's joints: waypoints at times from its start [s].
@@ -78,7 +82,10 @@ class Pr2Sim {
   bool settled(double tol = 1e-3) const;  // arm at its targets, not moving
 
   // The measured joint positions (with the load's deflection) and velocities.
-  const std::map<std::string, double>& positions() const { return q_meas_; }
+  const std::map<std::string, double>& positions() const { return measured(); }
+  // What the joint encoders report: positions() with joint_noise (draws one number per joint
+  // from the noise stream when joint_noise > 0).
+  std::map<std::string, double> jointReadings();
   const std::map<std::string, double>& velocities() const { return qd_; }
   Eigen::Isometry3d linkPose(const std::string& link) const;  // in the URDF root (base_footprint)
   Eigen::Isometry3d modelFrame() const { return linkPose(params_.model_frame); }
@@ -94,14 +101,25 @@ class Pr2Sim {
   // The camera's optical frame where it is (camera_mount_*) and where the URDF puts it.
   Eigen::Isometry3d cameraPose() const { return linkPose(params_.camera_frame) * camera_error_; }
   // The load torque on each joint with gains [N m] and its deflection [rad] (SimParams::pid).
-  const std::map<std::string, double>& loadTorques() const { return load_; }
-  const std::map<std::string, double>& deflections() const { return sag_; }
+  std::map<std::string, double> loadTorques() const;
+  std::map<std::string, double> deflections() const;
 
  private:
   void updateFk();
   double achieved(const std::string& joint, double q_cmd) const;
-  // The load on the joints with gains, and their deflection and integral terms over dt.
+  // A joint with a load model (SimParams::pid) and its state.
+  struct LoadedJoint {
+    const JointInfo* joint;
+    SimParams::PidGains gains;
+    double residual = 0;                                // the counterbalance's [N m]
+    std::vector<std::pair<std::string, double>> links;  // with a residual: the links it moves, their masses
+    double load = 0, i_term = 0, sag = 0;               // [N m], [N m], [rad]
+  };
+  // The load torque on a joint now: the tool's weight and the counterbalance's residual.
+  double loadOn(const LoadedJoint& l) const;
+  // The loaded joints' load, integral term (over dt) and deflection, and q_meas_.
   void updateLoad(double dt);
+  const std::map<std::string, double>& measured() const { return loaded_.empty() ? q_ : q_meas_; }
   Eigen::Isometry3d cameraMountError() const;
 
   RobotModel model_;
@@ -110,8 +128,9 @@ class Pr2Sim {
   GraspState initial_grasp_;
   std::vector<Primitive> static_scene_;
   std::map<std::string, double> q_, qd_, target_;  // q_: the tracking (PD) state
-  std::map<std::string, double> q_meas_;           // q_ + sag_
-  std::map<std::string, double> sag_, i_term_, load_;
+  std::map<std::string, double> q_meas_;           // with loaded joints: q_ + their deflection
+  std::vector<LoadedJoint> loaded_;
+  std::mt19937_64 joint_rng_;                                       // the encoders' noise
   Eigen::Isometry3d camera_error_ = Eigen::Isometry3d::Identity();  // true optical frame in the URDF's
   std::map<std::string, double> inertia_;
   std::map<std::string, Eigen::Isometry3d> fk_;
