@@ -5,16 +5,14 @@
 #include <cmath>
 #include <set>
 
+#include "pr2_test_support.h"
 #include "tbnpb_sim/pr2_sim.h"
 
 using namespace tbnpb_sim;
 
 namespace {
 
-const RobotModel& pr2() {
-  static const RobotModel m = RobotModel::fromFile(TBNPB_SIM_URDF);
-  return m;
-}
+using tbnpb_sim_test::pr2Model;
 
 SimParams working() {
   SimParams p;
@@ -38,10 +36,7 @@ SimParams withPr2Loops() {
   return p;
 }
 
-void run(Pr2Sim& sim, double seconds) {
-  const int n = static_cast<int>(std::lround(seconds / sim.params().dt));
-  for (int i = 0; i < n; ++i) sim.step();
-}
+using tbnpb_sim_test::run;
 
 double largestDeflection(const Pr2Sim& sim) {
   double worst = 0;
@@ -92,11 +87,11 @@ TEST(DepthSteps, TheCameraReportsOnlyTheLevels) {
 
 TEST(CameraMount, MovesTheCameraByTheCalibrationsOffset) {
   const Eigen::Vector3d xyz(-0.0047, 0.0070, -0.0229), rpy(-0.0077, -0.0314, 0.0034);
-  Pr2Sim nominal(pr2(), working(), {}, GraspState());
+  Pr2Sim nominal(pr2Model(), working(), {}, GraspState());
   SimParams sp = working();
   sp.camera_mount_joint = "head_mount_kinect_rgb_joint";
   sp.camera_mount_xyz = xyz;
-  Pr2Sim moved(pr2(), sp, {}, GraspState());
+  Pr2Sim moved(pr2Model(), sp, {}, GraspState());
   // the URDF's camera is the nominal one; the true one is moved in the mount's parent frame
   const Eigen::Isometry3d urdf = nominal.linkPose(nominal.params().camera_frame);
   EXPECT_LT((nominal.cameraPose().matrix() - urdf.matrix()).norm(), 1e-12);
@@ -106,7 +101,7 @@ TEST(CameraMount, MovesTheCameraByTheCalibrationsOffset) {
   // turned: by the rotation's angle, and about where the mount is (not moved)
   sp.camera_mount_xyz.setZero();
   sp.camera_mount_rpy = rpy;
-  Pr2Sim turned(pr2(), sp, {}, GraspState());
+  Pr2Sim turned(pr2Model(), sp, {}, GraspState());
   const Eigen::AngleAxisd turn(urdf.linear().transpose() * turned.cameraPose().linear());
   const Eigen::AngleAxisd expected(Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
                                    Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
@@ -122,16 +117,16 @@ TEST(CameraMount, MovesTheCameraByTheCalibrationsOffset) {
 TEST(CameraMount, RefusesAJointOffTheCamerasChain) {
   SimParams sp = working();
   sp.camera_mount_joint = "r_shoulder_pan_joint";  // movable
-  EXPECT_THROW(Pr2Sim(pr2(), sp, {}, GraspState()), std::invalid_argument);
+  EXPECT_THROW(Pr2Sim(pr2Model(), sp, {}, GraspState()), std::invalid_argument);
   sp.camera_mount_joint = "no_such_joint";
-  EXPECT_THROW(Pr2Sim(pr2(), sp, {}, GraspState()), std::invalid_argument);
+  EXPECT_THROW(Pr2Sim(pr2Model(), sp, {}, GraspState()), std::invalid_argument);
   sp.camera_mount_joint = "head_mount_kinect_rgb_joint";
   sp.camera_mount_xyz.x() = NAN;
-  EXPECT_THROW(Pr2Sim(pr2(), sp, {}, GraspState()), std::invalid_argument);
+  EXPECT_THROW(Pr2Sim(pr2Model(), sp, {}, GraspState()), std::invalid_argument);
 }
 
 TEST(JointLoad, TheToolsWeightAndTheCounterbalanceLoadTheShoulder) {
-  Pr2Sim sim(pr2(), withPr2Loops(), {}, GraspState());
+  Pr2Sim sim(pr2Model(), withPr2Loops(), {}, GraspState());
   // the duster: stick (l + butt) at 0.2 kg/m and the cloth
   const DusterParams dp;
   EXPECT_NEAR(sim.duster().mass(), dp.stick_mass_per_m * (0.5 + dp.butt) + dp.cloth_mass, 1e-6);
@@ -147,7 +142,7 @@ TEST(JointLoad, TheToolsWeightAndTheCounterbalanceLoadTheShoulder) {
 }
 
 TEST(JointLoad, AMoveLeavesTheArmOffItsCommandUntilTheIntegralCatchesUp) {
-  Pr2Sim sim(pr2(), withPr2Loops(), {}, GraspState());
+  Pr2Sim sim(pr2Model(), withPr2Loops(), {}, GraspState());
   run(sim, 1.0);
   Trajectory t;
   t.joints = {"r_shoulder_lift_joint", "r_elbow_flex_joint"};
@@ -166,7 +161,7 @@ TEST(JointLoad, AMoveLeavesTheArmOffItsCommandUntilTheIntegralCatchesUp) {
   run(sim, 5.0);
   EXPECT_LT(largestDeflection(sim), 0.15 * off);
   // the nominal simulator: no loop model, the measured angle is the tracked one
-  Pr2Sim nominal(pr2(), working(), {}, GraspState());
+  Pr2Sim nominal(pr2Model(), working(), {}, GraspState());
   ASSERT_TRUE(nominal.setTrajectory(t, why)) << why;
   run(nominal, 2.3);
   EXPECT_TRUE(nominal.deflections().empty());
@@ -176,12 +171,12 @@ TEST(JointLoad, AMoveLeavesTheArmOffItsCommandUntilTheIntegralCatchesUp) {
 TEST(JointLoad, RefusesBadGains) {
   SimParams sp = withPr2Loops();
   sp.pid["r_shoulder_lift_joint"].p = 0;
-  EXPECT_THROW(Pr2Sim(pr2(), sp, {}, GraspState()), std::invalid_argument);
+  EXPECT_THROW(Pr2Sim(pr2Model(), sp, {}, GraspState()), std::invalid_argument);
   sp = withPr2Loops();
   sp.pid["r_elbow_joint"] = {100, 10, 1};
-  EXPECT_THROW(Pr2Sim(pr2(), sp, {}, GraspState()), std::invalid_argument);
+  EXPECT_THROW(Pr2Sim(pr2Model(), sp, {}, GraspState()), std::invalid_argument);
   sp = withPr2Loops();
   sp.counterbalance_residual["r_wrist_roll_joint"] = 1.0;
   sp.pid.erase("r_wrist_roll_joint");
-  EXPECT_THROW(Pr2Sim(pr2(), sp, {}, GraspState()), std::invalid_argument);
+  EXPECT_THROW(Pr2Sim(pr2Model(), sp, {}, GraspState()), std::invalid_argument);
 }

@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "pr2_test_support.h"
 #include "tbnpb_sim/pr2_sim.h"
 #include "tbnpb_sim/settle.h"
 
@@ -17,10 +18,7 @@ using namespace tbnpb_sim;
 
 namespace {
 
-const RobotModel& pr2Arm() {
-  static const RobotModel m = RobotModel::fromFile(TBNPB_SIM_URDF);
-  return m;
-}
+using tbnpb_sim_test::pr2Model;
 
 SimParams armParams() {
   SimParams p;
@@ -43,7 +41,7 @@ constexpr double kSettled = 1e-3;  // [m] over the last 0.1 s: SettleOptions' de
 }  // namespace
 
 TEST(Settle, SettlesWithinTheBound) {
-  Pr2Sim sim(pr2Arm(), armParams(), {}, GraspState());
+  Pr2Sim sim(pr2Model(), armParams(), {}, GraspState());
   command(sim, 1.0);
   std::vector<Eigen::Vector3d> tips;  // after every step, to check the report against
   const SettleReport r = stepAndSettle(sim, 1.0 + 4.0, [&] {
@@ -65,7 +63,7 @@ TEST(Settle, SettlesWithinTheBound) {
 }
 
 TEST(Settle, ReportsNotSettledWhenTheBoundIsHit) {
-  Pr2Sim sim(pr2Arm(), armParams(), {}, GraspState());
+  Pr2Sim sim(pr2Model(), armParams(), {}, GraspState());
   const Eigen::Vector3d start = sim.tipInModelFrame();
   command(sim, 0.3);
   const SettleReport r = stepAndSettle(sim, 0.3);  // no wait after a fast move: the cloth swings
@@ -77,7 +75,7 @@ TEST(Settle, ReportsNotSettledWhenTheBoundIsHit) {
   EXPECT_FALSE(sim.settled(2e-3));
   EXPECT_EQ(settleMessage(r).rfind("not settled after 0.300000 s: the tip still moved ", 0), 0u) << settleMessage(r);
   // the same bound with a looser tolerance counts as settled only if the motion is within it
-  Pr2Sim again(pr2Arm(), armParams(), {}, GraspState());
+  Pr2Sim again(pr2Model(), armParams(), {}, GraspState());
   command(again, 0.3);
   SettleOptions loose;
   loose.tolerance = 10.0;
@@ -85,7 +83,7 @@ TEST(Settle, ReportsNotSettledWhenTheBoundIsHit) {
 }
 
 TEST(Settle, TheCallerCanStopIt) {
-  Pr2Sim sim(pr2Arm(), armParams(), {}, GraspState());
+  Pr2Sim sim(pr2Model(), armParams(), {}, GraspState());
   command(sim, 1.0);
   int calls = 0;
   const SettleReport r = stepAndSettle(sim, 2.0, [&] { return ++calls < 10; });
@@ -106,7 +104,7 @@ TEST(Settle, TheCallerCanStopIt) {
 class PushWait : public ::testing::Test {
  protected:
   void SetUp() override {
-    sim_ = std::make_unique<Pr2Sim>(pr2Arm(), armParams(), DusterParams(), GraspState());
+    sim_ = std::make_unique<Pr2Sim>(pr2Model(), armParams(), DusterParams(), GraspState());
     for (int i = 0; i < 500; ++i) sim_->step();  // the cloth hangs
     loop_ = std::thread([this] {
       while (!stop_) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "pr2_test_support.h"
 #include "tbnpb_kinematics_test/pr2_arm_oracle.h"
 #include "tbnpb_sim/pr2_sim.h"
 
@@ -12,10 +13,7 @@ using namespace tbnpb_sim;
 
 namespace {
 
-const RobotModel& pr2() {
-  static const RobotModel m = RobotModel::fromFile(TBNPB_SIM_URDF);
-  return m;
-}
+using tbnpb_sim_test::pr2Model;
 
 SimParams params(double lift = 0.0) {
   SimParams p;
@@ -24,10 +22,7 @@ SimParams params(double lift = 0.0) {
   return p;
 }
 
-void run(Pr2Sim& sim, double seconds) {
-  const int n = static_cast<int>(seconds / sim.params().dt);
-  for (int i = 0; i < n; ++i) sim.step();
-}
+using tbnpb_sim_test::run;
 
 constexpr double kReach = 0.1 + 0.4 + 0.321 + 0.18;
 
@@ -38,34 +33,35 @@ TEST(RobotModel, LoadsThePr2Arm) {
   // them against the URDF with urdfdom), and the shared kinematics' for every movable joint
   using tbnpb_kinematics_test::Pr2ArmGeometry;
   for (int i = 0; i < 7; ++i) {
-    const JointInfo* j = pr2().joint(Pr2ArmGeometry::kJointNames[i]);
+    const JointInfo* j = pr2Model().joint(Pr2ArmGeometry::kJointNames[i]);
     ASSERT_NE(j, nullptr) << Pr2ArmGeometry::kJointNames[i];
     if (j->type == JointInfo::kContinuous) continue;
     EXPECT_EQ(j->lower, Pr2ArmGeometry::kLower[i]) << j->name;
     EXPECT_EQ(j->upper, Pr2ArmGeometry::kUpper[i]) << j->name;
   }
   int movable = 0;
-  for (const JointInfo& j : pr2().joints()) {
+  for (const JointInfo& j : pr2Model().joints()) {
     if (!j.movable()) continue;
     ++movable;
-    const int k = pr2().kinematics().jointIndex(j.name);
+    const int k = pr2Model().kinematics().jointIndex(j.name);
     ASSERT_GE(k, 0) << j.name;
     if (j.limited()) {
-      EXPECT_EQ(pr2().kinematics().joints()[k].lower, j.lower) << j.name;
-      EXPECT_EQ(pr2().kinematics().joints()[k].upper, j.upper) << j.name;
+      EXPECT_EQ(pr2Model().kinematics().joints()[k].lower, j.lower) << j.name;
+      EXPECT_EQ(pr2Model().kinematics().joints()[k].upper, j.upper) << j.name;
     }
   }
-  EXPECT_EQ(movable, static_cast<int>(pr2().kinematics().joints().size()));
-  EXPECT_EQ(pr2().joint("r_forearm_roll_joint")->type, JointInfo::kContinuous);
-  EXPECT_EQ(pr2().rootLink(), "base_footprint");
-  EXPECT_GT(pr2().mass("r_upper_arm_link"), 1.0);
+  EXPECT_EQ(movable, static_cast<int>(pr2Model().kinematics().joints().size()));
+  EXPECT_EQ(pr2Model().joint("r_forearm_roll_joint")->type, JointInfo::kContinuous);
+  EXPECT_EQ(pr2Model().rootLink(), "base_footprint");
+  EXPECT_GT(pr2Model().mass("r_upper_arm_link"), 1.0);
   EXPECT_THROW(RobotModel("<robot"), std::runtime_error);
 }
 
 TEST(RobotModel, ForwardKinematicsByHand) {
   // tool frame in base_link: torso joint (-0.05, 0, 0.739675), shoulder y -0.188, reach 1.001 m
   auto tool = [](const std::map<std::string, double>& q) -> Eigen::Vector3d {
-    return (pr2().linkPose("base_link", q).inverse() * pr2().linkPose("r_gripper_tool_frame", q)).translation();
+    return (pr2Model().linkPose("base_link", q).inverse() * pr2Model().linkPose("r_gripper_tool_frame", q))
+        .translation();
   };
   Eigen::Vector3d t = tool({});
   EXPECT_NEAR(t.x(), -0.05 + kReach, 1e-9);
@@ -79,7 +75,7 @@ TEST(RobotModel, ForwardKinematicsByHand) {
   EXPECT_NEAR(t.x(), 0.45, 1e-9);
   EXPECT_NEAR(t.z(), 0.739675 + 0.501, 1e-9);
   // base_link is 0.051 above base_footprint
-  EXPECT_NEAR(pr2().linkPose("base_link", {}).translation().z(), 0.051, 1e-12);
+  EXPECT_NEAR(pr2Model().linkPose("base_link", {}).translation().z(), 0.051, 1e-12);
   // every link's pose, through the map interface the simulator uses, against the analytic arm
   tbnpb_kinematics_test::Pr2ArmGeometry arm;
   std::mt19937_64 rng(3);
@@ -89,8 +85,8 @@ TEST(RobotModel, ForwardKinematicsByHand) {
     arm.torso_lift = q["torso_lift_joint"];
     Eigen::VectorXd u(7);
     for (int i = 0; i < 7; ++i) q[tbnpb_kinematics_test::Pr2ArmGeometry::kJointNames[i]] = u[i] = 2 * unit(rng);
-    const auto poses = pr2().forwardKinematics(q);
-    EXPECT_EQ(poses.size(), pr2().kinematics().linkNames().size());
+    const auto poses = pr2Model().forwardKinematics(q);
+    EXPECT_EQ(poses.size(), pr2Model().kinematics().linkNames().size());
     const Eigen::Isometry3d t = poses.at("base_link").inverse() * poses.at("r_gripper_tool_frame");
     EXPECT_NEAR((t.matrix() - arm.toolFrame(u).matrix()).norm(), 0.0, 1e-9) << "posture " << n;
   }
@@ -101,7 +97,7 @@ TEST(Duster, ClothHangsATenthOfAMetreBelowTheStickEnd) {
     GraspState g;
     g.tool_type = tool;
     g.l_tool = 0.5;
-    Pr2Sim sim(pr2(), params(), {}, g);
+    Pr2Sim sim(pr2Model(), params(), {}, g);
     run(sim, 3.0);
     const Eigen::Vector3d below = sim.duster().stickEnd() - sim.duster().tip();
     // the method's rule: the tip hangs 0.1 m below the stick end; +-0.02 m
@@ -115,7 +111,7 @@ TEST(Duster, ClothHangsATenthOfAMetreBelowTheStickEnd) {
 }
 
 TEST(Duster, ClothSwingsWhenTheArmMoves) {
-  Pr2Sim sim(pr2(), params(), {}, GraspState());
+  Pr2Sim sim(pr2Model(), params(), {}, GraspState());
   run(sim, 1.0);
   std::string why;
   ASSERT_TRUE(sim.setTargets({"r_shoulder_pan_joint"}, {-0.6}, why)) << why;
@@ -136,7 +132,7 @@ TEST(Duster, ConnectedToolBendsMoreAtPhi60) {
     GraspState g;
     g.tool_type = "connected";
     g.phi_tool = i == 0 ? 0.0 : M_PI / 3;
-    Pr2Sim sim(pr2(), params(1.3), {}, g);
+    Pr2Sim sim(pr2Model(), params(1.3), {}, g);
     run(sim, 3.0);
     bend[i] = sim.duster().bendAngle();
   }
@@ -145,7 +141,7 @@ TEST(Duster, ConnectedToolBendsMoreAtPhi60) {
 
 TEST(Duster, LargePushSlipsSmallPushDoesNot) {
   for (double force : {1.0, 20.0}) {
-    Pr2Sim sim(pr2(), params(), {}, GraspState());
+    Pr2Sim sim(pr2Model(), params(), {}, GraspState());
     run(sim, 1.0);
     const GraspState before = sim.grasp();
     EXPECT_NEAR(before.phi_tool, 0.0, 0.01);
@@ -163,7 +159,7 @@ TEST(Duster, LargePushSlipsSmallPushDoesNot) {
 }
 
 TEST(Duster, BadGraspsAreRefused) {
-  Pr2Sim sim(pr2(), params(), {}, GraspState());
+  Pr2Sim sim(pr2Model(), params(), {}, GraspState());
   std::string why;
   GraspState g;
   g.tool_type = "hose";
@@ -221,7 +217,7 @@ TEST(Camera, TheDusterIsInViewOfTheHead) {
   SimParams sp = params();
   sp.initial["head_tilt_joint"] = 0.5;
   sp.initial["torso_lift_joint"] = 0.3;
-  Pr2Sim sim(pr2(), sp, {}, GraspState());
+  Pr2Sim sim(pr2Model(), sp, {}, GraspState());
   run(sim, 0.5);
   DepthCamera camera(CameraParams().scaled(320, 240));
   DepthImage img;
@@ -237,7 +233,7 @@ TEST(Arm, FollowsTrajectoriesWithinLimits) {
   for (const char* mode : {"pd", "kinematic"}) {
     SimParams sp = params();
     sp.control_mode = mode;
-    Pr2Sim sim(pr2(), sp, {}, GraspState());
+    Pr2Sim sim(pr2Model(), sp, {}, GraspState());
     Trajectory t;
     t.joints = {"r_shoulder_pan_joint", "r_elbow_flex_joint"};
     t.times = {0.5, 1.0};
@@ -264,8 +260,8 @@ TEST(Arm, FollowsTrajectoriesWithinLimits) {
 TEST(Arm, RealProfileOffsetsTheJoints) {
   SimParams sp = params();
   sp.joint_offsets["r_shoulder_pan_joint"] = 0.02;
-  Pr2Sim real(pr2(), sp, {}, GraspState());
-  Pr2Sim ideal(pr2(), params(), {}, GraspState());
+  Pr2Sim real(pr2Model(), sp, {}, GraspState());
+  Pr2Sim ideal(pr2Model(), params(), {}, GraspState());
   const double dy = real.linkPose("r_gripper_tool_frame").translation().y() -
                     ideal.linkPose("r_gripper_tool_frame").translation().y();
   EXPECT_NEAR(dy, kReach * std::sin(0.02), 1e-6);
