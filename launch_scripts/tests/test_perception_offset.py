@@ -29,6 +29,7 @@ class PerceptionOffset(unittest.TestCase):
         self.assertAlmostEqual(o['true_mm'], 30.0, places=6)
         self.assertAlmostEqual(o['without_offset_mm'], 0.0, places=6)
         self.assertAlmostEqual(o['explained'], 1.0, places=6)
+        self.assertAlmostEqual(o['scatter_mm'], 0.0, places=6)  # the same offset every time
 
     def test_an_error_the_offset_does_not_cause(self):
         # the perceived tip 30 mm beyond the true one, which is itself 10 mm beyond the target:
@@ -37,6 +38,14 @@ class PerceptionOffset(unittest.TestCase):
         o = perception_offset(rows)
         self.assertAlmostEqual(o['without_offset_mm'], 40.0, places=6)
         self.assertLess(o['explained'], 0.0)
+
+    def test_the_scatter_about_the_offset(self):
+        # perceived 10 mm beyond the true tip in x, then 10 mm short: no mean offset, 10 mm of scatter
+        rows = [reach((1.0, 0.0, 1.0), (1.0, 0.0, 1.0), (1.01, 0.0, 1.0)),
+                reach((1.0, 0.0, 1.0), (1.0, 0.0, 1.0), (0.99, 0.0, 1.0))]
+        o = perception_offset(rows)
+        self.assertAlmostEqual(o['offset_mm'], 0.0, places=6)
+        self.assertAlmostEqual(o['scatter_mm'], 10.0, places=6)
 
     def test_unseen_reaches_are_left_out(self):
         rows = [reach((1.0, 0.0, 1.0), (0.98, 0.0, 1.0), (NAN, NAN, NAN)),

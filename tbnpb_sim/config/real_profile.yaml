@@ -7,6 +7,15 @@
 cloth_length: 0.24  # [m]
 cloth_mass: 0.045   # [kg]
 
+# A stick that bends: the simulator's stick (12 mm radius, 0.2 kg/m) as a polypropylene tube, a
+# common duster handle. Source: handbook values of polypropylene, flexural modulus 1.2-1.7 GPa
+# (1.5 GPa used) and density 905 kg/m^3; 0.2 kg/m at that density leaves a 8.6 mm bore, so
+# I = pi/4 (12^4 - 8.6^4) mm^4 = 1.20e-8 m^4 and E I = 18 N m^2. The 0.5 m stick's end then sags
+# ~1.6 mm under its weight and this cloth, and swings after a move. The damping is ~5 % of
+# critical at 0.5 m (polymers' structural damping is a few per cent).
+stick_flexural_rigidity: 18.0  # [N m^2]
+stick_bend_damping: 0.03       # [N m s / rad]
+
 # Joint zero offsets [rad]: the arm reaches command + offset while its encoders read the command.
 # Source: a calibrated JSK PR2's URDF (jsk_robot, jsk_pr2_calibration) against the nominal
 # pr2_description differs by about +10.0 mrad (r_shoulder_pan), +0.6 (r_shoulder_lift),

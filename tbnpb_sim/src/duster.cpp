@@ -98,6 +98,10 @@ std::string validateGrasp(const DusterParams& params, const GraspState& g) {
   if (params.grip != "friction" && params.grip != "compliant") {
     return "unknown grip '" + params.grip + "' (known: friction, compliant)";
   }
+  if (!(params.stick_flexural_rigidity >= 0 && std::isfinite(params.stick_flexural_rigidity)) ||
+      !(params.stick_bend_damping >= 0 && std::isfinite(params.stick_bend_damping))) {
+    return "the stick's flexural rigidity and bend damping must be finite and >= 0";
+  }
   if (g.tool_type != "normal" && g.tool_type != "connected") {
     return "unknown tool type '" + g.tool_type + "' (known: normal, connected)";
   }
@@ -142,7 +146,10 @@ void DusterWorld::setGrasp(const GraspState& g, const Eigen::Isometry3d& hand) {
                                  Eigen::AngleAxisd(g.phi_tool, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitX();
   const Eigen::Vector3d d = hand.linear() * d_hand;
   const Eigen::Vector3d grasp_point = hand.translation();
-  stick_length_ = g.l_tool + params_.butt;
+  // a bending stick: its inner half (with the butt) here, the outer half on the bend joint below
+  const bool bends = g.tool_type == "normal" && params_.stick_flexural_rigidity > 0;
+  const double inner = bends ? 0.5 * g.l_tool : g.l_tool;
+  stick_length_ = inner + params_.butt;
   stick_ = makeStick(grasp_point - params_.butt * d, d, stick_length_);
 
   if (params_.grip == "compliant") {
@@ -177,13 +184,16 @@ void DusterWorld::setGrasp(const GraspState& g, const Eigen::Isometry3d& hand) {
     dJointSetPRParam(grasp_joint_, dParamHiStop2, params_.phi_max - g.phi_tool);
   }
 
-  Eigen::Vector3d end = grasp_point + g.l_tool * d;
-  if (g.tool_type == "connected") {
-    stick2_length_ = params_.connected_length;
+  Eigen::Vector3d end = grasp_point + inner * d;
+  if (g.tool_type == "connected" || bends) {
+    stick2_length_ = bends ? g.l_tool - inner : params_.connected_length;
+    bend_stiffness_ = bends ? 0.75 * params_.stick_flexural_rigidity / g.l_tool : params_.connected_stiffness;
+    bend_damping_ = bends ? params_.stick_bend_damping : params_.connected_damping;
     stick2_ = makeStick(end, d, stick2_length_);
-    // The foam cover bends but does not twist: a universal joint (two bending axes across the
-    // stick), sprung and damped in step(). (A ball joint let the thin sticks roll against each
-    // other, and the damper on that roll, with its tiny inertia, blew up.)
+    // The foam cover (or the bending stick) bends but does not twist: a universal joint (two
+    // bending axes across the stick), sprung and damped in applyForces(). (A ball joint let the
+    // thin sticks roll against each other, and the damper on that roll, with its tiny inertia,
+    // blew up.)
     foam_joint_ = dJointCreateUniversal(world_, joints_);
     dJointAttach(foam_joint_, stick_, stick2_);
     dJointSetUniversalAnchor(foam_joint_, end.x(), end.y(), end.z());
@@ -244,7 +254,7 @@ void DusterWorld::applyForces(double dt) {
     push_left_ -= dt;
   }
   if (foam_joint_) {
-    // The foam cover: a spring-damper on the relative rotation of the two sticks.
+    // The foam cover or the bending stick: a spring-damper on the relative rotation of the sticks.
     const Eigen::AngleAxisd rel(quat(stick2_) * quat(stick_).conjugate());
     double angle = rel.angle();
     Eigen::Vector3d axis = rel.axis();
@@ -252,7 +262,7 @@ void DusterWorld::applyForces(double dt) {
     const dReal* w1 = dBodyGetAngularVel(stick_);
     const dReal* w2 = dBodyGetAngularVel(stick2_);
     const Eigen::Vector3d dw(w2[0] - w1[0], w2[1] - w1[1], w2[2] - w1[2]);
-    Eigen::Vector3d t = -params_.connected_stiffness * angle * axis - params_.connected_damping * dw;
+    Eigen::Vector3d t = -bend_stiffness_ * angle * axis - bend_damping_ * dw;
     const Eigen::Vector3d along = axisZ(stick_);
     t -= t.dot(along) * along;  // bending only: the joint holds the twist
     dBodyAddTorque(stick2_, t.x(), t.y(), t.z());
@@ -283,7 +293,8 @@ GraspState DusterWorld::grasp() const {
   const Eigen::Isometry3d inv = handPose().inverse();
   const Eigen::Vector3d d = inv.linear() * axisZ(stick_);
   const Eigen::Vector3d end = inv * (pos(stick_) + 0.5 * stick_length_ * axisZ(stick_));
-  g.l_tool = end.dot(d);
+  // (a bending stick: its outer half continues the inner one)
+  g.l_tool = end.dot(d) + (grasp_.tool_type == "normal" && stick2_ ? stick2_length_ : 0.0);
   // d = R_z(psi) R_y(phi) x = (cos psi cos phi, sin psi cos phi, -sin phi)
   g.phi_tool = std::asin(std::max(-1.0, std::min(1.0, -d.z())));
   g.psi_tool = std::atan2(d.y(), d.x());

@@ -67,6 +67,8 @@ class Pr2SimNode {
     DusterParams dp;
     pnh_.param("cloth_length", dp.cloth_length, dp.cloth_length);
     pnh_.param("cloth_mass", dp.cloth_mass, dp.cloth_mass);
+    pnh_.param("stick_flexural_rigidity", dp.stick_flexural_rigidity, dp.stick_flexural_rigidity);
+    pnh_.param("stick_bend_damping", dp.stick_bend_damping, dp.stick_bend_damping);
     pnh_.param("grasp_torque", dp.grasp_torque, dp.grasp_torque);
     pnh_.param("grasp_force", dp.grasp_force, dp.grasp_force);
     GraspState g;

@@ -1,5 +1,6 @@
 // The "real robot" profile's error sources in the simulator's core: the camera's depth steps, the
-// head camera where a calibration puts it, and the joint loops' deflection under load.
+// head camera where a calibration puts it, the joint loops' deflection under load, and a stick
+// that bends.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -179,4 +180,83 @@ TEST(JointLoad, RefusesBadGains) {
   sp.counterbalance_residual["r_wrist_roll_joint"] = 1.0;
   sp.pid.erase("r_wrist_roll_joint");
   EXPECT_THROW(Pr2Sim(pr2Model(), sp, {}, GraspState()), std::invalid_argument);
+}
+
+namespace {
+
+// The stick's end below where a rigid stick's would be, held level and still for 3 s.
+double sagOfALevelStick(double flexural_rigidity, double l_tool) {
+  DusterParams dp;
+  dp.stick_flexural_rigidity = flexural_rigidity;
+  DusterWorld w(dp);
+  GraspState g;
+  g.l_tool = l_tool;
+  const Eigen::Isometry3d hand = Eigen::Isometry3d::Identity();  // the stick along x, level
+  w.setGrasp(g, hand);
+  for (int i = 0; i < 3000; ++i) w.step(hand, 0.001);
+  EXPECT_NEAR(w.grasp().l_tool, l_tool, 1e-3) << "EI " << flexural_rigidity << ": the stick slid in the grasp";
+  return -w.stickEnd().z();
+}
+
+}  // namespace
+
+TEST(BendingStick, SagsAsACantileverUnderTheClothAndItsWeight) {
+  const DusterParams dp;
+  const double tip_load = dp.cloth_mass * 9.81;      // [N] the cloth hangs from the end
+  const double weight = dp.stick_mass_per_m * 9.81;  // [N/m]
+  const double l = 0.5, ei = 2.0;                    // a soft stick, for a sag well above ODE's compliance
+  // the cantilever: P l^3 / 3EI at the tip; its own weight w l^4 / 8EI, of which the one joint at
+  // mid-length gives 2/3 (w l^4 / 12EI: the outer half's weight on that joint)
+  const double lumped = tip_load * std::pow(l, 3) / (3 * ei) + weight * std::pow(l, 4) / (12 * ei);
+  const double beam = tip_load * std::pow(l, 3) / (3 * ei) + weight * std::pow(l, 4) / (8 * ei);
+  const double sag = sagOfALevelStick(ei, l);
+  RecordProperty("sag_um", static_cast<int>(1e6 * sag));
+  RecordProperty("lumped_um", static_cast<int>(1e6 * lumped));
+  RecordProperty("profile_sag_um", static_cast<int>(1e6 * sagOfALevelStick(18.0, l)));  // real_profile.yaml's E I
+  // 10 %: the joint's small-angle spring against the sag's sine, and the joints' softness
+  EXPECT_NEAR(sag, lumped, 0.1 * lumped) << "beam theory: " << beam << " m";
+  EXPECT_LT(sag, beam);
+  // twice as stiff: half the sag; rigid (0): none beyond the grasp's own softness
+  EXPECT_NEAR(sagOfALevelStick(2 * ei, l), 0.5 * sag, 0.1 * sag);
+  EXPECT_LT(sagOfALevelStick(0.0, l), 0.05 * sag);
+}
+
+TEST(BendingStick, RefusesABadRigidity) {
+  DusterParams dp;
+  dp.stick_flexural_rigidity = -1.0;
+  EXPECT_FALSE(validateGrasp(dp, GraspState()).empty());
+  dp.stick_flexural_rigidity = NAN;
+  EXPECT_FALSE(validateGrasp(dp, GraspState()).empty());
+  dp.stick_flexural_rigidity = 18.0;
+  dp.stick_bend_damping = -0.1;
+  EXPECT_FALSE(validateGrasp(dp, GraspState()).empty());
+  dp.stick_bend_damping = 0.03;
+  EXPECT_TRUE(validateGrasp(dp, GraspState()).empty());
+}
+
+TEST(BendingStick, SwingsAfterAMoveOfTheArmAndSettles) {
+  DusterParams dp;
+  dp.stick_flexural_rigidity = 18.0;  // real_profile.yaml's
+  Pr2Sim sim(pr2Model(), working(), dp, GraspState());
+  run(sim, 1.0);
+  const double at_rest = sim.duster().bendAngle();
+  std::string why;
+  ASSERT_TRUE(sim.setTargets({"r_shoulder_pan_joint"}, {-0.6}, why)) << why;
+  double largest = 0;
+  for (int i = 0; i < 1000; ++i) {
+    sim.step();
+    largest = std::max(largest, sim.duster().bendAngle());
+  }
+  run(sim, 3.0);
+  const double settled = sim.duster().bendAngle();
+  RecordProperty("bend_at_rest_urad", static_cast<int>(1e6 * at_rest));
+  RecordProperty("bend_largest_urad", static_cast<int>(1e6 * largest));
+  // at rest at most the level stick's sag (5 mrad at the joint: 1.2 mm over the outer 0.25 m; this
+  // posture points the stick down, so less); the move swings it by more, and it comes back to the
+  // same sag within 1 mrad (ODE's explicit spring neither blows up nor drifts)
+  EXPECT_LT(at_rest, 5e-3);
+  EXPECT_GT(largest, at_rest + 2e-3);
+  EXPECT_LT(largest, 0.2);
+  EXPECT_NEAR(settled, at_rest, 1e-3);
+  EXPECT_TRUE(sim.duster().tip().allFinite());
 }

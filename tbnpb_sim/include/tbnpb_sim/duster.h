@@ -2,7 +2,9 @@
 // stick is held by friction (an ODE PR joint whose motors can resist at most grasp_force along
 // the stick and grasp_torque about the finger axis, so a hard push makes it slip); a chain of
 // small bodies at the stick end is the cloth, hanging and swinging under gravity and damping.
-// The "connected" tool has a second 0.25 m stick on a compliant spring-damper joint.
+// The "connected" tool has a second 0.25 m stick on a compliant spring-damper joint. A stick with a
+// flexural rigidity (stick_flexural_rigidity > 0) bends: it is two halves on a sprung joint at
+// mid-length whose stiffness gives the cantilever's tip deflection under a tip load.
 // A "compliant" grip (the MusashiLarm's flexible hand of springs) holds the stick instead on a
 // universal joint about the hand's z (psi) and y (phi) axes, sprung towards its rest angles;
 // a deflection beyond grip_slip_angle moves the rest angle (the grasp slips).
@@ -43,6 +45,11 @@ struct DusterParams {
   double connected_length = 0.25;    // [m] second stick of the connected tool
   double connected_stiffness = 0.6;  // [N m / rad] of the foam joint: ~15 deg of sag held level
   double connected_damping = 0.05;   // [N m s / rad]
+  // [N m^2] E I of the (normal) stick; 0: rigid. Bending, the stick from the grasp to its end is
+  // two halves on a sprung joint of 3 E I / (4 l_tool) [N m / rad]: the tip load's deflection of
+  // a cantilever of length l_tool (P l^3 / 3 E I); its own weight sags it by 2/3 of the beam's.
+  double stick_flexural_rigidity = 0.0;
+  double stick_bend_damping = 0.03;  // [N m s / rad] of that joint
   double l_min = 0.1, l_max = 0.9;   // [m] valid l_tool
   double phi_max = 1.5;              // [rad] |phi_tool|, |psi_tool| limit
   // The grip: "friction" (the PR2's parallel gripper) or "compliant" (a hand of springs).
@@ -100,7 +107,7 @@ class DusterWorld {
   // The tool tip: centroid of the (coloured) cloth; and the end of the (last) stick.
   Eigen::Vector3d tip() const;
   Eigen::Vector3d stickEnd() const;
-  // Bending of the connected tool's joint [rad] (0 for the normal tool).
+  // Bending of the connected tool's joint or of a bending stick [rad] (0 for a rigid stick).
   double bendAngle() const;
   // The tool's mass [kg] (sticks and cloth) and its centre of mass in the world: the load its
   // weight puts on the arm that holds it.
@@ -126,7 +133,8 @@ class DusterWorld {
   dBodyID stick_ = nullptr, stick2_ = nullptr;
   double stick_length_ = 0, stick2_length_ = 0;
   std::vector<dBodyID> cloth_;
-  dJointID grasp_joint_ = nullptr, foam_joint_ = nullptr;
+  dJointID grasp_joint_ = nullptr, foam_joint_ = nullptr;  // foam_joint_: the connected tool's or the bend
+  double bend_stiffness_ = 0, bend_damping_ = 0;           // of foam_joint_ [N m / rad], [N m s / rad]
   GraspState grasp_;
   Eigen::Vector3d push_force_ = Eigen::Vector3d::Zero();
   double push_left_ = 0;

@@ -212,7 +212,9 @@ def perception_offset(reaches):
     """What the perceived tip's offset from the true one explains of the true control error, over
     the reaches where the tip was seen after the arrival: {n, offset_mm (|mean(seen - true)|), true_mm
     (mean |true - target|), without_offset_mm (mean |true + mean offset - target|: the true error
-    with that offset taken out), explained (1 - without / true)}; None when the tip was never seen."""
+    with that offset taken out), explained (1 - without / true), scatter_mm (mean |seen - true -
+    mean offset|: what perception puts between the two beyond the offset, the floor under which a
+    perceived control error says nothing)}; None when the tip was never seen."""
     # Session.reaches: t, target (3), the model's tip (3), the true tip (3), the seen tip (3), ...
     rows = np.array([[float(v) for v in r[1:13]] for r in reaches], dtype=float) if reaches else np.zeros((0, 12))
     rows = rows[np.isfinite(rows).all(axis=1)] if len(rows) else rows
@@ -222,5 +224,7 @@ def perception_offset(reaches):
     d = (seen - true).mean(axis=0)
     true_mm = 1000 * float(np.linalg.norm(true - target, axis=1).mean())
     without = 1000 * float(np.linalg.norm(true + d - target, axis=1).mean())
+    scatter = 1000 * float(np.linalg.norm(seen - true - d, axis=1).mean())
     return dict(n=len(rows), offset_mm=1000 * float(np.linalg.norm(d)), offset_m=[float(v) for v in d],
-                true_mm=true_mm, without_offset_mm=without, explained=1 - without / true_mm if true_mm > 0 else 0.0)
+                true_mm=true_mm, without_offset_mm=without, explained=1 - without / true_mm if true_mm > 0 else 0.0,
+                scatter_mm=scatter)

@@ -2,7 +2,7 @@
 
 The paper's real-PR2 experiment with the normal duster: the simulator's real profile (a real
 PR2's documented errors: joint zero offsets and noise, the head camera's calibrated extrinsics,
-depth quantisation, the joint loops' settling under load, another cloth;
+depth quantisation, the joint loops' settling under load, another cloth, a stick that bends;
 tbnpb_sim/config/real_profile.yaml), the grasp at (500 mm, 30 deg), which is not one of the
 stage-2 states (long/short x phi 0/30/60), and the duster task with the updater on p, starting at
 the centre of the PB table. adapt_push's procedure: the control error at first, once adapted
@@ -15,7 +15,8 @@ The control error twice: on the perceived tip (what a real robot can measure, an
 figure) and on the simulator's true tip. Targets, on the perceived tip: stage 2 adapted better
 than stage 1 adapted and at most 50 mm, re-adapted at most 60 mm. A camera extrinsic error moves
 the perceived tip and cannot be learned away from perceived tips: the summary measures the mean
-offset of the perceived tip from the true one and how much of the true error it explains.
+offset of the perceived tip from the true one, how much of the true error it explains, and the
+perceived tip's scatter about the true one beyond it (the floor of a perceived figure).
 """
 import os
 
@@ -78,13 +79,13 @@ def aggregate(results, args, out):
     mount = real.get('camera_mount_error', {})
     text += ('\nThe real profile\'s errors: joint zero offsets up to %.1f mrad, joint noise %.1f mrad, the head camera '
              'moved by (%s) mm and turned by (%s) mrad, depth steps of %.1f mm at 1 m, the PR2\'s joint loops under '
-             'the load (counterbalance residual %s N m), a %.2f m cloth.\n' % (
+             'the load (counterbalance residual %s N m), a %.2f m, %.0f g cloth, a stick of E I %.0f N m^2.\n' % (
                  1e3 * max(abs(v) for v in real['joint_offsets'].values()), 1e3 * real.get('joint_noise', 0.0),
                  ', '.join('%.1f' % (1e3 * v) for v in mount.get('xyz', [0, 0, 0])),
                  ', '.join('%.1f' % (1e3 * v) for v in mount.get('rpy', [0, 0, 0])),
                  1e3 * real.get('depth_step_at_1m', 0.0),
                  ', '.join('%.0f' % v for v in real.get('counterbalance_residual', {}).values()) or '0',
-                 real['cloth_length']))
+                 real['cloth_length'], 1e3 * real['cloth_mass'], real.get('stick_flexural_rigidity', 0.0)))
     for run in RUNS:
         o = results[run]['offset']
         if o is None:
@@ -95,9 +96,10 @@ def aggregate(results, args, out):
         text += ('\n%s: the perceived tip is offset from the true one by %.1f mm on average over the %d reaches where '
                  'it was seen (the mean vector %s mm: what the camera\'s extrinsic error and perception put between '
                  'them). Over those reaches the true control error is %.1f mm; with that offset taken out of the true '
-                 'tip it would be %.1f mm: %s.\n' % (
+                 'tip it would be %.1f mm: %s. Beyond that offset the perceived tip scatters %.1f mm about the true '
+                 'one: a perceived control error below that says nothing.\n' % (
                      run, o['offset_mm'], o['n'], ', '.join('%+.1f' % (1e3 * v) for v in o['offset_m']), o['true_mm'],
-                     o['without_offset_mm'], share))
+                     o['without_offset_mm'], share, o['scatter_mm']))
     text += '\n![control error](control_error.png)\n'
     figures = {'control_error_perceived_mean_m': {run: {k: common.metres(f[k]) for k, _ in adapt_push.PHASES}
                                                   for run, f in (('stage2', s2), ('stage1', s1))},
