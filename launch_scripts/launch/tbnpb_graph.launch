@@ -21,6 +21,7 @@
   <arg name="change_detection" default="false" doc="the updater drops the old grasp's samples on a detected change"/>
   <arg name="controller_direction" default="gradient" doc="the controller's: gradient (the paper's) or gauss_newton (the demo's default)"/>
   <arg name="profile" default="sim" doc="simulator profile: sim or real"/>
+  <arg name="real_profile" default="$(find tbnpb_sim)/config/real_profile.yaml" doc="the real profile's file"/>
   <arg name="tool_type" default="normal"/>
   <arg name="l_tool" default="0.5"/>
   <arg name="phi_tool" default="0.5236"/>
@@ -40,6 +41,7 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="clock_rate" value="200"/>
     <arg name="profile" value="$(arg profile)"/>
+    <arg name="real_profile" value="$(arg real_profile)"/>
     <arg name="tool_type" value="$(arg tool_type)"/>
     <arg name="l_tool" value="$(arg l_tool)"/>
     <arg name="phi_tool" value="$(arg phi_tool)"/>

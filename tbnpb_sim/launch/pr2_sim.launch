@@ -12,6 +12,8 @@
   <arg name="camera_height" default="480"/>
   <arg name="control_mode" default="pd" doc="pd or kinematic"/>
   <arg name="profile" default="sim" doc="sim, or real: a real PR2 (config/real_profile.yaml)"/>
+  <arg name="real_profile" default="$(find tbnpb_sim)/config/real_profile.yaml"
+       doc="the real profile's file (profile:=real); another one for a part of its errors"/>
   <arg name="seed" default="1"/>
   <arg name="output" default="log"/>
 
@@ -19,7 +21,7 @@
   <include file="$(find tbnpb_sim)/launch/robot_model.launch"/>
   <node pkg="tbnpb_sim" type="pr2_sim" name="pr2_sim" output="$(arg output)" required="true">
     <rosparam file="$(find tbnpb_sim)/config/pr2_sim.yaml" command="load"/>
-    <rosparam if="$(eval profile == 'real')" file="$(find tbnpb_sim)/config/real_profile.yaml" command="load"/>
+    <rosparam if="$(eval profile == 'real')" file="$(arg real_profile)" command="load"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="clock_rate" value="$(arg clock_rate)"/>
     <param name="camera_rate" value="$(arg camera_rate)"/>

@@ -45,10 +45,34 @@ def run_one(session, args, out, run):
                 offset=common.perception_offset(session.reaches.snapshot()), samples=session.collected)
 
 
-def real_profile():
-    """tbnpb_sim's real profile (config/real_profile.yaml): its error sources, each with its source."""
-    with open(os.path.join(rospkg.RosPack().get_path('tbnpb_sim'), 'config', 'real_profile.yaml')) as f:
-        return yaml.safe_load(f)
+# The profile's error sources, one at a time (launch_scripts/real_sources): each with the keys of
+# real_profile.yaml it is made of; all of them together are the real profile.
+SOURCES = (
+    ('none', (), 'the nominal simulator (no source)'),
+    ('joint_offsets', ('joint_offsets',), 'joint zero offsets'),
+    ('joint_noise', ('joint_noise',), 'joint noise'),
+    ('camera', ('camera_mount_error',), 'head camera extrinsics'),
+    ('depth_steps', ('depth_step_at_1m',), 'depth quantisation'),
+    ('joint_loops', ('pid_gains', 'counterbalance_residual'), 'joint loops under load'),
+    ('cloth', ('cloth_length', 'cloth_mass'), 'the other cloth'),
+    ('stick', ('stick_flexural_rigidity', 'stick_bend_damping'), 'a stick that bends'),
+)
+
+
+def profile_of(real, keys):
+    """The real profile with only `keys` (backlash, 0 in both, keeps a file with none of them loadable)."""
+    missing = [k for k in keys if k not in real]
+    if missing:
+        raise ValueError('the real profile has no %s' % ', '.join(missing))
+    p = {k: real[k] for k in keys}
+    p.setdefault('backlash', real.get('backlash', 0.0))
+    return p
+
+
+def real_profile(path=None):
+    """tbnpb_sim's real profile (config/real_profile.yaml, or `path`): its error sources, each with its source."""
+    with open(path or os.path.join(rospkg.RosPack().get_path('tbnpb_sim'), 'config', 'real_profile.yaml')) as f:
+        return yaml.safe_load(f) or {}
 
 
 def aggregate(results, args, out):
@@ -75,17 +99,19 @@ def aggregate(results, args, out):
                                                                       common.seen_mm(s1[k]), t1[k], paper, tgt)
     text += ('\nThe push: stage 2: %s; stage 1: %s.\n' %
              (results['stage2']['push'] or 'not applied', results['stage1']['push'] or 'not applied'))
-    real = real_profile()
+    real = real_profile(getattr(args, 'real_profile', None))
     mount = real.get('camera_mount_error', {})
     text += ('\nThe real profile\'s errors: joint zero offsets up to %.1f mrad, joint noise %.1f mrad, the head camera '
              'moved by (%s) mm and turned by (%s) mrad, depth steps of %.1f mm at 1 m, the PR2\'s joint loops under '
              'the load (counterbalance residual %s N m), a %.2f m, %.0f g cloth, a stick of E I %.0f N m^2.\n' % (
-                 1e3 * max(abs(v) for v in real['joint_offsets'].values()), 1e3 * real.get('joint_noise', 0.0),
+                 1e3 * max([abs(v) for v in real.get('joint_offsets', {}).values()] or [0.0]),
+                 1e3 * real.get('joint_noise', 0.0),
                  ', '.join('%.1f' % (1e3 * v) for v in mount.get('xyz', [0, 0, 0])),
                  ', '.join('%.1f' % (1e3 * v) for v in mount.get('rpy', [0, 0, 0])),
                  1e3 * real.get('depth_step_at_1m', 0.0),
                  ', '.join('%.0f' % v for v in real.get('counterbalance_residual', {}).values()) or '0',
-                 real['cloth_length'], 1e3 * real['cloth_mass'], real.get('stick_flexural_rigidity', 0.0)))
+                 real.get('cloth_length', 0.2), 1e3 * real.get('cloth_mass', 0.03),
+                 real.get('stick_flexural_rigidity', 0.0)))
     for run in RUNS:
         o = results[run]['offset']
         if o is None:
