@@ -11,9 +11,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, '..', 'src'))
 
 from launch_scripts import collection, grasps  # noqa: E402
+from launch_scripts.robot_model import ARM_JOINTS, joint_limits  # noqa: E402
 
-LIMITS = [(-2.2854, 0.7146), (-0.5236, 1.3963), (-3.9, 0.8), (-2.3213, 0.0), (-math.pi, math.pi),
-          (-2.094, 0.0), (-math.pi, math.pi)]
+# the arm's limits from the URDF the stack ships (the walk's own callers read them the same way)
+with open(os.path.join(HERE, '..', '..', 'tbnpb_sim', 'urdf', 'pr2_arm.urdf')) as _f:
+    _LIMITS = joint_limits(_f.read())
+LIMITS = [_LIMITS[j] for j in ARM_JOINTS]
 CENTRE = [0.08, 0.114, 0.629, -0.341, -0.757, -1.755, 0.041]
 
 

@@ -13,6 +13,7 @@ from geometry_msgs.msg import Point, PointStamped
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
+from launch_scripts.robot_model import CONTINUOUS_RANGE, joint_limits
 from tbnpb_msgs.goal_client import GoalClient
 from tbnpb_msgs.msg import ReachToolTipAction, ReachToolTipGoal, ReachToolTipResult
 from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, SetParametricBias
@@ -162,11 +163,10 @@ class Controller(unittest.TestCase):
         self.assertEqual(state, actionlib.GoalStatus.ABORTED)
         self.assertEqual(res.error_code, ReachToolTipResult.UNREACHABLE)
         self.assertGreater(res.tip_error, 1.0)
-        limits = {'r_shoulder_pan_joint': (-2.2854, 0.7146), 'r_shoulder_lift_joint': (-0.5236, 1.3963),
-                  'r_upper_arm_roll_joint': (-3.9, 0.8), 'r_elbow_flex_joint': (-2.3213, 0.0),
-                  'r_wrist_flex_joint': (-2.18, 0.0)}
+        # the limits of the URDF the controller runs on (continuous joints: none)
+        limits = joint_limits(rospy.get_param('/robot_description'), joints=res.joint_names)
         for name, q in zip(res.joint_names, res.command):
-            if name in limits:
+            if limits[name] != CONTINUOUS_RANGE:
                 self.assertGreaterEqual(q, limits[name][0] - 1e-9, name)
                 self.assertLessEqual(q, limits[name][1] + 1e-9, name)
         # and the server still serves
