@@ -6,7 +6,7 @@ catkin_python_setup()
 catkin_package()
 
 catkin_install_python(PROGRAMS scripts/arm_motion scripts/collect_data scripts/demo_recorder scripts/duster_task
-                      scripts/experiment scripts/leave_one_grasp_out scripts/real_sources scripts/merge_samples scripts/rviz_screenshot
+                      scripts/experiment scripts/leave_one_grasp_out scripts/real_sources scripts/same_seed scripts/merge_samples scripts/rviz_screenshot
                       scripts/state_display
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/musashi_bench DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -20,7 +20,7 @@ if(CATKIN_ENABLE_TESTING)
 
   # Python unit tests (pytest, JUnit results counted by catkin_test_results).
   foreach(t test_package_list test_robot_model test_junit test_collection test_timeseries test_recipe test_pb_map test_files
-            test_state_display test_perception_offset test_real_sources)
+            test_state_display test_perception_offset test_real_sources test_lock_step)
     catkin_run_tests_target("pytest" ${t} "pytest-${t}.xml"
       COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/${t}.py \
 --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-${t}.xml")

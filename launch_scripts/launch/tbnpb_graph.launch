@@ -35,6 +35,9 @@
   <arg name="perception" default="true" doc="false: the learning node sees the simulator's ground truth instead"/>
   <arg name="output" default="log"/>
 
+  <arg name="lock_step_start_paused" default="false"
+       doc="in lock step: the simulator waits paused, republishing its first state, until someone starts it (~pause false; an experiment that takes part)"/>
+  <arg name="lock_step_timeout" default="2.0" doc="[s] of wall time the simulator waits for a node in lock step"/>
   <param name="/tbnpb/lock_step" value="$(arg lock_step)"/>
   <include file="$(find tbnpb_sim)/launch/pr2_sim.launch">
     <arg name="use_sim_time" value="$(arg use_sim_time)"/>
@@ -42,6 +45,8 @@
     <arg name="clock_rate" value="200"/>
     <arg name="profile" value="$(arg profile)"/>
     <arg name="real_profile" value="$(arg real_profile)"/>
+    <arg name="lock_step_start_paused" value="$(arg lock_step_start_paused)"/>
+    <arg name="lock_step_timeout" value="$(arg lock_step_timeout)"/>
     <arg name="tool_type" value="$(arg tool_type)"/>
     <arg name="l_tool" value="$(arg l_tool)"/>
     <arg name="phi_tool" value="$(arg phi_tool)"/>

@@ -82,6 +82,9 @@ ToolTipController::ToolTipController(ros::NodeHandle nh, ros::NodeHandle pnh)
 
   command_pub_ = nh_.advertise<trajectory_msgs::JointTrajectory>("command", 1);
   joint_state_ack_ = tbnpb_msgs::LockStepAcker(nh_, "joint_states");
+  grasping_state_ack_ = tbnpb_msgs::LockStepAcker(nh_, "grasping_state");
+  goal_ack_ = tbnpb_msgs::LockStepAcker(nh_, pnh_.resolveName("reach") + "/goal");
+  result_input_ = pnh_.resolveName("reach") + "/result";
   // no Nagle delay: in lock step the simulator waits for each joint state to be processed
   js_sub_ =
       nh_.subscribe("joint_states", 10, &ToolTipController::onJointState, this, ros::TransportHints().tcpNoDelay());
@@ -188,7 +191,15 @@ bool ToolTipController::reloadModel(std::string& error) {
 }
 
 void ToolTipController::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
-  tbnpb_msgs::LockStepAcker::Scope processed(joint_state_ack_, msg->header.stamp);
+  // acknowledged on return; in lock step, while a goal waits for the arm, by its arrival test
+  struct Processed {
+    tbnpb_msgs::LockStepAcker& acker;
+    ros::Time stamp;
+    bool handed_over = false;
+    ~Processed() {
+      if (!handed_over) acker.ack(stamp);
+    }
+  } processed{joint_state_ack_, msg->header.stamp};
   std::lock_guard<std::mutex> lock(mutex_);
   const auto& names = model_->joint_names;
   VectorD u(static_cast<Eigen::Index>(names.size()));
@@ -215,6 +226,12 @@ void ToolTipController::onJointState(const sensor_msgs::JointState::ConstPtr& ms
   u_cur_ = u;
   have_u_ = true;
   speed_ = speed;
+  joint_state_stamp_ = msg->header.stamp;
+  if (awaiting_arrival_) {
+    arrival_tests_.push_back(msg->header.stamp);
+    processed.handed_over = true;
+  }
+  joint_state_cv_.notify_all();
   if (geometric_) {
     for (const auto& held : geometric_->heldJoints()) {
       if (fixed_joints_.count(held)) continue;  // held where ~geometric_fixed_joints says
@@ -226,6 +243,7 @@ void ToolTipController::onJointState(const sensor_msgs::JointState::ConstPtr& ms
 }
 
 void ToolTipController::onGraspingState(const tbnpb_msgs::GraspingState::ConstPtr& msg) {
+  tbnpb_msgs::LockStepAcker::Scope processed(grasping_state_ack_, msg->header.stamp);
   std::lock_guard<std::mutex> lock(mutex_);
   VectorD p = Eigen::Map<const VectorD>(msg->p.data(), static_cast<Eigen::Index>(msg->p.size()));
   if (p.size() != model_->dimP() || !p.allFinite()) {
@@ -290,6 +308,27 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
     std::lock_guard<std::mutex> lock(mutex_);
     ++goals_.received;
   }
+  // Lock step: an experiment that takes part stamps the target with the time it sent the goal
+  // and passes the goal on; simulated time stands until it is acknowledged: once its command is
+  // out (passed on to the simulator), or with its result when it ends without moving the arm.
+  const ros::Time sent = goal->target.header.stamp;
+  const bool lock_step = goal_ack_.enabled() && !sent.isZero();
+  struct GoalAck {
+    tbnpb_msgs::LockStepAcker& acker;
+    ros::Time stamp;
+    std::vector<std::string> passed_on;
+    bool done = false;
+    void ack(std::vector<std::string> what) {
+      if (done) return;
+      done = true;
+      acker.ack(stamp, std::move(what));
+    }
+    ~GoalAck() { ack(passed_on); }
+  } goal_ack{goal_ack_, sent, {result_input_}};
+  if (!lock_step) goal_ack.done = true;
+  // (the joint states up to its time are in: the simulator sent them, and waited for them to be
+  // processed, before the ground truth the experiment decided on)
+  res.estimated_tip.header.stamp = lock_step ? sent : ros::Time::now();
   // aborted with `why`, counted under `counter` of the diagnostics
   auto fail = [&](int code, const std::string& why, uint64_t GoalCounts::*counter) {
     {
@@ -375,7 +414,7 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
   res.joint_names = model->joint_names;
   res.command.assign(r.u.data(), r.u.data() + r.u.size());
   res.estimated_tip.header.frame_id = model->frame_id;
-  res.estimated_tip.header.stamp = ros::Time::now();
+  if (!lock_step) res.estimated_tip.header.stamp = ros::Time::now();
   res.estimated_tip.point.x = r.tip[0];
   res.estimated_tip.point.y = r.tip[1];
   res.estimated_tip.point.z = r.tip[2];
@@ -394,9 +433,20 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
     return;
   }
   const bool reached = r.tip_error <= goal_tolerance_;
+  ros::Time arrived;  // lock step: the joint state that decided the arrival, acknowledged below
   if (goal->execute) {
-    send(model->joint_names, r.u, u_cur);
-    if (!waitArrival(r.u, res)) return;
+    if (lock_step) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      awaiting_arrival_ = true;  // from here on the joint states are the arrival test's
+    }
+    send(model->joint_names, r.u, u_cur, lock_step ? sent : ros::Time());
+    goal_ack.ack({"command"});
+    const bool ok = waitArrival(r.u, res, arrived);
+    if (lock_step) res.estimated_tip.header.stamp = arrived;
+    if (!ok) {
+      if (lock_step) joint_state_ack_.ack(arrived, {result_input_});
+      return;
+    }
   }
   res.success = reached;
   res.error_code = reached ? Result::SUCCESS : Result::UNREACHABLE;
@@ -414,10 +464,13 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
   } else {
     server_->setAborted(res, res.message);
   }
+  if (lock_step && goal->execute) joint_state_ack_.ack(arrived, {result_input_});
 }
 
-void ToolTipController::send(const std::vector<std::string>& names, const VectorD& u, const VectorD& from) {
+void ToolTipController::send(const std::vector<std::string>& names, const VectorD& u, const VectorD& from,
+                             const ros::Time& stamp) {
   trajectory_msgs::JointTrajectory traj;
+  traj.header.stamp = stamp;
   traj.joint_names = names;
   trajectory_msgs::JointTrajectoryPoint pt;
   pt.positions.assign(u.data(), u.data() + u.size());
@@ -427,10 +480,17 @@ void ToolTipController::send(const std::vector<std::string>& names, const Vector
   traj.points.push_back(pt);
   command_pub_.publish(traj);
   last_duration_ = d;
-  last_sent_ = ros::Time::now();
+  last_sent_ = stamp.isZero() ? ros::Time::now() : stamp;
 }
 
-bool ToolTipController::waitArrival(const VectorD& u, Result& res) {
+bool ToolTipController::waitArrival(const VectorD& u, Result& res, ros::Time& at) {
+  bool lock_step;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    lock_step = awaiting_arrival_;
+  }
+  if (lock_step) return waitArrivalInLockStep(u, res, at);
+  at = ros::Time::now();
   const ros::Time deadline = ros::Time::now() + ros::Duration(last_duration_ + arrival_timeout_);
   ros::Rate rate(50);
   while (ros::ok() && ros::Time::now() < deadline) {
@@ -466,6 +526,69 @@ bool ToolTipController::waitArrival(const VectorD& u, Result& res) {
     last_refusal_ = res.message;
   }
   server_->setAborted(res, res.message);
+  return false;
+}
+
+bool ToolTipController::waitArrivalInLockStep(const VectorD& u, Result& res, ros::Time& at) {
+  // waitArrival's test on each joint state, timed by their stamps; each is acknowledged once
+  // tested, but the one that decides, which simulated time waits on until the result is out
+  const ros::Time deadline = last_sent_ + ros::Duration(last_duration_ + arrival_timeout_);
+  enum class Outcome { kArrived, kPreempted, kTimedOut, kStopped } outcome = Outcome::kStopped;
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (ros::ok()) {
+      // (a wall-clock bound, so that a preemption is seen while the simulator stands)
+      if (!joint_state_cv_.wait_for(lock, std::chrono::milliseconds(200), [&] { return !arrival_tests_.empty(); })) {
+        if (!server_->isPreemptRequested()) continue;
+        at = joint_state_stamp_;
+        outcome = Outcome::kPreempted;
+        break;
+      }
+      at = arrival_tests_.front();
+      arrival_tests_.pop_front();
+      const bool at_rest = rest_velocity_ <= 0 || speed_ < 0 || speed_ < rest_velocity_;
+      if (server_->isPreemptRequested()) {
+        outcome = Outcome::kPreempted;
+      } else if (at >= last_sent_ + ros::Duration(last_duration_) &&
+                 (u_cur_ - u).cwiseAbs().maxCoeff() < arrival_tolerance_ && at_rest) {
+        outcome = Outcome::kArrived;
+      } else if (at > deadline) {
+        outcome = Outcome::kTimedOut;
+      } else {
+        lock.unlock();
+        joint_state_ack_.ack(at);
+        lock.lock();
+        continue;
+      }
+      break;
+    }
+    awaiting_arrival_ = false;
+    for (const ros::Time& t : arrival_tests_) joint_state_ack_.ack(t);  // none while the simulator waits for `at`
+    arrival_tests_.clear();
+    switch (outcome) {
+      case Outcome::kArrived:
+        return true;
+      case Outcome::kPreempted:
+        ++goals_.preempted;
+        res.message = "preempted while the arm was moving";
+        break;
+      case Outcome::kTimedOut:
+      case Outcome::kStopped:
+        ++goals_.execution_failed;
+        res.message =
+            "the arm did not reach the command within " + std::to_string(last_duration_ + arrival_timeout_) + " s";
+        last_refusal_ = res.message;
+        break;
+    }
+  }
+  res.success = false;
+  if (outcome == Outcome::kPreempted) {
+    res.error_code = Result::PREEMPTED;
+    server_->setPreempted(res, res.message);
+  } else {
+    res.error_code = Result::EXECUTION_FAILED;
+    server_->setAborted(res, res.message);
+  }
   return false;
 }
 

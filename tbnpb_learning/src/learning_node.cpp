@@ -264,7 +264,9 @@ void LearningNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
   }
   ++commands_.received;
   commands_.last = Clock::now();
-  onCommandVector(msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp, u);
+  // (the estimates' period by the joint states' stamps: in lock step /clock may lag them)
+  const ros::Time stamp = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
+  if (onCommandVector(stamp, u, stamp)) processed.passOn("estimated_tip");
 }
 
 void LearningNode::onCommand(const trajectory_msgs::JointTrajectory::ConstPtr& msg) {
@@ -287,14 +289,15 @@ void LearningNode::onCommand(const trajectory_msgs::JointTrajectory::ConstPtr& m
     return;
   }
   const ros::Time start = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
-  onCommandVector(start + msg->points.back().time_from_start, u);
+  onCommandVector(start + msg->points.back().time_from_start, u, ros::Time::now());
 }
 
-void LearningNode::onCommandVector(const ros::Time& stamp, const VectorD& u) {
+bool LearningNode::onCommandVector(const ros::Time& stamp, const VectorD& u, const ros::Time& now) {
   pairing_->addCommand(stamp.toSec(), u);
   ++commands_.used;
-  const ros::Time now = ros::Time::now();
-  if ((now - last_estimate_pub_).toSec() < estimate_period_ && !last_estimate_pub_.isZero()) return;
+  if (now >= last_estimate_pub_ && (now - last_estimate_pub_).toSec() < estimate_period_ &&
+      !last_estimate_pub_.isZero())
+    return false;
   last_estimate_pub_ = now;
   // the tip, and dx/dp in the same pass where rviz is shown the estimate's confidence
   const MatrixD* cov = marker_pub_.getNumSubscribers() > 0 ? fitCovariance() : nullptr;
@@ -308,6 +311,7 @@ void LearningNode::onCommandVector(const ros::Time& stamp, const VectorD& u) {
   out.point.z = x[2];
   estimate_pub_.publish(out);
   publishMarkers(x, cov ? MatrixD(jp * *cov * jp.transpose()) : MatrixD(), have_measured_ ? &last_measured_ : nullptr);
+  return true;
 }
 
 bool LearningNode::toModelFrame(const geometry_msgs::PointStamped& in, VectorD& x, std::string& why) const {
@@ -371,7 +375,8 @@ void LearningNode::onTip(const geometry_msgs::PointStamped::ConstPtr& msg) {
       ++samples_collected_;
       ROS_DEBUG_NAMED("tbnpb_learning", "sample %d collected%s: residual %.1f -> %.1f mm", updater_->buffered(),
                       out.updated ? ", p updated" : "", 1e3 * out.loss_before, 1e3 * out.loss_after);
-      publishState();
+      publishState(stamp);
+      processed.passOn("grasping_state");
       if (out.updated) {
         persistState();
         saveAdaptedModel();
@@ -380,9 +385,9 @@ void LearningNode::onTip(const geometry_msgs::PointStamped::ConstPtr& msg) {
   }
 }
 
-void LearningNode::publishState() {
+void LearningNode::publishState(const ros::Time& stamp) {
   tbnpb_msgs::GraspingState s;
-  s.header.stamp = ros::Time::now();
+  s.header.stamp = stamp.isZero() ? ros::Time::now() : stamp;
   s.header.frame_id = model_->frame_id;
   s.p = toStd(updater_->p());
   const auto nearest = model_->pbTable().nearest(updater_->p());

@@ -15,6 +15,9 @@
   <arg name="real_profile" default="$(find tbnpb_sim)/config/real_profile.yaml"
        doc="the real profile's file (profile:=real); another one for a part of its errors"/>
   <arg name="seed" default="1"/>
+  <arg name="lock_step_timeout" default="2.0" doc="[s] of wall time to wait for a node in lock step"/>
+  <arg name="lock_step_start_paused" default="false"
+       doc="in lock step (/tbnpb/lock_step): start paused, republishing the first state until ~pause false"/>
   <arg name="output" default="log"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
@@ -32,5 +35,7 @@
     <param name="camera_height" value="$(arg camera_height)"/>
     <param name="control_mode" value="$(arg control_mode)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param name="lock_step_start_paused" value="$(arg lock_step_start_paused)"/>
+    <param name="lock_step_timeout" value="$(arg lock_step_timeout)"/>
   </node>
 </launch>

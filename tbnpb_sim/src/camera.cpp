@@ -156,6 +156,12 @@ CameraParams CameraParams::scaled(int w, int h) const {
 
 DepthCamera::DepthCamera(const CameraParams& p) : p_(p), rng_(p.seed) {}
 
+void DepthCamera::seedFrame(uint64_t frame) {
+  std::seed_seq s{static_cast<uint32_t>(p_.seed), static_cast<uint32_t>(p_.seed >> 32), static_cast<uint32_t>(frame),
+                  static_cast<uint32_t>(frame >> 32)};
+  rng_.seed(s);
+}
+
 void DepthCamera::render(const std::vector<Primitive>& scene, const Eigen::Isometry3d& camera, DepthImage& out,
                          bool noise) {
   const int W = p_.width, H = p_.height;

@@ -20,6 +20,7 @@ void LockStepGate::ack(const std::string& node, const std::string& input, double
   {
     std::lock_guard<std::mutex> lock(mutex_);
     nodes_[input][node] = Node{stamp, true};
+    unconsumed_.erase(input);
     const auto o = origin_.find(input);
     const std::string& root = o == origin_.end() ? input : o->second;
     for (const auto& p : passed_on) {
@@ -41,7 +42,14 @@ std::vector<std::string> LockStepGate::behindLocked(const std::string& input, bo
   if (p == pending_.end()) return out;
   for (const auto& need : p->second) {
     const auto n = nodes_.find(need.first);
-    if (n == nodes_.end()) continue;
+    if (n == nodes_.end()) {
+      // passed on to a node not heard from yet (or to nobody): its first acknowledgement is
+      // waited for once, then the input counts as consumed by nobody
+      if (need.first == input || unconsumed_.count(need.first)) continue;
+      out.push_back("nobody yet (" + need.first + ")");
+      if (give_up) unconsumed_.insert(need.first);
+      continue;
+    }
     for (auto& kv : n->second) {
       if (!kv.second.active || kv.second.acked >= need.second - kStampEps) continue;
       out.push_back(kv.first + " (" + need.first + ")");
@@ -72,6 +80,7 @@ void LockStepGate::reset() {
     for (auto& kv : in.second) kv.second.acked = -std::numeric_limits<double>::infinity();
   }
   pending_.clear();
+  unconsumed_.clear();
 }
 
 std::vector<std::string> LockStepGate::nodes(const std::string& input) const {

@@ -139,7 +139,13 @@ class Pr2SimNode {
       double timeout = 2.0;
       pnh_.param("lock_step_timeout", timeout, 2.0);
       gate_ = std::make_unique<LockStepGate>(timeout);
+      // it takes the commands and the pushes passed on to it
+      gate_->ack(ros::this_node::getName(), "command", 0.0);
+      gate_->ack(ros::this_node::getName(), "push", 0.0);
       ack_sub_ = nh_.subscribe("/lock_step/ack", 100, &Pr2SimNode::onAck, this, ros::TransportHints().tcpNoDelay());
+      // the graph's nodes make themselves known by acknowledging the first state while it waits
+      pnh_.param("lock_step_start_paused", paused_, false);
+      sim_stats_.setPaused(paused_);
     }
     diag_.add("arm commands", this, &Pr2SimNode::diagnoseCommands);
     diag_.add("simulation", this, &Pr2SimNode::diagnoseSimulation);
@@ -155,7 +161,7 @@ class Pr2SimNode {
     pace_sim0_ = sim_->time();
     publishAll(true);
     while (ros::ok()) {
-      bool paused;
+      bool paused, push_ended = false;
       Due due;
       {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -165,14 +171,23 @@ class Pr2SimNode {
           sim_stats_.setTime(sim_->time());
           if (pending_steps_ > 0) --pending_steps_;
           due = dueNow(false, true);
+          push_ended = was_pushing_ && !sim_->duster().pushing();
+          was_pushing_ = sim_->duster().pushing();
         }
       }
-      if (!paused) {
-        if (gate_) waitForTheGraph(due);
+      if (!paused && gate_) {
+        publishInLockStep(due, push_ended);
+      } else if (!paused) {
         std::lock_guard<std::mutex> lock(mutex_);
         publishDue(due);
       }
       if (paused) {
+        // lock step: the state it stands at again, every 0.2 s, for the nodes starting up
+        if (gate_ && PaceClock::now() - republished_ > std::chrono::milliseconds(200)) {
+          republished_ = PaceClock::now();
+          std::lock_guard<std::mutex> lock(mutex_);
+          republish();
+        }
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
         continue;
       }
@@ -207,26 +222,62 @@ class Pr2SimNode {
     d.ground_truth = force || t >= next_gt_;
     d.markers = (force || t >= next_marker_) && marker_pub_.getNumSubscribers() > 0;
     d.cloud = camera && (force || t >= next_cam_) && cloud_pub_.getNumSubscribers() > 0;
+    // lock step: a frame goes out with a joint state (at most a joint-state period late), so that
+    // the tf of its time is there when the detector looks: simulated time does not move on
+    // to the next joint state before the frame is processed
+    if (gate_ && !d.joint_states) d.cloud = false;
     return d;
   }
 
   void publishAll(bool force, bool camera = true) { publishDue(dueNow(force, camera)); }
 
-  // Lock step: hold simulated time until the graph has processed the last joint states and frame.
-  void waitForTheGraph(const Due& due) {
-    const std::pair<const char*, bool> inputs[] = {{"joint_states", due.joint_states}, {"cloud", due.cloud}};
-    for (const auto& [input, is_due] : inputs) {
-      if (!is_due) continue;
-      const std::vector<std::string> late = gate_->wait(input);
-      if (late.empty()) continue;
-      lock_step_timeouts_ += late.size();
-      std::string names;
-      for (const auto& n : late) names += (names.empty() ? "" : ", ") + n;
-      ROS_WARN(
-          "pr2_sim: lock step: no acknowledgement from %s within %.1f s; going on without them until they "
-          "acknowledge again",
-          names.c_str(), gate_->timeout());
+  // Lock step: what is due goes out in the order the graph consumes it, and simulated time stands
+  // until the graph has processed each part: the end of a push (its caller goes on from there),
+  // the joint states (the controller's arrival test, whose result the experiment takes), the
+  // frame (the tip, and p updated from it), then the ground truth (the experiment's decisions,
+  // and the commands of the goals it sends, which so act from the next step on).
+  void publishInLockStep(const Due& due, bool push_ended) {
+    if (push_ended) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        gate_->published("disturbance", stamp().toSec());
+      }
+      waitForTheGraph("disturbance");
     }
+    Due part;
+    part.clock = due.clock;
+    part.joint_states = due.joint_states;
+    const std::pair<const char*, Due> parts[] = {
+        {"joint_states", part}, {"cloud", only(due, &Due::cloud)}, {"ground_truth", only(due, &Due::ground_truth)}};
+    for (const auto& [input, what] : parts) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        publishDue(what);
+      }
+      if (what.joint_states || what.cloud || what.ground_truth) waitForTheGraph(input);
+    }
+    Due markers;
+    markers.markers = due.markers;
+    std::lock_guard<std::mutex> lock(mutex_);
+    publishDue(markers);
+  }
+
+  static Due only(const Due& due, bool Due::*flag) {
+    Due d;
+    d.*flag = due.*flag;
+    return d;
+  }
+
+  void waitForTheGraph(const char* input) {
+    const std::vector<std::string> late = gate_->wait(input);
+    if (late.empty()) return;
+    lock_step_timeouts_ += late.size();
+    std::string names;
+    for (const auto& n : late) names += (names.empty() ? "" : ", ") + n;
+    ROS_WARN(
+        "pr2_sim: lock step: no acknowledgement from %s within %.1f s; going on without them until they "
+        "acknowledge again",
+        names.c_str(), gate_->timeout());
   }
 
   // The real robot's profile beyond the joint offsets (tbnpb_sim/config/real_profile.yaml):
@@ -297,6 +348,7 @@ class Pr2SimNode {
         js.velocity.push_back(sim_->velocities().at(kv.first));
       }
       js_pub_.publish(js);
+      if (gate_) last_js_ = js;
       ++joint_states_sent_;
       if (gate_) gate_->published("joint_states", now.toSec());
     }
@@ -309,11 +361,16 @@ class Pr2SimNode {
       tip.point.x = x.x();
       tip.point.y = x.y();
       tip.point.z = x.z();
-      tip_pub_.publish(tip);
       const GraspState g = sim_->grasp();
       tbnpb_msgs::GraspState gs = toMsg(g);
       gs.header.stamp = now;
       grasp_pub_.publish(gs);
+      tip_pub_.publish(tip);  // last: the experiment's clock in lock step
+      if (gate_) {
+        last_grasp_ = gs;
+        last_tip_ = tip;
+      }
+      if (gate_) gate_->published("ground_truth", now.toSec());
     }
     if (due.markers) {
       next_marker_ = t + 1.0 / 30;
@@ -331,13 +388,44 @@ class Pr2SimNode {
   }
 
   void publishCloud(const ros::Time& now) {
+    // lock step: frame k's noise whether or not frames went out before the detector subscribed
+    if (gate_) camera_->seedFrame(static_cast<uint64_t>(std::llround(sim_->time() / cam_period_)));
     sim_->render(*camera_, image_, camera_noise_);
-    sensor_msgs::PointCloud2 c;
-    toCloud(image_, sim_->params().camera_frame, now, c);
+    sensor_msgs::PointCloud2Ptr c = boost::make_shared<sensor_msgs::PointCloud2>();
+    toCloud(image_, sim_->params().camera_frame, now, *c);
     cloud_pub_.publish(c);
+    if (gate_) last_cloud_ = c;
+  }
+
+  // Lock step, paused: the state it stands at goes out again (the same messages: a joint state
+  // drawn again would use up the encoders' noise, and the run would depend on how long it waited).
+  void republish() {
+    if (sim_time_) {
+      rosgraph_msgs::Clock c;
+      c.clock = stamp();
+      clock_pub_.publish(c);
+    }
+    if (!last_cloud_ && cloud_pub_.getNumSubscribers() > 0) {
+      Due d;
+      d.cloud = true;
+      publishDue(d);  // the first frame (its noise is its own: seedFrame)
+    } else if (last_cloud_) {
+      cloud_pub_.publish(last_cloud_);
+    }
+    js_pub_.publish(last_js_);
+    grasp_pub_.publish(last_grasp_);
+    tip_pub_.publish(last_tip_);
   }
 
   void onTrajectory(const trajectory_msgs::JointTrajectory::ConstPtr& msg) {
+    // lock step: a command passed on by the controller (stamped with the goal's time) has arrived
+    struct Received {
+      LockStepGate* gate;
+      double stamp;
+      ~Received() {
+        if (gate) gate->ack(ros::this_node::getName(), "command", stamp);
+      }
+    } received{gate_.get(), msg->header.stamp.toSec()};
     Trajectory t;
     t.joints = msg->joint_names;
     for (const auto& p : msg->points) {
@@ -428,6 +516,14 @@ class Pr2SimNode {
   }
 
   bool disturb(tbnpb_msgs::ApplyDisturbance::Request& req, tbnpb_msgs::ApplyDisturbance::Response& res) {
+    // Lock step: an experiment that passed the push on holds simulated time until it is applied
+    // (or refused), here at the time it asked; then the end of the push holds it until the
+    // experiment has the answer (publishInLockStep).
+    bool acknowledged = false;
+    auto applied = [&] {  // under mutex_
+      if (gate_ && !acknowledged) gate_->ack(ros::this_node::getName(), "push", stamp().toSec());
+      acknowledged = true;
+    };
     std::string why;
     const GraspState before = [&] {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -440,6 +536,7 @@ class Pr2SimNode {
       g.psi_tool = req.target_psi_tool;
       std::lock_guard<std::mutex> lock(mutex_);
       res.success = sim_->setGrasp(g, why);
+      applied();
     } else {
       // The force may be given in any link of the robot (e.g. r_gripper_tool_frame: -z pushes
       // the stick down in the hand, turning phi_tool); empty = base_link.
@@ -450,11 +547,13 @@ class Pr2SimNode {
           res.success = false;
           res.message = "unknown frame '" + frame + "' (give the force in a link of the robot, e.g. base_link)";
           sim_stats_.refuseCall("apply_disturbance", res.message);
+          applied();
           return true;
         }
         const Eigen::Vector3d f =
             sim_->linkPose(frame).linear() * Eigen::Vector3d(req.force.x, req.force.y, req.force.z);
         res.success = sim_->push(f, req.duration, why);
+        applied();
       }
       // Answer once the push is over (the run loop steps it), with the grasp it left.
       if (res.success && waitUntil(
@@ -579,6 +678,13 @@ class Pr2SimNode {
   ros::Subscriber traj_sub_, target_sub_, ack_sub_;
   std::vector<ros::ServiceServer> srvs_;
   std::unique_ptr<LockStepGate> gate_;  // lock step (null: simulated time waits for nobody)
+  bool was_pushing_ = false;            // the tool was pushed in the last step (run loop only)
+  PaceClock::time_point republished_;   // lock step, paused: when the state last went out again
+  // lock step: the last messages, for republish()
+  sensor_msgs::JointState last_js_;
+  sensor_msgs::PointCloud2Ptr last_cloud_;
+  geometry_msgs::PointStamped last_tip_;
+  tbnpb_msgs::GraspState last_grasp_;
 
   // diagnostics: counted without mutex_ (a synchronous move holds it for seconds)
   diagnostic_updater::Updater diag_;
@@ -596,7 +702,7 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "pr2_sim");
   try {
     tbnpb_sim::Pr2SimNode node(ros::NodeHandle(), ros::NodeHandle("~"));
-    ros::AsyncSpinner spinner(2);
+    ros::AsyncSpinner spinner(3);  // a push's caller waits in one; the acknowledgements need another
     spinner.start();
     node.run();
   } catch (const std::exception& e) {

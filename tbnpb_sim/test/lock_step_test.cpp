@@ -88,6 +88,43 @@ TEST(LockStepGate, GivesUpOnASilentNodeOnceUntilItComesBack) {
   EXPECT_EQ(g.behind("cloud").size(), 1u);
 }
 
+TEST(LockStepGate, WaitsOnceForTheFirstTakerOfWhatWasPassedOn) {
+  LockStepGate g(0.2);
+  g.ack("/experiment", "ground_truth", 0.0);  // announced: waited for from now on
+  g.published("ground_truth", 1.0);
+  // the experiment sent a goal: nobody has acknowledged "goal" yet, but the controller may be
+  // on its way with it; waited for, and released by its first acknowledgement
+  g.ack("/experiment", "ground_truth", 1.0, {"goal"});
+  ASSERT_EQ(g.behind("ground_truth").size(), 1u);
+  EXPECT_EQ(g.behind("ground_truth")[0], "nobody yet (goal)");
+  std::thread controller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    g.ack("/controller", "goal", 1.0, {"command"});
+    g.ack("/pr2_sim", "command", 1.0);
+  });
+  auto t0 = Clock::now();
+  EXPECT_TRUE(g.wait("ground_truth").empty());
+  EXPECT_LT(secondsSince(t0), 0.15);  // by the acknowledgement, not by the timeout
+  controller.join();
+  // something passed on that nobody takes: waited for once, up to the timeout, then not again
+  g.published("ground_truth", 2.0);
+  g.ack("/experiment", "ground_truth", 2.0, {"remark"});
+  t0 = Clock::now();
+  const auto late = g.wait("ground_truth");
+  EXPECT_GE(secondsSince(t0), 0.19);
+  ASSERT_EQ(late.size(), 1u);
+  EXPECT_EQ(late[0], "nobody yet (remark)");
+  g.published("ground_truth", 3.0);
+  g.ack("/experiment", "ground_truth", 3.0, {"remark"});
+  EXPECT_TRUE(g.behind("ground_truth").empty());
+  // until someone takes it
+  g.ack("/listener", "remark", 0.0);
+  g.published("ground_truth", 4.0);
+  g.ack("/experiment", "ground_truth", 4.0, {"remark"});
+  ASSERT_EQ(g.behind("ground_truth").size(), 1u);
+  EXPECT_EQ(g.behind("ground_truth")[0], "/listener (remark)");
+}
+
 TEST(LockStepGate, ResetForgetsTheAcknowledgements) {
   LockStepGate g(5.0);
   g.ack("/controller", "joint_states", 100.0);

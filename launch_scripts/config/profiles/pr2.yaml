@@ -8,6 +8,8 @@ models:
   real: stage2.tbnpb       # fine-tuned on the real profile
 frame: base_link
 simulator: /pr2_sim            # its services and initial_positions
+# The simulator waits for the graph in lock step (experiment --lock-step), the experiment too.
+lock_step: true
 command: /r_arm_controller/command   # the arm's trajectory command
 # adapt_push's push: 8 N down in the gripper frame for 0.1 s (the grasp slips)
 push: {force: [0.0, 0.0, -8.0], frame: r_gripper_tool_frame, duration: 0.1}

@@ -91,13 +91,17 @@ class DusterTask:
         if not self.client.wait_for_server(timeout):
             raise RuntimeError('no ReachToolTip action server on %s' % self.client.name)
 
-    def reach(self, target, execute=True):
+    def reach(self, target, execute=True, stamp=None):
         """Send one target and wait for the result: (GoalStatus, ReachToolTipResult or None).
 
         execute False: the controller only plans (the command it would send is in the result).
+        stamp: the target's time (lock step: when the experiment sent it; the controller starts
+        from the joint state of that time); none: the latest.
         """
         goal = ReachToolTipGoal(target=PointStamped(point=Point(*target)), constraint=self.constraint,
                                 reference_command=self.reference_posture, alpha=self.alpha, execute=execute)
         goal.target.header.frame_id = self.frame
+        if stamp is not None:
+            goal.target.header.stamp = stamp
         g = self.client.call(goal, self.timeout)
         return (GoalStatus.ABORTED, None) if g.timed_out else (g.status, g.result)

@@ -27,7 +27,9 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -63,8 +65,15 @@ class ToolTipController {
   // are invalid.
   bool configure(const tbnpb_msgs::ReachToolTipGoal& g, int dim_u, OptimizerConfig& c, std::string& why) const;
   void execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal);
-  void send(const std::vector<std::string>& names, const VectorD& u, const VectorD& from);
-  bool waitArrival(const VectorD& u, Result& res);
+  // `stamp`: the trajectory's (zero: start now; a goal's time in lock step).
+  void send(const std::vector<std::string>& names, const VectorD& u, const VectorD& from,
+            const ros::Time& stamp = ros::Time());
+  // Waits for the arm to reach u; false when it did not (the goal is then aborted or preempted
+  // with the reason in res). In lock step the test runs on each joint state and `at` is the
+  // stamp of the one that decided it, not yet acknowledged (the caller acknowledges it, passing
+  // on the result); otherwise it polls at 50 Hz and `at` is the time it decided.
+  bool waitArrival(const VectorD& u, Result& res, ros::Time& at);
+  bool waitArrivalInLockStep(const VectorD& u, Result& res, ros::Time& at);
   // Streaming: the latest ~target is tracked at ~stream_rate while no goal is active.
   void onStream(const ros::TimerEvent&);
 
@@ -100,7 +109,14 @@ class ToolTipController {
   std::unique_ptr<GeometricModel> geometric_;
   ros::Publisher command_pub_;
   ros::Subscriber js_sub_, state_sub_, target_sub_;
-  tbnpb_msgs::LockStepAcker joint_state_ack_;  // lock-step simulation (/tbnpb/lock_step)
+  // Lock-step simulation (/tbnpb/lock_step): the joint states, the grasping state, and the goals
+  // an experiment passes on (input "<action>/goal"; the result is passed on as "<action>/result").
+  tbnpb_msgs::LockStepAcker joint_state_ack_, grasping_state_ack_, goal_ack_;
+  std::string result_input_;
+  std::condition_variable joint_state_cv_;
+  ros::Time joint_state_stamp_;          // of the last joint state of the model's joints
+  bool awaiting_arrival_ = false;        // lock step: the joint states go to waitArrivalInLockStep
+  std::deque<ros::Time> arrival_tests_;  // the joint states it has yet to test and acknowledge
   ros::WallTimer reload_timer_, diag_timer_;
   ros::Timer stream_timer_;
   std::unique_ptr<actionlib::SimpleActionServer<tbnpb_msgs::ReachToolTipAction>> server_;

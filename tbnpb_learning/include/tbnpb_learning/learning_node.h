@@ -70,7 +70,9 @@ class LearningNode {
 
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg);
   void onCommand(const trajectory_msgs::JointTrajectory::ConstPtr& msg);
-  void onCommandVector(const ros::Time& stamp, const VectorD& u);
+  // The command u of time `stamp` for the pairing, and the estimate of the tip for it (at most one
+  // per ~estimate_period of `now`); true when an estimate went out.
+  bool onCommandVector(const ros::Time& stamp, const VectorD& u, const ros::Time& now);
   void onTip(const geometry_msgs::PointStamped::ConstPtr& msg);
   bool estimate(tbnpb_msgs::EstimateToolTip::Request& req, tbnpb_msgs::EstimateToolTip::Response& res);
   bool update(tbnpb_msgs::UpdateGraspingState::Request& req, tbnpb_msgs::UpdateGraspingState::Response& res);
@@ -90,7 +92,8 @@ class LearningNode {
   bool toModelFrame(const geometry_msgs::PointStamped& in, VectorD& x, std::string& why) const;
   void installModel(std::shared_ptr<const TbnpbModel> model, const VectorD& p0);
   VectorD initialP(const TbnpbModel& model) const;
-  void publishState();      // caller holds mutex_
+  // caller holds mutex_; stamped `stamp` (a tip's, that it follows from), or now when zero
+  void publishState(const ros::Time& stamp = ros::Time());
   bool persistState();      // caller holds mutex_; false (state_save_error_ says why) when the write failed
   void saveAdaptedModel();  // caller holds mutex_
   // the estimated tip, its covariance J_p Sigma_p J_p^T (3 x 3; empty: none) and the last measured tip

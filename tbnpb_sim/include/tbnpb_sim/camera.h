@@ -65,6 +65,9 @@ class DepthCamera {
   const CameraParams& params() const { return p_; }
   // Renders the primitives seen from `camera` (optical frame pose in the world).
   void render(const std::vector<Primitive>& scene, const Eigen::Isometry3d& camera, DepthImage& out, bool noise = true);
+  // The noise of the next frame from (the camera's seed, `frame`) alone, whatever was rendered
+  // before: lock step renders frame k with the same noise however many frames went unrendered.
+  void seedFrame(uint64_t frame);
 
  private:
   CameraParams p_;

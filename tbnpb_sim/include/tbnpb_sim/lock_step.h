@@ -5,12 +5,17 @@
 // (the detector's tip, acknowledged by the learning node). A node is waited for from its first
 // acknowledgement on; one that stays silent for `timeout` wall seconds is given up until it
 // acknowledges again, so a dead or restarted node delays the simulation once, never freezes it.
+// An input passed on that no node has acknowledged yet is waited for once, up to `timeout`, for
+// its first acknowledgement (the node that takes it may be on its way); if none comes it is
+// taken for an input nobody consumes, until a node acknowledges it. A node announces itself
+// without a message to acknowledge by acknowledging stamp 0 (which never satisfies a wait).
 #pragma once
 
 #include <chrono>
 #include <condition_variable>
 #include <map>
 #include <mutex>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -56,6 +61,7 @@ class LockStepGate {
   std::map<std::string, std::map<std::string, Node>> nodes_;                    // input -> node -> state
   std::map<std::string, std::vector<std::pair<std::string, double>>> pending_;  // published input -> (input, stamp)
   std::map<std::string, std::string> origin_;                                   // passed-on input -> published input
+  std::set<std::string> unconsumed_;  // passed-on inputs waited for once and acknowledged by nobody
 };
 
 }  // namespace tbnpb_sim

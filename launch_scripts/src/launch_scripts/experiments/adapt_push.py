@@ -10,9 +10,6 @@ import os
 
 import numpy as np
 import rospy
-from geometry_msgs.msg import Vector3
-
-from tbnpb_msgs.srv import ApplyDisturbance
 
 # The PR2's push, when the profile names none.
 PUSH = {'force': [0.0, 0.0, -8.0], 'frame': 'r_gripper_tool_frame', 'duration': 0.1}
@@ -34,15 +31,13 @@ def run(session, args):
         n_phase = session.collected
         if phase == 'pushed':
             p = dict(PUSH, **session.profile.get('push', {}))
-            res = rospy.ServiceProxy(session.sim + '/apply_disturbance', ApplyDisturbance)(
-                force=Vector3(*p['force']), frame_id=p['frame'], duration=p['duration'])
-            push = res.message
+            push = session.push(p['force'], p['frame'], p['duration'])
         while (sum(1 for r in rows if r[2] == phase and r[3] >= 20) < after and k < 20 * len(targets)
                and not rospy.is_shutdown()):
             _, _, err = session.reach(targets[k % len(targets)])
             k += 1
             if err is not None:
-                rows.append((rospy.Time.now().to_sec(), err, phase, session.collected - n_phase,
+                rows.append((session.now(), err, phase, session.collected - n_phase,
                              session.perceived_error))
     return rows, push
 

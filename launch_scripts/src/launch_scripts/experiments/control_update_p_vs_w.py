@@ -47,13 +47,19 @@ def graph_args(args, profile, run):
     return a
 
 
-def move_arm(joints, posture, duration=3.0, topic='/r_arm_controller/command'):
-    """Sends the arm to a posture on the robot's command topic (the profile's `command`) and waits."""
+def move_arm(session, joints, posture, duration=3.0, topic='/r_arm_controller/command'):
+    """Sends the arm to a posture on the robot's command topic (the profile's `command`) and waits.
+    In lock step the command is stamped and passed on: it acts from the step after it was sent."""
     pub = rospy.Publisher(topic, JointTrajectory, queue_size=1, latch=True)
     msg = JointTrajectory(joint_names=list(joints))
     msg.points = [JointTrajectoryPoint(positions=list(posture), time_from_start=rospy.Duration(duration))]
-    pub.publish(msg)
-    rospy.sleep(duration + 1.5)
+    if session.clock:
+        msg.header.stamp = rospy.Time.from_sec(session.now())
+        pub.publish(msg)
+        session.clock.release(passed_on=['command'])
+    else:
+        pub.publish(msg)
+    session.sleep(duration + 1.5)
 
 
 def run_one(session, args, out, run):
@@ -68,7 +74,7 @@ def run_one(session, args, out, run):
     def reach(x, phase):
         state, res, err = session.reach(x)
         if err is not None:
-            rows.append((rospy.Time.now().to_sec(), err, phase, session.collected - n0))
+            rows.append((session.now(), err, phase, session.collected - n0))
         if not session.succeeded(state):
             rospy.logwarn('experiment: target %s: %s', x, res.message if res else 'no result')
 
@@ -78,7 +84,8 @@ def run_one(session, args, out, run):
         k += 1
     session.configure(enabled=False)
     other = session.profile['other_posture']
-    move_arm(session.profile['joints'], other, topic=session.profile.get('command', '/r_arm_controller/command'))
+    move_arm(session, session.profile['joints'], other,
+             topic=session.profile.get('command', '/r_arm_controller/command'))
     session.task.reference_posture = list(other)
     for x in other_targets:
         reach(x, 'other')

@@ -19,7 +19,6 @@ import os
 import random
 
 import numpy as np
-import rospy
 
 from . import adapt_push, common, plots
 
@@ -45,7 +44,7 @@ def fixed_phase(session, n):
     for target in session.targets(cycles=2)[:n]:
         _, _, err = session.reach(target)
         if err is not None:
-            rows.append((rospy.Time.now().to_sec(), err, session.perceived_error))
+            rows.append((session.now(), err, session.perceived_error))
     return rows
 
 

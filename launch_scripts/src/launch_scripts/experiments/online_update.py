@@ -36,31 +36,36 @@ def run(session, args, out):
     stop = threading.Event()
     targets = session.targets(cycles=100)
     dwell = float(session.profile['task'].get('dwell', 0.0))
+    reached = [0]
+
+    def move():
+        session.reach(targets[reached[0] % len(targets)], settle=0.0)
+        if dwell > 0:
+            session.sleep(dwell)  # the tool held there, as the duster task does
+        reached[0] += 1
 
     def motion():
-        i = 0
         try:
             while not stop.is_set() and not rospy.is_shutdown():
-                session.reach(targets[i % len(targets)], settle=0.0)
-                if dwell > 0:
-                    rospy.sleep(dwell)  # the tool held there, as the duster task does
-                i += 1
+                move()
         except rospy.ROSInterruptException:
             pass
 
+    # The duster task runs on beside the waits for samples; in lock step, where the experiment
+    # is one sequence of decisions on simulated time, they take turns: a target, then the count.
     mover = None
     for first, second, paper, target in SCENARIOS:
         session.set_grasp(first)
         session.set_pb(first)
-        if mover is None:
+        if mover is None and not session.clock:
             mover = threading.Thread(target=motion, daemon=True)
             mover.start()
-        wait_samples(session, 12)  # settle on the first state
-        t_change = rospy.Time.now().to_sec()
+        wait_samples(session, 12, move if session.clock else None)  # settle on the first state
+        t_change = session.now()
         session.set_grasp(second)
         n0 = session.collected
-        wait_samples(session, after)
-        t_end = rospy.Time.now().to_sec()
+        wait_samples(session, after, move if session.clock else None)
+        t_end = session.now()
         # the time the 20th sample after the change was collected
         rows = [r for r in session.states.snapshot() if r[0] > t_change and r[7] >= n0 + 20]
         t20 = rows[0][0] if rows else t_end
@@ -121,10 +126,15 @@ def mean_mm(errors):
     return 1000 * float(np.mean(errors)) if len(errors) else float('nan')
 
 
-def wait_samples(session, n, timeout=600.0):
+def wait_samples(session, n, move=None, timeout=600.0):
+    """Until n more samples were collected (at most `timeout` s of simulated time); move(): one
+    step of the motion between the looks (none: it runs beside)."""
     start = session.collected
-    deadline = rospy.Time.now() + rospy.Duration(timeout)
-    while session.collected - start < n and rospy.Time.now() < deadline and not rospy.is_shutdown():
-        rospy.sleep(0.2)
+    deadline = session.now() + timeout
+    while session.collected - start < n and session.now() < deadline and not rospy.is_shutdown():
+        if move:
+            move()
+        else:
+            rospy.sleep(0.2)
     if session.collected - start < n:
         raise RuntimeError('only %d of %d samples were collected in %.0f s' % (session.collected - start, n, timeout))
