@@ -14,8 +14,9 @@ class LockStepClockTest(unittest.TestCase):
 
     def setUp(self):
         self.acks = []
+        # a timeout far above the tests' own delays: only the silent simulator's case waits it out
         self.clock = LockStepClock(lambda name, stamp, passed_on: self.acks.append((name, stamp, passed_on)),
-                                   timeout=0.5)
+                                   timeout=30.0)
 
     def test_free_until_held_from_a_stamp(self):
         self.clock.announce(('ground_truth', 'tip'))
@@ -56,6 +57,7 @@ class LockStepClockTest(unittest.TestCase):
         self.assertEqual(self.clock.now(), 3.06)
 
     def test_a_silent_simulator_is_an_error_not_a_freeze(self):
+        self.clock.timeout = 0.5
         self.clock.hold()
         with self.assertRaises(LockStepTimeout):
             self.clock.now()

@@ -88,8 +88,8 @@ TEST(LockStepGate, GivesUpOnASilentNodeOnceUntilItComesBack) {
   EXPECT_EQ(g.behind("cloud").size(), 1u);
 }
 
-TEST(LockStepGate, WaitsOnceForTheFirstTakerOfWhatWasPassedOn) {
-  LockStepGate g(0.2);
+TEST(LockStepGate, WaitsForTheFirstTakerOfWhatWasPassedOn) {
+  LockStepGate g(5.0);
   g.ack("/experiment", "ground_truth", 0.0);  // announced: waited for from now on
   g.published("ground_truth", 1.0);
   // the experiment sent a goal: nobody has acknowledged "goal" yet, but the controller may be
@@ -102,14 +102,20 @@ TEST(LockStepGate, WaitsOnceForTheFirstTakerOfWhatWasPassedOn) {
     g.ack("/controller", "goal", 1.0, {"command"});
     g.ack("/pr2_sim", "command", 1.0);
   });
-  auto t0 = Clock::now();
-  EXPECT_TRUE(g.wait("ground_truth").empty());
-  EXPECT_LT(secondsSince(t0), 0.15);  // by the acknowledgement, not by the timeout
+  const auto t0 = Clock::now();
+  EXPECT_TRUE(g.wait("ground_truth").empty());  // nobody late: released by the acknowledgements
+  const double waited = secondsSince(t0);
   controller.join();
+  EXPECT_LT(waited, 0.5 * g.timeout());  // and not by the timeout
+}
+
+TEST(LockStepGate, WaitsOnceForWhatNobodyTakes) {
+  LockStepGate g(0.2);
+  g.ack("/experiment", "ground_truth", 0.0);
   // something passed on that nobody takes: waited for once, up to the timeout, then not again
   g.published("ground_truth", 2.0);
   g.ack("/experiment", "ground_truth", 2.0, {"remark"});
-  t0 = Clock::now();
+  const auto t0 = Clock::now();
   const auto late = g.wait("ground_truth");
   EXPECT_GE(secondsSince(t0), 0.19);
   ASSERT_EQ(late.size(), 1u);
