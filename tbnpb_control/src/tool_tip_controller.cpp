@@ -192,14 +192,7 @@ bool ToolTipController::reloadModel(std::string& error) {
 
 void ToolTipController::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
   // acknowledged on return; in lock step, while a goal waits for the arm, by its arrival test
-  struct Processed {
-    tbnpb_msgs::LockStepAcker& acker;
-    ros::Time stamp;
-    bool handed_over = false;
-    ~Processed() {
-      if (!handed_over) acker.ack(stamp);
-    }
-  } processed{joint_state_ack_, msg->header.stamp};
+  tbnpb_msgs::LockStepAcker::Scope processed(joint_state_ack_, msg->header.stamp);
   std::lock_guard<std::mutex> lock(mutex_);
   const auto& names = model_->joint_names;
   VectorD u(static_cast<Eigen::Index>(names.size()));
@@ -229,7 +222,7 @@ void ToolTipController::onJointState(const sensor_msgs::JointState::ConstPtr& ms
   joint_state_stamp_ = msg->header.stamp;
   if (awaiting_arrival_) {
     arrival_tests_.push_back(msg->header.stamp);
-    processed.handed_over = true;
+    processed.handOver();
   }
   joint_state_cv_.notify_all();
   if (geometric_) {
@@ -313,19 +306,9 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
   // out (passed on to the simulator), or with its result when it ends without moving the arm.
   const ros::Time sent = goal->target.header.stamp;
   const bool lock_step = goal_ack_.enabled() && !sent.isZero();
-  struct GoalAck {
-    tbnpb_msgs::LockStepAcker& acker;
-    ros::Time stamp;
-    std::vector<std::string> passed_on;
-    bool done = false;
-    void ack(std::vector<std::string> what) {
-      if (done) return;
-      done = true;
-      acker.ack(stamp, std::move(what));
-    }
-    ~GoalAck() { ack(passed_on); }
-  } goal_ack{goal_ack_, sent, {result_input_}};
-  if (!lock_step) goal_ack.done = true;
+  tbnpb_msgs::LockStepAcker::Scope goal_ack(goal_ack_, sent);
+  goal_ack.passOn(result_input_);  // a goal that ends without moving the arm: with its result
+  if (!lock_step) goal_ack.handOver();
   // (the joint states up to its time are in: the simulator sent them, and waited for them to be
   // processed, before the ground truth the experiment decided on)
   res.estimated_tip.header.stamp = lock_step ? sent : ros::Time::now();
@@ -440,7 +423,8 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
       awaiting_arrival_ = true;  // from here on the joint states are the arrival test's
     }
     send(model->joint_names, r.u, u_cur, lock_step ? sent : ros::Time());
-    goal_ack.ack({"command"});
+    if (lock_step) goal_ack_.ack(sent, {"command"});  // the result goes with the arrival's joint state
+    goal_ack.handOver();
     const bool ok = waitArrival(r.u, res, arrived);
     if (lock_step) res.estimated_tip.header.stamp = arrived;
     if (!ok) {
@@ -506,14 +490,8 @@ bool ToolTipController::waitArrival(const VectorD& u, Result& res, ros::Time& at
       return false;
     }
     {
-      // arrived: the trajectory's time is over, every joint is within arrival_tolerance of the
-      // command and, where the joint states give velocities, the arm is at rest (slower than
-      // rest_velocity on every joint; 0 turns that test off)
       std::lock_guard<std::mutex> lock(mutex_);
-      const bool at_rest = rest_velocity_ <= 0 || speed_ < 0 || speed_ < rest_velocity_;
-      if (have_u_ && ros::Time::now() >= last_sent_ + ros::Duration(last_duration_) &&
-          (u_cur_ - u).cwiseAbs().maxCoeff() < arrival_tolerance_ && at_rest)
-        return true;
+      if (arrivedAt(ros::Time::now(), u)) return true;
     }
     rate.sleep();
   }
@@ -527,6 +505,15 @@ bool ToolTipController::waitArrival(const VectorD& u, Result& res, ros::Time& at
   }
   server_->setAborted(res, res.message);
   return false;
+}
+
+bool ToolTipController::arrivedAt(const ros::Time& now, const VectorD& u) const {
+  // the trajectory's time is over, every joint is within arrival_tolerance of the command and,
+  // where the joint states give velocities, the arm is at rest (slower than rest_velocity on
+  // every joint; 0 turns that test off)
+  const bool at_rest = rest_velocity_ <= 0 || speed_ < 0 || speed_ < rest_velocity_;
+  return have_u_ && now >= last_sent_ + ros::Duration(last_duration_) &&
+         (u_cur_ - u).cwiseAbs().maxCoeff() < arrival_tolerance_ && at_rest;
 }
 
 bool ToolTipController::waitArrivalInLockStep(const VectorD& u, Result& res, ros::Time& at) {
@@ -546,11 +533,9 @@ bool ToolTipController::waitArrivalInLockStep(const VectorD& u, Result& res, ros
       }
       at = arrival_tests_.front();
       arrival_tests_.pop_front();
-      const bool at_rest = rest_velocity_ <= 0 || speed_ < 0 || speed_ < rest_velocity_;
       if (server_->isPreemptRequested()) {
         outcome = Outcome::kPreempted;
-      } else if (at >= last_sent_ + ros::Duration(last_duration_) &&
-                 (u_cur_ - u).cwiseAbs().maxCoeff() < arrival_tolerance_ && at_rest) {
+      } else if (arrivedAt(at, u)) {
         outcome = Outcome::kArrived;
       } else if (at > deadline) {
         outcome = Outcome::kTimedOut;

@@ -348,9 +348,11 @@ class Pr2SimNode {
         js.velocity.push_back(sim_->velocities().at(kv.first));
       }
       js_pub_.publish(js);
-      if (gate_) last_js_ = js;
       ++joint_states_sent_;
-      if (gate_) gate_->published("joint_states", now.toSec());
+      if (gate_) {
+        last_js_ = js;
+        gate_->published("joint_states", now.toSec());
+      }
     }
     if (due.ground_truth) {
       next_gt_ = t + gt_period_;
@@ -369,8 +371,8 @@ class Pr2SimNode {
       if (gate_) {
         last_grasp_ = gs;
         last_tip_ = tip;
+        gate_->published("ground_truth", now.toSec());
       }
-      if (gate_) gate_->published("ground_truth", now.toSec());
     }
     if (due.markers) {
       next_marker_ = t + 1.0 / 30;
@@ -418,14 +420,6 @@ class Pr2SimNode {
   }
 
   void onTrajectory(const trajectory_msgs::JointTrajectory::ConstPtr& msg) {
-    // lock step: a command passed on by the controller (stamped with the goal's time) has arrived
-    struct Received {
-      LockStepGate* gate;
-      double stamp;
-      ~Received() {
-        if (gate) gate->ack(ros::this_node::getName(), "command", stamp);
-      }
-    } received{gate_.get(), msg->header.stamp.toSec()};
     Trajectory t;
     t.joints = msg->joint_names;
     for (const auto& p : msg->points) {
@@ -433,6 +427,8 @@ class Pr2SimNode {
       t.positions.push_back(p.positions);
     }
     apply(t, "trajectory");
+    // lock step: a command passed on by the controller (stamped with the goal's time) has arrived
+    if (gate_) gate_->ack(ros::this_node::getName(), "command", msg->header.stamp.toSec());
   }
 
   void onTargets(const sensor_msgs::JointState::ConstPtr& msg) {
@@ -519,10 +515,8 @@ class Pr2SimNode {
     // Lock step: an experiment that passed the push on holds simulated time until it is applied
     // (or refused), here at the time it asked; then the end of the push holds it until the
     // experiment has the answer (publishInLockStep).
-    bool acknowledged = false;
-    auto applied = [&] {  // under mutex_
-      if (gate_ && !acknowledged) gate_->ack(ros::this_node::getName(), "push", stamp().toSec());
-      acknowledged = true;
+    auto applied = [&] {  // under mutex_, once on each path
+      if (gate_) gate_->ack(ros::this_node::getName(), "push", stamp().toSec());
     };
     std::string why;
     const GraspState before = [&] {

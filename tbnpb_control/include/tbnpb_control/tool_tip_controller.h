@@ -74,6 +74,8 @@ class ToolTipController {
   // on the result); otherwise it polls at 50 Hz and `at` is the time it decided.
   bool waitArrival(const VectorD& u, Result& res, ros::Time& at);
   bool waitArrivalInLockStep(const VectorD& u, Result& res, ros::Time& at);
+  // The arm has arrived at u by `now` (caller holds mutex_).
+  bool arrivedAt(const ros::Time& now, const VectorD& u) const;
   // Streaming: the latest ~target is tracked at ~stream_rate while no goal is active.
   void onStream(const ros::TimerEvent&);
 

@@ -47,12 +47,16 @@ class LockStepAcker {
   }
 
   // Acknowledges `stamp` when it goes out of scope, on every path out of a callback; what the
-  // callback passed on is added with passOn().
+  // callback passed on is added with passOn(); handOver() leaves the acknowledgement to someone
+  // else (the end then acknowledges nothing).
   class Scope {
    public:
     Scope(LockStepAcker& acker, const ros::Time& stamp) : acker_(acker), stamp_(stamp) {}
-    ~Scope() { acker_.ack(stamp_, std::move(passed_on_)); }
+    ~Scope() {
+      if (!handed_over_) acker_.ack(stamp_, std::move(passed_on_));
+    }
     void passOn(const std::string& input) { passed_on_.push_back(input); }
+    void handOver() { handed_over_ = true; }
     Scope(const Scope&) = delete;
     Scope& operator=(const Scope&) = delete;
 
@@ -60,6 +64,7 @@ class LockStepAcker {
     LockStepAcker& acker_;
     ros::Time stamp_;
     std::vector<std::string> passed_on_;
+    bool handed_over_ = false;
   };
 
  private:
