@@ -329,6 +329,13 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
   if (!std::isfinite(t.point.x) || !std::isfinite(t.point.y) || !std::isfinite(t.point.z)) {
     return fail(Result::INVALID_GOAL, "the target contains NaN or Inf", &GoalCounts::nan_target);
   }
+  // The model file as it is when the goal starts, not as the wall-clock check last saw it: in
+  // lock step every sample before the goal's time has been processed (and a weight update
+  // written) before the goal was sent, so the run does not depend on when the timer fired.
+  {
+    std::string e;
+    if (!reloadModel(e)) ROS_WARN_THROTTLE(10.0, "tool_tip_controller: keeping the current model: %s", e.c_str());
+  }
   std::shared_ptr<const tbnpb::TbnpbModel> model;
   std::unique_ptr<GeometricModel> geometric;  // a copy: joint states update the held joints
   VectorD u_cur, p;

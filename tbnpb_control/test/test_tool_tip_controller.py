@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """The ReachToolTip action server against the simulated PR2 holding the duster the model knows."""
 import math
+import os
 import threading
 import time
 import unittest
@@ -265,6 +266,26 @@ class Controller(unittest.TestCase):
         self.assertEqual(status.level, DiagnosticStatus.OK, status.message)
         self.assertEqual(int(values['dim(u)']), len(self.info.joint_names))
         self.assertGreater(float(values['file age [s]']), 0.0)
+        self.assertEqual(values['reload failures'], '0')
+
+    def test_8_model_reloaded_at_goal_start(self):
+        # The model file is checked when a goal starts, not only on the wall-clock timer
+        # (controller.test sets ~model_check_period to an hour): a goal after the file changed runs
+        # on the new file, so in lock step the weights a goal uses do not depend on the timer.
+        path = rospy.get_param(NODE + '/model_path')
+        start = time.time()
+        _, before = self.wait_status('model', lambda s, v: True, start)
+        reloads = int(before['reloads'])
+        st = os.stat(path)
+        os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns + 1000))  # the same model, a new mtime
+        sent = time.time()
+        _, values = self.wait_status('model', lambda s, v: True, sent + 0.1)
+        self.assertEqual(int(values['reloads']), reloads, 'reloaded without a goal: the timer is not off')
+        state, res, _ = self.run_goal(self.goal(self.reachable_target([0.05, 0, 0, 0, 0, 0, 0])))
+        self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message)
+        after = time.time()
+        _, values = self.wait_status('model', lambda s, v: True, after)
+        self.assertEqual(int(values['reloads']), reloads + 1, values)
         self.assertEqual(values['reload failures'], '0')
 
 

@@ -6,8 +6,8 @@
 //             /diagnostics (diagnostic_updater: goals, inputs, model; every ~diagnostic_period s)
 // Action      ~reach (tbnpb_msgs/ReachToolTip)
 // The model comes from ~model_path (the file the learning node uses) and is reloaded when the
-// file changes (checked every ~model_check_period s; point it at the learning node's
-// ~adapted_model_path to follow the weight updater). The robot is whatever the model names:
+// file changes (checked at each goal's start and every ~model_check_period s; point it at the
+// learning node's ~adapted_model_path to follow the weight updater). The robot is whatever the model names:
 // dim(u) and the joints come from the model file, the limits from robot_description; goals are
 // checked against the loaded model's dim(u).
 // ~mode geometric solves with the geometric baseline instead: a rigid tool of ~geometric_l_tool /
