@@ -35,8 +35,9 @@ target_link_libraries(tbnpb_sim_core PUBLIC ${ODE_LIBRARIES} ${URDFDOM_LIBRARIES
                       OpenMP::OpenMP_CXX)
 target_compile_options(tbnpb_sim_core PRIVATE -Wall -Wextra)
 
-# libtbnpb_sim_ros: the conversions both simulator nodes share (grasp, cloud, tool markers).
-add_library(tbnpb_sim_ros src/sim_ros.cpp)
+# libtbnpb_sim_ros: what both simulator nodes share: the conversions (grasp, cloud, tool markers)
+# and their side of lock step over ROS.
+add_library(tbnpb_sim_ros src/sim_ros.cpp src/lock_step_ros.cpp)
 target_include_directories(tbnpb_sim_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(tbnpb_sim_ros PUBLIC tbnpb_sim_core ${catkin_LIBRARIES})
 target_compile_options(tbnpb_sim_ros PRIVATE -Wall -Wextra)

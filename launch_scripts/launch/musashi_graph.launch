@@ -30,7 +30,10 @@
   <arg name="use_sim_time" default="false"/>
   <arg name="real_time_factor" default="1.0"/>
   <arg name="lock_step" default="false"
-       doc="the nodes acknowledge what they processed (tbnpb_msgs/lock_step.h); musashi_sim does not wait for them yet"/>
+       doc="with use_sim_time: simulated time waits for the nodes to process each muscle state, joint state and frame (tbnpb_sim/lock_step_ros.h)"/>
+  <arg name="lock_step_start_paused" default="false"
+       doc="in lock step: the simulator waits paused, republishing its first state, until someone starts it (~pause false; an experiment that takes part)"/>
+  <arg name="lock_step_timeout" default="2.0" doc="[s] of wall time the simulator waits for a node in lock step"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0" doc="the simulator's and the bridge's LCM (a port per graph)"/>
   <arg name="seed" default="1"/>
   <arg name="free_grasp_seed" default="1" doc="grasp1..grasp4 are drawn from it (the stage-2 data: 1)"/>
@@ -54,6 +57,10 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="free_grasp_seed" value="$(arg free_grasp_seed)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="lock_step_timeout" value="$(arg lock_step_timeout)"/>
+    <arg name="lock_step_start_paused" value="$(arg lock_step_start_paused)"/>
+    <!-- lock step: tf for every joint state (the muscle states' 200 Hz) -->
+    <arg name="tf_rate" value="$(eval 400.0 if lock_step else 50.0)"/>
   </include>
   <!-- the same cloth as the PR2's: the tip lies 2/3 of a cloth ball's radius (25 mm) behind the
        surface the camera sees -->

@@ -133,7 +133,8 @@ LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     command_sub_ =
         nh_.subscribe("joint_states", 10, &LearningNode::onJointState, this, ros::TransportHints().tcpNoDelay());
   } else {
-    command_sub_ = nh_.subscribe("command", 10, &LearningNode::onCommand, this);
+    command_ack_ = tbnpb_msgs::LockStepAcker(nh_, "command");
+    command_sub_ = nh_.subscribe("command", 10, &LearningNode::onCommand, this, ros::TransportHints().tcpNoDelay());
   }
   tip_sub_ = nh_.subscribe("tool_tip/measured", 10, &LearningNode::onTip, this, ros::TransportHints().tcpNoDelay());
   estimate_srv_ = pnh_.advertiseService("estimate", &LearningNode::estimate, this);
@@ -270,6 +271,8 @@ void LearningNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
 }
 
 void LearningNode::onCommand(const trajectory_msgs::JointTrajectory::ConstPtr& msg) {
+  // lock step: a command passed on by the controller is paired before simulated time goes on
+  tbnpb_msgs::LockStepAcker::Scope processed(command_ack_, msg->header.stamp);
   std::lock_guard<std::mutex> lock(mutex_);
   ++commands_.received;
   commands_.last = Clock::now();
@@ -289,7 +292,9 @@ void LearningNode::onCommand(const trajectory_msgs::JointTrajectory::ConstPtr& m
     return;
   }
   const ros::Time start = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
-  onCommandVector(start + msg->points.back().time_from_start, u, ros::Time::now());
+  // (in lock step the estimates' period by the commands' stamps: /clock may lag them)
+  const ros::Time now = command_ack_.enabled() && !msg->header.stamp.isZero() ? start : ros::Time::now();
+  if (onCommandVector(start + msg->points.back().time_from_start, u, now)) processed.passOn("estimated_tip");
 }
 
 bool LearningNode::onCommandVector(const ros::Time& stamp, const VectorD& u, const ros::Time& now) {

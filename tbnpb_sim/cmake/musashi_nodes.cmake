@@ -49,4 +49,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/musashi_graph.test DEPENDENCIES musashi_sim musashi_bridge musashi_muscle_conversion)
   add_rostest(test/musashi_diagnostics.test
               DEPENDENCIES musashi_sim musashi_bridge musashi_muscle_conversion musashi_geometric_sim)
+  # Lock step: the simulator waits for the nodes, the bridge commands step by step.
+  add_rostest(test/musashi_lock_step.test DEPENDENCIES musashi_sim musashi_bridge musashi_muscle_conversion)
 endif()

@@ -15,10 +15,15 @@
   <arg name="free_grasp_seed" default="1" doc="grasp1..grasp4 are drawn from it"/>
   <arg name="respawn" default="false" doc="restart the simulator when it dies (tests of the bridge)"/>
   <arg name="output" default="log"/>
+  <arg name="lock_step_timeout" default="2.0" doc="[s] of wall time the simulator waits for a node in lock step"/>
+  <arg name="lock_step_start_paused" default="false"
+       doc="in lock step (/tbnpb/lock_step): the simulator starts paused, republishing its first state until ~pause false"/>
+  <arg name="tf_rate" default="50.0" doc="[Hz] of robot_state_publisher at most (400: tf for every joint state)"/>
   <arg name="urdf" default="$(find tbnpb_sim)/urdf/musashi_larm.urdf" doc="the arm's URDF (on /robot_description)"/>
 
   <include file="$(find tbnpb_sim)/launch/musashi_model.launch">
     <arg name="urdf" value="$(arg urdf)"/>
+    <arg name="tf_rate" value="$(arg tf_rate)"/>
   </include>
   <include file="$(find tbnpb_sim)/launch/musashi_sim_node.launch">
     <arg name="use_sim_time" value="$(arg use_sim_time)"/>
@@ -32,6 +37,8 @@
     <arg name="free_grasp_seed" value="$(arg free_grasp_seed)"/>
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="lock_step_timeout" value="$(arg lock_step_timeout)"/>
+    <arg name="lock_step_start_paused" value="$(arg lock_step_start_paused)"/>
   </include>
   <node pkg="tbnpb_sim" type="musashi_muscle_conversion" name="musashi_muscle_conversion" output="$(arg output)"
         required="true"/>

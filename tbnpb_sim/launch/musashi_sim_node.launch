@@ -12,6 +12,9 @@
   <arg name="seed" default="1"/>
   <arg name="respawn" default="false" doc="restart the simulator when it dies (tests of the bridge)"/>
   <arg name="output" default="log"/>
+  <arg name="lock_step_timeout" default="2.0" doc="[s] of wall time to wait for a node in lock step"/>
+  <arg name="lock_step_start_paused" default="false"
+       doc="in lock step (/tbnpb/lock_step): start paused, republishing the first state until ~pause false"/>
   <node pkg="tbnpb_sim" type="musashi_sim" name="musashi_sim" output="$(arg output)" respawn="$(arg respawn)"
         required="$(eval not respawn)">
     <rosparam file="$(find tbnpb_sim)/config/musashi_sim.yaml" command="load"/>
@@ -23,6 +26,8 @@
     <param name="psi_tool" value="$(arg psi_tool)"/>
     <param name="free_grasp_seed" value="$(arg free_grasp_seed)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param name="lock_step_timeout" value="$(arg lock_step_timeout)"/>
+    <param name="lock_step_start_paused" value="$(arg lock_step_start_paused)"/>
   </node>
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
 </launch>

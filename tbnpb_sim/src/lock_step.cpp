@@ -33,7 +33,13 @@ void LockStepGate::ack(const std::string& node, const std::string& input, double
 
 void LockStepGate::published(const std::string& input, double stamp) {
   std::lock_guard<std::mutex> lock(mutex_);
-  pending_[input] = {{input, stamp}};
+  // what was passed on from this very message is kept: its acknowledgement can overtake this call
+  // (the node answered before the simulator came back from sending it)
+  std::vector<std::pair<std::string, double>> pending = {{input, stamp}};
+  for (const auto& p : pending_[input]) {
+    if (p.first != input && p.second >= stamp - kStampEps) pending.push_back(p);
+  }
+  pending_[input] = std::move(pending);
 }
 
 std::vector<std::string> LockStepGate::behindLocked(const std::string& input, bool give_up) {

@@ -26,6 +26,12 @@
 // ~resend_rate of wall time, and at once when the state stream resumes after a gap: LCM has no
 // connections, so a restarted simulator (or board) would otherwise never hear it.
 //
+// Lock step (/tbnpb/lock_step with /use_sim_time; tbnpb_msgs/lock_step.h): the trajectory is
+// sampled on each muscle state instead (at ~command_rate of the states' time), and the command for
+// a state is sent stamped with its time before the state is acknowledged, passing on the joint
+// state and the command; trajectories are acknowledged on receipt; nothing is sent again on the
+// wall clock (a command sent at a wall-clock time would act at a step that depends on the machine).
+//
 // Threads: LCM is handled in its own thread (it publishes the states); ROS callbacks run in
 // ros::spin's single thread (trajectories, timers, the service calls, diagnostics). `mutex_`
 // guards what they share; no service call is made while holding it.
@@ -34,6 +40,7 @@
 #include <sensor_msgs/JointState.h>
 #include <tbnpb_msgs/JointToMuscle.h>
 #include <tbnpb_msgs/MuscleStates.h>
+#include <tbnpb_msgs/lock_step.h>
 #include <trajectory_msgs/JointTrajectory.h>
 #include <urdf_parser/urdf_parser.h>
 #include <lcm/lcm-cpp.hpp>
@@ -132,8 +139,17 @@ class MusashiBridge {
 
     js_pub_ = nh_.advertise<sensor_msgs::JointState>("musashi/joint_states", 10);
     ms_pub_ = nh_.advertise<tbnpb_msgs::MuscleStates>("musashi/muscle_states", 10);
-    traj_sub_ = nh_.subscribe("musashi/command", 10, &MusashiBridge::onTrajectory, this);
-    command_timer_ = nh_.createTimer(ros::Duration(1.0 / command_rate), &MusashiBridge::onCommandTimer, this);
+    command_period_ = 1.0 / command_rate;
+    bool sim_time = false;
+    nh_.param("/use_sim_time", sim_time, false);
+    state_ack_ = tbnpb_msgs::LockStepAcker(nh_, "muscle_state");
+    lock_step_ = state_ack_.enabled() && sim_time;
+    if (lock_step_) command_ack_ = tbnpb_msgs::LockStepAcker(nh_, "command");
+    traj_sub_ =
+        nh_.subscribe("musashi/command", 10, &MusashiBridge::onTrajectory, this, ros::TransportHints().tcpNoDelay());
+    if (!lock_step_) {
+      command_timer_ = nh_.createTimer(ros::Duration(command_period_), &MusashiBridge::onCommandTimer, this);
+    }
     resend_timer_ = nh_.createWallTimer(ros::WallDuration(resend_period_), &MusashiBridge::onResendTimer, this);
 
     diag_.setHardwareID("MusashiLarm low level (LCM " + lcm_url_ + ")");
@@ -146,9 +162,9 @@ class MusashiBridge {
     diag_last_ = Clock::now();
 
     lcm_thread_ = std::thread(&MusashiBridge::lcmLoop, this);
-    ROS_INFO("musashi_bridge: %zu commanded joints, LCM %s (command %s, state %s), conversion %s, %.0f Hz",
+    ROS_INFO("musashi_bridge: %zu commanded joints, LCM %s (command %s, state %s), conversion %s, %.0f Hz%s",
              joints_.size(), lcm_url_.c_str(), command_channel_.c_str(), state_channel_.c_str(),
-             nh_.resolveName(service_).c_str(), command_rate);
+             nh_.resolveName(service_).c_str(), command_rate, lock_step_ ? ", in lock step" : "");
   }
 
   ~MusashiBridge() {
@@ -160,6 +176,8 @@ class MusashiBridge {
   // ---- ROS side (ros::spin's thread) ----
 
   void onTrajectory(const trajectory_msgs::JointTrajectory::ConstPtr& msg) {
+    // lock step: a command passed on by the controller (stamped with the goal's time) has arrived
+    tbnpb_msgs::LockStepAcker::Scope received(command_ack_, msg->header.stamp);
     const ros::Time now = ros::Time::now();
     if (now.isZero()) {  // with /use_sim_time before the first /clock: no time base to run it on
       std::lock_guard<std::mutex> lock(mutex_);
@@ -178,7 +196,8 @@ class MusashiBridge {
     std::lock_guard<std::mutex> lock(mutex_);
     std::vector<double> start;  // the posture commanded now, or else the measured one
     if (!trajectory_.empty()) {
-      start = trajectory_.at(now.toSec());
+      // (lock step: at the trajectory's stamp, as /clock may lag the steps)
+      start = trajectory_.at(lock_step_ ? start_time : now.toSec());
     } else if (!commanded_.empty()) {
       start = commanded_;
     } else if (!measured_.empty()) {
@@ -199,8 +218,11 @@ class MusashiBridge {
     ROS_WARN_THROTTLE(2.0, "musashi_bridge: dropping a trajectory: %s", why.c_str());
   }
 
-  void onCommandTimer(const ros::TimerEvent&) {
-    const double now = ros::Time::now().toSec();
+  void onCommandTimer(const ros::TimerEvent&) { sample(ros::Time::now().toSec()); }
+
+  // Sends the trajectory's posture at `now` [s, ROS time] (`utime`: the command's time, 0: the wall
+  // clock's); false when there was nothing to send or it could not be converted.
+  bool sample(double now, int64_t utime = 0) {
     std::vector<double> q;
     bool last;
     {
@@ -214,20 +236,23 @@ class MusashiBridge {
         trajectory_ = LinearTrajectory();
       }
       last_tick_ = now;
-      if (trajectory_.empty()) return;  // the resend timer keeps the last command alive
+      if (trajectory_.empty()) return false;  // the resend timer keeps the last command alive
       q = trajectory_.at(now);
       last = now >= trajectory_.endTime();
     }
     // done once the final posture has gone out (not when its conversion failed: the next tick
-    // tries again); trajectory_ changes only in this thread, so it is still the one sampled
-    if (command(q) && last) {
+    // tries again); trajectory_ changes only in this thread (in lock step, when the state's
+    // acknowledgement has let a new one come), so it is still the one sampled
+    const bool sent = command(q, utime);
+    if (sent && last) {
       std::lock_guard<std::mutex> lock(mutex_);
       trajectory_ = LinearTrajectory();
     }
+    return sent;
   }
 
   // Converts posture q (indexed like joints_) and sends it; false when it could not be converted.
-  bool command(const std::vector<double>& q) {
+  bool command(const std::vector<double>& q, int64_t utime) {
     tbnpb_msgs::JointToMuscle srv;
     srv.request.joint_names = joints_;
     srv.request.joint_angles = q;
@@ -237,7 +262,6 @@ class MusashiBridge {
       return false;
     }
     tbnpb_lcm::muscle_command_t c;
-    c.utime = static_cast<int64_t>(ros::WallTime::now().toNSec() / 1000);
     c.n = static_cast<int32_t>(srv.response.muscle_names.size());
     c.names = srv.response.muscle_names;
     c.lengths = srv.response.muscle_lengths;
@@ -245,8 +269,7 @@ class MusashiBridge {
     commanded_ = q;
     last_command_ = c;
     has_command_ = true;
-    sendLocked();
-    return true;
+    return sendLocked(utime);
   }
 
   // The conversion through the persistent connection, made anew (at most every kReconnect) once it
@@ -254,6 +277,7 @@ class MusashiBridge {
   // muscle names. false and why when the service is unavailable or refused the posture.
   bool callConversion(tbnpb_msgs::JointToMuscle& srv, std::string& why) {
     static constexpr std::chrono::milliseconds kReconnect{250};
+    std::lock_guard<std::mutex> client_lock(client_mutex_);  // lock step: also the LCM thread's
     const auto now = Clock::now();
     if (!connected_) {
       if (now < reconnect_at_) {
@@ -298,7 +322,7 @@ class MusashiBridge {
     std::vector<double> posture;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (has_command_ && seconds(Clock::now() - last_send_) >= 0.9 * resend_period_) sendLocked();
+      if (!lock_step_ && has_command_ && seconds(Clock::now() - last_send_) >= 0.9 * resend_period_) sendLocked();
       ask = names_.empty();
       // any posture within the limits gives the names: the measured one, else the limits' centre
       posture = measured_;
@@ -322,17 +346,18 @@ class MusashiBridge {
     }
   }
 
-  // Publishes last_command_ on LCM (mutex_ held).
-  void sendLocked() {
-    last_command_.utime = static_cast<int64_t>(ros::WallTime::now().toNSec() / 1000);
+  // Publishes last_command_ on LCM stamped `utime` [us] (0: now on the wall clock); mutex_ held.
+  bool sendLocked(int64_t utime = 0) {
+    last_command_.utime = utime > 0 ? utime : static_cast<int64_t>(ros::WallTime::now().toNSec() / 1000);
     if (lcm_->publish(command_channel_, &last_command_) != 0) {
       ++send_failures_;
       ROS_WARN_THROTTLE(5.0, "musashi_bridge: cannot publish on LCM channel %s", command_channel_.c_str());
-      return;
+      return false;
     }
     ++commands_sent_;
     last_send_ = Clock::now();
     if (last_command_.names == names_) commanded_lengths_ = last_command_.lengths;
+    return true;
   }
 
   // ---- LCM thread ----
@@ -364,12 +389,14 @@ class MusashiBridge {
       }
       const auto t = Clock::now();
       // a gap or the sender's clock going back: a restarted simulator, which has not heard the last command
-      const bool resumed = states_ > 0 && (seconds(t - last_state_) > stale_after_ || s.utime < last_utime_);
+      // (in lock step the states pause while the graph works: only time going back counts)
+      const bool resumed =
+          states_ > 0 && ((!lock_step_ && seconds(t - last_state_) > stale_after_) || s.utime < last_utime_);
       if (resumed) {
         ++resumes_;
         ROS_INFO_THROTTLE(1.0, "musashi_bridge: the muscle state resumed after %.2f s%s", seconds(t - last_state_),
                           has_command_ ? "; sending the last command again" : "");
-        if (has_command_) sendLocked();
+        if (has_command_ && !lock_step_) sendLocked();
       }
       ++states_;
       last_state_ = t;
@@ -392,7 +419,14 @@ class MusashiBridge {
     js.header.stamp = measured;
     js.name = s.joint_names;
     js.position = s.joint_angles;
+    // lock step: acknowledged once the joint state is out and the step's command sent
+    tbnpb_msgs::LockStepAcker::Scope processed(state_ack_, measured);
     js_pub_.publish(js);
+    processed.passOn("joint_states");
+    if (lock_step_ && measured.toSec() >= next_sample_ - 1e-9) {
+      next_sample_ = measured.toSec() + command_period_;
+      if (sample(measured.toSec(), s.utime)) processed.passOn("muscle_command");
+    }
     if (ms.name.empty()) {
       ROS_INFO_THROTTLE(5.0, "musashi_bridge: no muscle_states until the conversion service has named the muscles");
       return;
@@ -468,13 +502,17 @@ class MusashiBridge {
   std::vector<std::string> joints_;
   std::vector<JointRange> limits_;
   std::string lcm_url_, command_channel_, state_channel_, service_;
-  double stale_after_ = 0.5, resend_period_ = 0.1;
+  double stale_after_ = 0.5, resend_period_ = 0.1, command_period_ = 0.01;
+  bool lock_step_ = false;
+  tbnpb_msgs::LockStepAcker state_ack_, command_ack_;  // lock step (they do nothing otherwise)
+  double next_sample_ = 0;  // lock step: the state's time of the next sample [s] (LCM thread)
 
   std::unique_ptr<lcm::LCM> lcm_;
   std::thread lcm_thread_;
   std::atomic<bool> running_{true};
 
-  // the persistent conversion client (ros::spin's thread only)
+  // the persistent conversion client (ros::spin's thread; in lock step also the LCM thread's)
+  std::mutex client_mutex_;
   ros::ServiceClient client_;
   bool connected_ = false;
   Clock::time_point reconnect_at_;

@@ -10,6 +10,10 @@
 //   /clock (with use_sim_time), head_camera/depth_registered/points (organised XYZRGB, lazily),
 //   tbnpb_sim/ground_truth/tool_tip (PointStamped, base_link), tbnpb_sim/ground_truth/grasp_state,
 //   tbnpb_sim/tool_markers, tbnpb_sim/muscle_markers (lines from yellow to red with tension)
+// Lock step   with /use_sim_time and /tbnpb/lock_step true (tbnpb_sim/lock_step_ros.h), each step's
+//   muscle state, frame and ground truth go out only when the graph has processed the last ones:
+//   the bridge acknowledges a muscle state once its joint state is out and the step's muscle
+//   command sent (stamped with the state's time, which the simulator acknowledges on receipt).
 // Services ~set_grasp_state (geometric or a free grasp grasp1..grasp4), ~apply_disturbance,
 //   ~reset, ~pause (std_srvs/SetBool), ~step, ~move_and_settle (joint targets through the mapping).
 // Diagnostics /diagnostics every ~diagnostic_period [s, wall] (1): the muscle commands (rate, age,
@@ -39,6 +43,7 @@
 #include <thread>
 
 #include "tbnpb_sim/input_stats.h"
+#include "tbnpb_sim/lock_step_ros.h"
 #include "tbnpb_sim/musashi_lcm.h"
 #include "tbnpb_sim/musashi_sim.h"
 #include "tbnpb_sim/settle.h"
@@ -138,6 +143,13 @@ class MusashiSimNode {
     srvs_.push_back(pnh_.advertiseService("step", &MusashiSimNode::step, this));
     srvs_.push_back(pnh_.advertiseService("move_and_settle", &MusashiSimNode::moveAndSettle, this));
     pnh_.param("step_duration", step_duration_, 0.1);
+    // it takes the muscle commands the bridge sends for a step, and the pushes passed on to it
+    gate_ = LockStepLink::fromParams(nh_, pnh_, sim_time_, {"muscle_command", "push"});
+    if (gate_) {
+      // the graph's nodes make themselves known by acknowledging the first state while it waits
+      paused_ = gate_->startPaused();
+      sim_stats_.setPaused(paused_);
+    }
     diag_.add("muscle commands", this, &MusashiSimNode::diagnoseCommands);
     diag_.add("simulation", this, &MusashiSimNode::diagnoseSimulation);
     sim_stats_.start();
@@ -145,7 +157,8 @@ class MusashiSimNode {
     ROS_INFO(
         "musashi_sim: %zu muscles over LCM %s (command %s, state %s at %.0f Hz), grasp %s, camera %dx%d at %.0f Hz, %s",
         sim_->muscles().size(), url.c_str(), command_channel_.c_str(), state_channel_.c_str(), state_rate,
-        sim_->grasp().label().c_str(), w, h, cam_rate, sim_time_ ? "simulated time" : "wall time");
+        sim_->grasp().label().c_str(), w, h, cam_rate,
+        sim_time_ ? (gate_ ? "simulated time in lock step" : "simulated time") : "wall time");
   }
 
   ~MusashiSimNode() {
@@ -161,7 +174,8 @@ class MusashiSimNode {
     pace_sim0_ = sim_->time();
     publishAll(true);
     while (ros::ok()) {
-      bool paused;
+      bool paused, push_ended = false;
+      Due due;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         paused = paused_ && pending_steps_ == 0;
@@ -169,10 +183,20 @@ class MusashiSimNode {
           sim_->step();
           sim_stats_.setTime(sim_->time());
           if (pending_steps_ > 0) --pending_steps_;
-          publishAll(false);
+          due = dueNow(false, true);
+          const bool pushing = sim_->duster() && sim_->duster()->pushing();
+          push_ended = was_pushing_ && !pushing;
+          was_pushing_ = pushing;
+          if (!gate_) publishDue(due);
         }
       }
+      if (!paused && gate_) publishInLockStep(due, push_ended);
       if (paused) {
+        // lock step: the state it stands at again, every 0.2 s, for the nodes starting up
+        if (gate_ && gate_->republishDue()) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          republish();
+        }
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
         continue;
       }
@@ -217,8 +241,12 @@ class MusashiSimNode {
       ROS_WARN_THROTTLE(2.0, "musashi_sim: dropped a muscle command on %s: %s (%lu dropped so far)", channel.c_str(),
                         why.empty() ? "counts disagree" : why.c_str(), dropped_commands_.load());
     }
+    // lock step: the step's command (stamped with its muscle state's time) is in, applied or not
+    if (gate_ && cmd.utime > 0) gate_->ack("muscle_command", fromMicroseconds(cmd.utime));
   }
 
+  // The muscle state at `now`, on LCM; in lock step also kept for republish(). Its time is in
+  // microseconds: the stamp the bridge passes on with it.
   void publishState(const ros::Time& now) {
     tbnpb_lcm::muscle_state_t s;
     s.utime = static_cast<int64_t>(now.toNSec() / 1000);
@@ -235,22 +263,110 @@ class MusashiSimNode {
     s.n_joints = static_cast<int32_t>(s.joint_names.size());
     lcm_->publish(state_channel_, &s);
     ++states_sent_;
+    if (gate_) {
+      gate_->published("muscle_state", fromMicroseconds(s.utime));
+      last_state_ = s;
+    }
   }
 
-  void publishAll(bool force, bool camera = true) {
+  static ros::Time fromMicroseconds(int64_t utime) { return ros::Time().fromNSec(static_cast<uint64_t>(utime) * 1000); }
+
+  // What is due at the current simulated time.
+  struct Due {
+    bool clock = false, state = false, ground_truth = false, markers = false, cloud = false;
+  };
+
+  // camera = false skips the head camera (move_and_settle: frames of a moving tool are not wanted
+  // and rendering would dominate the call).
+  Due dueNow(bool force, bool camera) const {
+    const double t = sim_->time();
+    Due d;
+    d.clock = sim_time_ && (force || t >= next_clock_ - 1e-9);
+    d.state = force || t >= next_state_ - 1e-9;
+    d.ground_truth = force || t >= next_gt_;
+    d.markers = force || t >= next_marker_;
+    d.cloud = camera && (force || t >= next_cam_) && cloud_pub_.getNumSubscribers() > 0;
+    // lock step: a frame goes out with a muscle state (at most a state period late), so that the
+    // tf of its time is there when the detector looks
+    if (gate_ && !d.state) d.cloud = false;
+    return d;
+  }
+
+  void publishAll(bool force, bool camera = true) { publishDue(dueNow(force, camera)); }
+
+  // Lock step: what is due goes out in the order the graph consumes it, and simulated time stands
+  // until the graph has processed each part: the end of a push (its caller goes on from there),
+  // the muscle state (the bridge's joint state, the controller's arrival test on it, the step's
+  // muscle command), the frame (the tip, and p updated from it), then the ground truth (the
+  // experiment's decisions, whose goals so act from the next step on).
+  void publishInLockStep(const Due& due, bool push_ended) {
+    if (push_ended) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        gate_->published("disturbance", stamp());
+      }
+      gate_->wait("disturbance");
+    }
+    Due state, cloud, truth, markers;
+    state.clock = due.clock;
+    state.state = due.state;
+    cloud.cloud = due.cloud;
+    truth.ground_truth = due.ground_truth;
+    markers.markers = due.markers;
+    const std::pair<const char*, Due> parts[] = {{"muscle_state", state}, {"cloud", cloud}, {"ground_truth", truth}};
+    for (const auto& [input, what] : parts) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        publishDue(what);
+      }
+      if (what.state || what.cloud || what.ground_truth) gate_->wait(input);
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    publishDue(markers);
+  }
+
+  // Lock step, paused: the state it stands at goes out again (the same messages: the run does not
+  // depend on how long it waited).
+  void republish() {
+    if (sim_time_) {
+      rosgraph_msgs::Clock c;
+      c.clock = stamp();
+      clock_pub_.publish(c);
+    }
+    Due first;  // what has not gone out yet
+    if (last_state_.n > 0) {
+      lcm_->publish(state_channel_, &last_state_);
+    } else {
+      first.state = true;
+    }
+    if (last_cloud_) {
+      cloud_pub_.publish(last_cloud_);
+    } else {
+      first.cloud = cloud_pub_.getNumSubscribers() > 0;  // its noise is its own: seedFrame
+    }
+    if (!last_tip_.header.stamp.isZero()) {
+      grasp_pub_.publish(last_grasp_);
+      tip_pub_.publish(last_tip_);
+    } else {
+      first.ground_truth = true;
+    }
+    publishDue(first);
+  }
+
+  void publishDue(const Due& due) {
     const double t = sim_->time();
     const ros::Time now = stamp();
-    if (sim_time_ && (force || t >= next_clock_ - 1e-9)) {
+    if (due.clock) {
       next_clock_ = t + clock_period_;
       rosgraph_msgs::Clock c;
       c.clock = now;
       clock_pub_.publish(c);
     }
-    if (force || t >= next_state_ - 1e-9) {
+    if (due.state) {
       next_state_ = t + state_period_;
       publishState(now);
     }
-    if (force || t >= next_gt_) {
+    if (due.ground_truth) {
       next_gt_ = t + gt_period_;
       geometry_msgs::PointStamped tip;
       tip.header.stamp = now;
@@ -259,23 +375,34 @@ class MusashiSimNode {
       tip.point.x = x.x();
       tip.point.y = x.y();
       tip.point.z = x.z();
-      tip_pub_.publish(tip);
       tbnpb_msgs::GraspState gs = toMsg(sim_->grasp());
       gs.header.stamp = now;
       grasp_pub_.publish(gs);
+      tip_pub_.publish(tip);  // last: the experiment's clock in lock step
+      if (gate_) {
+        last_grasp_ = gs;
+        last_tip_ = tip;
+        gate_->published("ground_truth", now);
+      }
     }
-    if (force || t >= next_marker_) {
+    if (due.markers) {
       next_marker_ = t + 1.0 / 30;
       if (marker_pub_.getNumSubscribers() > 0 && sim_->duster())
         marker_pub_.publish(toolMarkers(sim_->duster()->shapes(), sim_->kinematics().rootLink(), now));
       if (muscle_pub_.getNumSubscribers() > 0) publishMuscles(now);
     }
-    if (camera && (force || t >= next_cam_) && cloud_pub_.getNumSubscribers() > 0) {
+    if (due.cloud) {
       next_cam_ = t + cam_period_;
+      // lock step: frame k's noise whether or not frames went out before the detector subscribed
+      if (gate_) camera_->seedFrame(static_cast<uint64_t>(std::llround(t / cam_period_)));
       sim_->render(*camera_, image_, camera_noise_);
-      sensor_msgs::PointCloud2 c;
-      toCloud(image_, sim_->params().camera_frame, now, c);
+      sensor_msgs::PointCloud2Ptr c = boost::make_shared<sensor_msgs::PointCloud2>();
+      toCloud(image_, sim_->params().camera_frame, now, *c);
       cloud_pub_.publish(c);
+      if (gate_) {
+        last_cloud_ = c;
+        gate_->published("cloud", now);
+      }
     }
   }
 
@@ -336,6 +463,12 @@ class MusashiSimNode {
   }
 
   bool disturb(tbnpb_msgs::ApplyDisturbance::Request& req, tbnpb_msgs::ApplyDisturbance::Response& res) {
+    // Lock step: an experiment that passed the push on holds simulated time until it is applied
+    // (or refused), here at the time it asked; then the end of the push holds it until the
+    // experiment has the answer (publishInLockStep).
+    auto applied = [&] {  // under mutex_, once on each path
+      if (gate_) gate_->ack("push", stamp());
+    };
     std::string why;
     const GraspState before = [&] {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -348,6 +481,7 @@ class MusashiSimNode {
       g.psi_tool = req.target_psi_tool;
       std::lock_guard<std::mutex> lock(mutex_);
       res.success = sim_->setGrasp(g, why);
+      applied();
     } else {
       const std::string frame = req.frame_id.empty() ? sim_->params().model_frame : req.frame_id;
       {
@@ -356,11 +490,13 @@ class MusashiSimNode {
           res.success = false;
           res.message = "unknown frame '" + frame + "' (give the force in a link of the robot, e.g. base_link)";
           sim_stats_.refuseCall("apply_disturbance", res.message);
+          applied();
           return true;
         }
         const Eigen::Vector3d f =
             sim_->linkPose(frame).linear() * Eigen::Vector3d(req.force.x, req.force.y, req.force.z);
         res.success = sim_->push(f, req.duration, why);
+        applied();
       }
       // Answer once the push is over (the run loop steps it), with the grasp it left.
       if (res.success && waitUntil(
@@ -391,6 +527,7 @@ class MusashiSimNode {
     sim_stats_.setTime(sim_->time());
     std::string why;
     if (!initial_grasp_name_.empty()) sim_->setFreeGrasp(initial_grasp_name_, why);
+    if (gate_) gate_->reset();
     next_state_ = next_cam_ = next_gt_ = next_clock_ = next_marker_ = 0;
     pace_wall0_ = PaceClock::now();
     pace_sim0_ = sim_->time();
@@ -486,6 +623,13 @@ class MusashiSimNode {
   double next_cam_ = 0, next_gt_ = 0, next_marker_ = 0;
   ros::Publisher cloud_pub_, tip_pub_, grasp_pub_, clock_pub_, marker_pub_, muscle_pub_;
   std::vector<ros::ServiceServer> srvs_;
+  std::unique_ptr<LockStepLink> gate_;  // lock step (null: simulated time waits for nobody)
+  bool was_pushing_ = false;            // the tool was pushed in the last step (run loop only)
+  // lock step: the last messages, for republish()
+  tbnpb_lcm::muscle_state_t last_state_{};
+  sensor_msgs::PointCloud2Ptr last_cloud_;
+  geometry_msgs::PointStamped last_tip_;
+  tbnpb_msgs::GraspState last_grasp_;
 
   // ---- diagnostics (a spinner thread, on a wall timer; never under mutex_) ----
 
@@ -505,12 +649,16 @@ class MusashiSimNode {
   }
 
   void diagnoseSimulation(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    using Status = diagnostic_updater::DiagnosticStatusWrapper;
     const uint64_t states = states_sent_.load();
-    sim_stats_.report(stat, rtf_, nullptr, [&](diagnostic_updater::DiagnosticStatusWrapper& s, double wall) {
-      s.add("state channel", state_channel_);
-      s.add("muscle state rate [Hz]", static_cast<double>(states - diag_states_) / wall);
-      s.add("muscle states published", states);
-    });
+    sim_stats_.report(
+        stat, rtf_, [&](Status& s) { return lockStepWarning(gate_.get(), diag_lock_step_timeouts_, s); },
+        [&](Status& s, double wall) {
+          s.add("state channel", state_channel_);
+          s.add("muscle state rate [Hz]", static_cast<double>(states - diag_states_) / wall);
+          s.add("muscle states published", states);
+          addLockStepValues(gate_.get(), s);
+        });
     diag_states_ = states;
   }
 
@@ -520,7 +668,7 @@ class MusashiSimNode {
   InputStats commands_{"muscle command", {"undecodable", "counts disagree", "invalid"}};
   SimulationStats sim_stats_;
   std::atomic<uint64_t> states_sent_{0};
-  uint64_t diag_states_ = 0;  // at the last report (the diagnostics' thread only)
+  uint64_t diag_states_ = 0, diag_lock_step_timeouts_ = 0;  // at the last report (the diagnostics' thread only)
 };
 
 }  // namespace tbnpb_sim

@@ -35,9 +35,8 @@
 #include <mutex>
 #include <thread>
 
-#include "tbnpb_msgs/LockStepAck.h"
 #include "tbnpb_sim/input_stats.h"
-#include "tbnpb_sim/lock_step.h"
+#include "tbnpb_sim/lock_step_ros.h"
 #include "tbnpb_sim/pr2_sim.h"
 #include "tbnpb_sim/settle.h"
 #include "tbnpb_sim/sim_diagnostics.h"
@@ -131,20 +130,11 @@ class Pr2SimNode {
     srvs_.push_back(pnh_.advertiseService("step", &Pr2SimNode::step, this));
     srvs_.push_back(pnh_.advertiseService("move_and_settle", &Pr2SimNode::moveAndSettle, this));
     pnh_.param("step_duration", step_duration_, 0.1);
-    bool lock_step = false;
-    nh_.param("/tbnpb/lock_step", lock_step, false);
-    if (lock_step && !sim_time_) {
-      ROS_WARN("pr2_sim: /tbnpb/lock_step needs /use_sim_time; not in lock step");
-    } else if (lock_step) {
-      double timeout = 2.0;
-      pnh_.param("lock_step_timeout", timeout, 2.0);
-      gate_ = std::make_unique<LockStepGate>(timeout);
-      // it takes the commands and the pushes passed on to it
-      gate_->ack(ros::this_node::getName(), "command", 0.0);
-      gate_->ack(ros::this_node::getName(), "push", 0.0);
-      ack_sub_ = nh_.subscribe("/lock_step/ack", 100, &Pr2SimNode::onAck, this, ros::TransportHints().tcpNoDelay());
+    // it takes the commands and the pushes passed on to it
+    gate_ = LockStepLink::fromParams(nh_, pnh_, sim_time_, {"command", "push"});
+    if (gate_) {
       // the graph's nodes make themselves known by acknowledging the first state while it waits
-      pnh_.param("lock_step_start_paused", paused_, false);
+      paused_ = gate_->startPaused();
       sim_stats_.setPaused(paused_);
     }
     diag_.add("arm commands", this, &Pr2SimNode::diagnoseCommands);
@@ -183,8 +173,7 @@ class Pr2SimNode {
       }
       if (paused) {
         // lock step: the state it stands at again, every 0.2 s, for the nodes starting up
-        if (gate_ && PaceClock::now() - republished_ > std::chrono::milliseconds(200)) {
-          republished_ = PaceClock::now();
+        if (gate_ && gate_->republishDue()) {
           std::lock_guard<std::mutex> lock(mutex_);
           republish();
         }
@@ -240,9 +229,9 @@ class Pr2SimNode {
     if (push_ended) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        gate_->published("disturbance", stamp().toSec());
+        gate_->published("disturbance", stamp());
       }
-      waitForTheGraph("disturbance");
+      gate_->wait("disturbance");
     }
     Due part;
     part.clock = due.clock;
@@ -254,7 +243,7 @@ class Pr2SimNode {
         std::lock_guard<std::mutex> lock(mutex_);
         publishDue(what);
       }
-      if (what.joint_states || what.cloud || what.ground_truth) waitForTheGraph(input);
+      if (what.joint_states || what.cloud || what.ground_truth) gate_->wait(input);
     }
     Due markers;
     markers.markers = due.markers;
@@ -266,18 +255,6 @@ class Pr2SimNode {
     Due d;
     d.*flag = due.*flag;
     return d;
-  }
-
-  void waitForTheGraph(const char* input) {
-    const std::vector<std::string> late = gate_->wait(input);
-    if (late.empty()) return;
-    lock_step_timeouts_ += late.size();
-    std::string names;
-    for (const auto& n : late) names += (names.empty() ? "" : ", ") + n;
-    ROS_WARN(
-        "pr2_sim: lock step: no acknowledgement from %s within %.1f s; going on without them until they "
-        "acknowledge again",
-        names.c_str(), gate_->timeout());
   }
 
   // The real robot's profile beyond the joint offsets (tbnpb_sim/config/real_profile.yaml):
@@ -325,10 +302,6 @@ class Pr2SimNode {
     }
   }
 
-  void onAck(const tbnpb_msgs::LockStepAck::ConstPtr& msg) {
-    gate_->ack(msg->node, msg->input, msg->stamp.toSec(), msg->passed_on);
-  }
-
   void publishDue(const Due& due) {
     const double t = sim_->time();
     const ros::Time now = stamp();
@@ -351,7 +324,7 @@ class Pr2SimNode {
       ++joint_states_sent_;
       if (gate_) {
         last_js_ = js;
-        gate_->published("joint_states", now.toSec());
+        gate_->published("joint_states", now);
       }
     }
     if (due.ground_truth) {
@@ -371,7 +344,7 @@ class Pr2SimNode {
       if (gate_) {
         last_grasp_ = gs;
         last_tip_ = tip;
-        gate_->published("ground_truth", now.toSec());
+        gate_->published("ground_truth", now);
       }
     }
     if (due.markers) {
@@ -381,7 +354,7 @@ class Pr2SimNode {
     if (due.cloud) {
       next_cam_ = t + cam_period_;
       publishCloud(now);
-      if (gate_) gate_->published("cloud", now.toSec());
+      if (gate_) gate_->published("cloud", now);
     }
   }
 
@@ -428,7 +401,7 @@ class Pr2SimNode {
     }
     apply(t, "trajectory");
     // lock step: a command passed on by the controller (stamped with the goal's time) has arrived
-    if (gate_) gate_->ack(ros::this_node::getName(), "command", msg->header.stamp.toSec());
+    if (gate_) gate_->ack("command", msg->header.stamp);
   }
 
   void onTargets(const sensor_msgs::JointState::ConstPtr& msg) {
@@ -480,21 +453,15 @@ class Pr2SimNode {
 
   void diagnoseSimulation(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     using Status = diagnostic_updater::DiagnosticStatusWrapper;
-    const uint64_t js = joint_states_sent_.load(), timeouts = lock_step_timeouts_.load();
-    auto lock_step_warning = [&](Status& s) {
-      if (timeouts <= diag_lock_step_timeouts_) return false;
-      s.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "lock step: %llu nodes did not acknowledge in time",
-                 static_cast<unsigned long long>(timeouts - diag_lock_step_timeouts_));
-      return true;
-    };
-    sim_stats_.report(stat, rtf_, lock_step_warning, [&](Status& s, double wall) {
-      s.add("lock step", static_cast<bool>(gate_));
-      s.add("joint state rate [Hz]", static_cast<double>(js - diag_joint_states_) / wall);
-      s.add("joint states published", js);
-      s.add("lock-step time-outs", timeouts);
-    });
+    const uint64_t js = joint_states_sent_.load();
+    sim_stats_.report(
+        stat, rtf_, [&](Status& s) { return lockStepWarning(gate_.get(), diag_lock_step_timeouts_, s); },
+        [&](Status& s, double wall) {
+          s.add("joint state rate [Hz]", static_cast<double>(js - diag_joint_states_) / wall);
+          s.add("joint states published", js);
+          addLockStepValues(gate_.get(), s);
+        });
     diag_joint_states_ = js;
-    diag_lock_step_timeouts_ = timeouts;
   }
 
   bool setGrasp(tbnpb_msgs::SetGraspState::Request& req, tbnpb_msgs::SetGraspState::Response& res) {
@@ -516,7 +483,7 @@ class Pr2SimNode {
     // (or refused), here at the time it asked; then the end of the push holds it until the
     // experiment has the answer (publishInLockStep).
     auto applied = [&] {  // under mutex_, once on each path
-      if (gate_) gate_->ack(ros::this_node::getName(), "push", stamp().toSec());
+      if (gate_) gate_->ack("push", stamp());
     };
     std::string why;
     const GraspState before = [&] {
@@ -669,11 +636,10 @@ class Pr2SimNode {
   double pace_sim0_ = 0;
   double next_js_ = 0, next_cam_ = 0, next_gt_ = 0, next_marker_ = 0;
   ros::Publisher js_pub_, cloud_pub_, tip_pub_, grasp_pub_, clock_pub_, marker_pub_;
-  ros::Subscriber traj_sub_, target_sub_, ack_sub_;
+  ros::Subscriber traj_sub_, target_sub_;
   std::vector<ros::ServiceServer> srvs_;
-  std::unique_ptr<LockStepGate> gate_;  // lock step (null: simulated time waits for nobody)
+  std::unique_ptr<LockStepLink> gate_;  // lock step (null: simulated time waits for nobody)
   bool was_pushing_ = false;            // the tool was pushed in the last step (run loop only)
-  PaceClock::time_point republished_;   // lock step, paused: when the state last went out again
   // lock step: the last messages, for republish()
   sensor_msgs::JointState last_js_;
   sensor_msgs::PointCloud2Ptr last_cloud_;
@@ -685,7 +651,7 @@ class Pr2SimNode {
   ros::WallTimer diag_timer_;
   InputStats commands_{"arm command", {"unknown joint", "NaN or Inf", "sizes", "times"}};
   SimulationStats sim_stats_;
-  std::atomic<uint64_t> clamped_{0}, joint_states_sent_{0}, lock_step_timeouts_{0};
+  std::atomic<uint64_t> clamped_{0}, joint_states_sent_{0};
   // at the last report (the diagnostics' thread only)
   uint64_t diag_joint_states_ = 0, diag_lock_step_timeouts_ = 0;
 };

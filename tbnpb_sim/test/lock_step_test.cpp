@@ -67,6 +67,24 @@ TEST(LockStepGate, WaitsForWhatWasPassedOn) {
   EXPECT_TRUE(g.behind("cloud").empty());
 }
 
+TEST(LockStepGate, KeepsWhatWasPassedOnWhenItsAcknowledgementCameFirst) {
+  // musashi_sim: the bridge can answer a muscle state before the simulator comes back from
+  // sending it; what it passed on is still waited for
+  LockStepGate g(5.0);
+  g.ack("/bridge", "muscle_state", 0.5);
+  g.ack("/controller", "joint_states", 0.5);
+  g.ack("/bridge", "muscle_state", 1.0, {"joint_states"});
+  g.published("muscle_state", 1.0);
+  ASSERT_EQ(g.behind("muscle_state").size(), 1u);
+  EXPECT_EQ(g.behind("muscle_state")[0], "/controller (joint_states)");
+  g.ack("/controller", "joint_states", 1.0);
+  EXPECT_TRUE(g.behind("muscle_state").empty());
+  // what was passed on from an older message is not (its wait is over)
+  g.ack("/bridge", "muscle_state", 1.1, {"joint_states"});
+  g.published("muscle_state", 1.2);
+  EXPECT_EQ(g.behind("muscle_state"), std::vector<std::string>{"/bridge (muscle_state)"});
+}
+
 TEST(LockStepGate, GivesUpOnASilentNodeOnceUntilItComesBack) {
   LockStepGate g(0.2);
   g.ack("/detector", "cloud", 1.0);

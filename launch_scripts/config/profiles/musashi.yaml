@@ -12,6 +12,8 @@ frame: base_link
 # u: the 5 commanded joints; the 2-DOF wrist is not commanded (held by springs).
 joints: [l_shoulder_p_joint, l_shoulder_r_joint, l_shoulder_y_joint, l_elbow_p_joint, l_elbow_y_joint]
 command: /musashi/command
+# The simulator waits for the graph in lock step (experiment --lock-step), the experiment too.
+lock_step: true
 # adapt_push's push: 15 N down at the stick's end for 0.2 s deflects the hand of springs beyond
 # its 26 deg elastic range, so the grasp moves (by ~23 deg from a level stick: tbnpb_sim's gtest)
 push: {force: [0.0, 0.0, -15.0], frame: base_link, duration: 0.2}

@@ -143,7 +143,8 @@ class LearningNode {
   int64_t model_mtime_ = 0;       // [s] of the model file when it was loaded
   ros::Subscriber command_sub_, tip_sub_;
   ros::WallTimer diag_timer_;
-  tbnpb_msgs::LockStepAcker joint_state_ack_, tip_ack_;  // lock-step simulation (/tbnpb/lock_step)
+  // lock-step simulation (/tbnpb/lock_step); command_ack_ with ~command_source command only
+  tbnpb_msgs::LockStepAcker joint_state_ack_, tip_ack_, command_ack_;
   ros::Publisher state_pub_, estimate_pub_, marker_pub_;
   ros::ServiceServer estimate_srv_, update_srv_, set_pb_srv_, info_srv_, save_srv_;
   std::unique_ptr<actionlib::SimpleActionServer<tbnpb_msgs::TrainAction>> train_server_;
