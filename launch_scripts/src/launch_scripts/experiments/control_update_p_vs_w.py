@@ -140,6 +140,15 @@ def aggregate(results, args, out):
     return ok_p and ok_ratio, text, figures
 
 
+def spread(v, n=5):
+    """How errors [mm] in the order of their targets are spread: still falling (the first n targets'
+    mean more than 1.5x the last n's: p was converging while they were scored), steady, or spread out."""
+    if len(v) >= 2 * n and np.mean(v[:n]) > 1.5 * np.mean(v[-n:]):
+        return 'still falling: the first %d targets %.1f mm on average, the last %d %.1f mm' % (
+            n, np.mean(v[:n]), n, np.mean(v[-n:]))
+    return 'a steady error, not a few bad targets' if np.percentile(v, 10) > 0.5 * np.median(v) else 'spread out'
+
+
 def why_p_missed(p, profile):
     """Measured reasons for a missed p target: how the errors spread, and how far from the
     training postures the other posture lies."""
@@ -148,9 +157,7 @@ def why_p_missed(p, profile):
         v = [1000 * r[1] for r in p['rows'] if r[2] == phase and (phase == 'other' or r[3] >= 20)]
         if v:
             text += ('- %s: median %.1f mm, 10-90 %% range %.1f-%.1f mm over %d targets (%s).\n' % (
-                name, np.median(v), np.percentile(v, 10), np.percentile(v, 90), len(v),
-                'a steady error, not a few bad targets' if np.percentile(v, 10) > 0.5 * np.median(v)
-                else 'spread out'))
+                name, np.median(v), np.percentile(v, 10), np.percentile(v, 90), len(v), spread(v)))
     mean, std = common.training_postures(common.model_path(profile, 'sim'))
     z = [abs(u - m) / s for u, m, s in zip(profile['other_posture'], mean, std) if s > 0]
     j = int(np.argmax(z))
