@@ -14,6 +14,8 @@
   <exec_depend>tbnpb_control</exec_depend>
   <exec_depend>actionlib</exec_depend>
   <exec_depend>dynamic_reconfigure</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>diagnostic_updater</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>roslaunch</exec_depend>

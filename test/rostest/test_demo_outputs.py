@@ -16,6 +16,7 @@ import unittest
 
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray
 
 TIMEOUT = 80.0  # [s]: the graph records for 24 s; start-up under load takes a few more
 
@@ -23,6 +24,10 @@ TIMEOUT = 80.0  # [s]: the graph records for 24 s; start-up under load takes a f
 class DemoOutputs(unittest.TestCase):
 
     def test_outputs(self):
+        # the duster task's diagnostics while it runs (the last report of its targets)
+        task = []
+        sub = rospy.Subscriber('/diagnostics', DiagnosticArray, lambda m: task.extend(
+            s for s in m.status if s.name == 'duster_task: targets'))
         out = rospy.get_param('~results_dir')
         summary = os.path.join(out, 'summary.json')
         # The recorder writes summary.json last (after summary.md), atomically; wait for one newer
@@ -87,6 +92,15 @@ class DemoOutputs(unittest.TestCase):
             self.assertEqual(set(figures['error_mean_m'][row]), phases, row)
         self.assertTrue(any(v is not None for v in figures['error_mean_m']['control_at_rest'].values()),
                         figures['error_mean_m'])
+        # the duster task reported its targets on /diagnostics while it ran: some sent and reached,
+        # none reached that was not sent
+        sub.unregister()
+        self.assertTrue(task, 'no "duster_task: targets" status on /diagnostics')
+        values = {kv.key: kv.value for kv in task[-1].values}
+        self.assertGreaterEqual(int(values['targets sent']), 3, values)
+        self.assertGreaterEqual(int(values['reached']), 1, values)
+        self.assertLessEqual(int(values['reached']) + int(values['not reached']), int(values['targets sent']), values)
+        self.assertEqual(task[-1].hardware_id, '/duster_task')
 
 
 if __name__ == '__main__':

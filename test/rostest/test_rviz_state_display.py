@@ -7,6 +7,7 @@ import unittest
 
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import Point, PointStamped
 from std_msgs.msg import Header
 from tbnpb_msgs.msg import GraspingState
@@ -125,6 +126,41 @@ class StateDisplayAlone(unittest.TestCase):
                           text_of(a))
         # tips older than ~max_tip_age (1 s) are not compared
         arr = self.wait_markers('no tip error', lambda a: 'no tips to compare' in text_of(a))
+
+    def test_3_diagnostics(self):
+        # a grasping state shown and one skipped (NaN p): counted, the skip a WARN with its reason;
+        # without a learning node the model's status waits for the PB table
+        statuses = []
+        sub = rospy.Subscriber('/diagnostics', DiagnosticArray, lambda m: statuses.extend(
+            (time.time(), s) for s in m.status if s.name.startswith('state_display: ')))
+        self.wait_connected(self.state_pub)
+        sent = time.time()
+        self.state_pub.publish(self.state([0.1, 0.2, 0.3], label='shown'))
+        self.state_pub.publish(self.state([float('nan'), 0.2, 0.3], label='skipped'))
+
+        def first(name, cond):
+            deadline = time.time() + WAIT
+            while time.time() < deadline:
+                for t, st in list(statuses):
+                    values = {kv.key: kv.value for kv in st.values}
+                    if t > sent and st.name == name and cond(st, values):
+                        return st, values
+                time.sleep(0.1)
+            self.fail('no %r status as expected; seen: %r' % (name, statuses[-3:]))
+        st, values = first('state_display: inputs', lambda st, v: int(v['grasping states skipped']) >= 1)
+        self.assertEqual(st.level, DiagnosticStatus.WARN, st.message)
+        self.assertIn('non-finite p', st.message)
+        self.assertGreaterEqual(int(values['grasping states shown']), 1)
+        self.assertGreaterEqual(float(values['grasping state age [s]']), 0.0)
+        self.assertEqual(st.hardware_id, '/state_display')
+        # nothing skipped since: the next report is OK, the counts kept
+        st, values = first('state_display: inputs', lambda st, v: st.level == DiagnosticStatus.OK)
+        self.assertGreaterEqual(int(values['grasping states skipped']), 1)
+        st, values = first('state_display: model', lambda st, v: True)
+        self.assertEqual(st.level, DiagnosticStatus.WARN)
+        self.assertIn('/tbnpb/learning/get_model_info', st.message)
+        self.assertEqual(values['trained states'], '0')
+        sub.unregister()
 
 
 if __name__ == '__main__':
