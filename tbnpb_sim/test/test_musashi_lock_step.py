@@ -4,8 +4,8 @@ service and musashi_bridge with /tbnpb/lock_step true, simulated time as fast as
 is the graph's node that takes the joint states.
 
 1. A slow node holds simulated time: acknowledging each joint state 30 ms of wall time late, it
-   never sees a state more than one state period (5 ms) after the last one it acknowledged, and
-   no state is skipped.
+   never sees a state more than one state period (5 ms) after the last one it acknowledged (once
+   its first acknowledgement has reached the simulator), and no state is skipped.
 2. A trajectory is commanded step by step: the bridge acknowledges it on receipt, then sends one
    muscle command per ~command_rate period of the states' time, each stamped with the time of the
    muscle state it was sampled at (not the wall clock's), and the arm follows it.
@@ -85,6 +85,12 @@ class Taker:
         with self.lock:
             self.to_send = (publisher, trajectory)
 
+    def holding(self, n=5):
+        """The simulator waits for it: its last n states came one period after what it acknowledged."""
+        with self.lock:
+            last = self.seen[-n:]
+        return len(last) == n and all(t - acked <= STATE_PERIOD + EPS for t, acked, _ in last)
+
     def stop(self):
         with self.lock:
             self.acking = False
@@ -122,12 +128,16 @@ class LockStep(unittest.TestCase):
         taker = Taker('/test_slow_1', delay=0.03)
         try:
             deadline = time.monotonic() + WAIT
-            while len(taker.seen) < 60 and time.monotonic() < deadline:
+            while len(taker.seen) < 80 and time.monotonic() < deadline:
                 time.sleep(0.05)
         finally:
             taker.stop()
-        seen = taker.seen[5:]  # from its first acknowledgement on, well after it
-        self.assertGreaterEqual(len(seen), 40, 'too few joint states in %.0f s' % WAIT)
+        # until its first acknowledgement reaches the simulator, the simulator runs free (states
+        # far ahead of it); from the first state one period after what it acknowledged, every one
+        ahead = [t - acked > STATE_PERIOD + EPS for t, acked, _ in taker.seen]
+        self.assertIn(False, ahead[:30], 'the simulator never waited for the slow node')
+        seen = taker.seen[ahead.index(False):]
+        self.assertGreaterEqual(len(seen), 30, 'too few joint states in %.0f s' % WAIT)
         for t, acked, _ in seen:
             self.assertLessEqual(t - acked, STATE_PERIOD + EPS,
                                  'a state at %.6f s, the last acknowledged %.6f s' % (t, acked))
@@ -149,6 +159,12 @@ class LockStep(unittest.TestCase):
                 first = len(self.acks)
             listener.start()
             time.sleep(0.2)  # listening before the trajectory goes out
+            # sent once the simulator waits for the taker (as for the controller, which is known
+            # from the first joint state on): then the step stands until the bridge has it
+            deadline = time.monotonic() + WAIT
+            while not taker.holding() and time.monotonic() < deadline:
+                time.sleep(0.01)
+            self.assertTrue(taker.holding(), 'the simulator does not wait for the taker')
             taker.send_at_next_state(self.command, msg)
             deadline = time.monotonic() + WAIT
             while taker.to_send is not None and time.monotonic() < deadline:
