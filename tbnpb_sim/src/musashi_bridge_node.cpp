@@ -32,9 +32,10 @@
 // state and the command; trajectories are acknowledged on receipt; nothing is sent again on the
 // wall clock (a command sent at a wall-clock time would act at a step that depends on the machine).
 //
-// Threads: LCM is handled in its own thread (it publishes the states); ROS callbacks run in
-// ros::spin's single thread (trajectories, timers, the service calls, diagnostics). `mutex_`
-// guards what they share; no service call is made while holding it.
+// Threads: LCM is handled in its own thread (it publishes the states; in lock step it also samples
+// the trajectory and calls the conversion); ROS callbacks run in ros::spin's single thread
+// (trajectories, timers, the service calls, diagnostics). `mutex_` guards what they share; no
+// service call is made while holding it (`client_mutex_` serialises the conversion's client).
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
@@ -225,6 +226,7 @@ class MusashiBridge {
   bool sample(double now, int64_t utime = 0) {
     std::vector<double> q;
     bool last;
+    uint64_t sampled;  // which trajectory (the count accepted)
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (now < last_tick_ - 1e-6 && !trajectory_.empty()) {
@@ -239,14 +241,15 @@ class MusashiBridge {
       if (trajectory_.empty()) return false;  // the resend timer keeps the last command alive
       q = trajectory_.at(now);
       last = now >= trajectory_.endTime();
+      sampled = trajectories_;
     }
     // done once the final posture has gone out (not when its conversion failed: the next tick
-    // tries again); trajectory_ changes only in this thread (in lock step, when the state's
-    // acknowledgement has let a new one come), so it is still the one sampled
+    // tries again), unless a new trajectory came meanwhile (in lock step this runs in the LCM
+    // thread, beside the trajectories' callback)
     const bool sent = command(q, utime);
     if (sent && last) {
       std::lock_guard<std::mutex> lock(mutex_);
-      trajectory_ = LinearTrajectory();
+      if (trajectories_ == sampled) trajectory_ = LinearTrajectory();
     }
     return sent;
   }
