@@ -16,6 +16,8 @@
   <arg name="mode" default="gauss_newton" doc="updater: gauss_newton (p fitted), p (the paper's) or W"/>
   <arg name="change_detection" default="true" doc="the updater drops the old grasp's samples on a detected change"/>
   <arg name="controller_direction" default="gauss_newton" doc="the controller's: gauss_newton or gradient (the paper's)"/>
+  <arg name="lock_step" default="false"
+       doc="on simulated time, at most real time, that waits for the nodes to process each joint state and frame (the demo's rostest: its counts then do not depend on the machine's load)"/>
 
   <include file="$(find launch_scripts)/launch/tbnpb_graph.launch">
     <arg name="model_path" value="$(arg model_path)"/>
@@ -26,6 +28,8 @@
     <arg name="controller_direction" value="$(arg controller_direction)"/>
     <arg name="camera_width" value="$(arg camera_width)"/>
     <arg name="camera_height" value="$(arg camera_height)"/>
+    <arg name="use_sim_time" value="$(arg lock_step)"/>
+    <arg name="lock_step" value="$(arg lock_step)"/>
   </include>
   <!-- the PR2's push: 8 N down in the gripper's frame for 0.1 s (its grasp slips); the PB panel
        beside the robot, state_display's defaults -->

@@ -16,6 +16,8 @@
   <arg name="free_grasp_seed" default="101" doc="not the stage-2 data's (1): a grasp the model has not seen"/>
   <arg name="initial_label" default="" doc="trained state p starts at (empty: the centre of the PB table)"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
+  <arg name="lock_step" default="false"
+       doc="on simulated time, at most real time, that waits for the nodes to process each muscle state, joint state and frame (the demo's rostest: its counts then do not depend on the machine's load)"/>
 
   <include file="$(find launch_scripts)/launch/musashi_graph.launch">
     <arg name="model_path" value="$(arg model_path)"/>
@@ -23,6 +25,8 @@
     <arg name="grasp_name" value="$(arg grasp_name)"/>
     <arg name="free_grasp_seed" value="$(arg free_grasp_seed)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="use_sim_time" value="$(arg lock_step)"/>
+    <arg name="lock_step" value="$(arg lock_step)"/>
   </include>
   <!-- the profile's push (15 N down for 0.2 s); the PB panel to the arm's right, facing the view
        of musashi_demo.rviz -->
