@@ -18,7 +18,9 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 
-TIMEOUT = 80.0  # [s]: the graph records for 24 s; start-up under load takes a few more
+# [s] of wall time: the graph records 24 s of simulated time, in lock step at most real time (on a
+# loaded machine slower: 10 s of start-up and 24 s at half real time fit)
+TIMEOUT = 80.0
 
 
 class DemoOutputs(unittest.TestCase):
