@@ -9,7 +9,7 @@ find_program(LCM_GEN lcm-gen REQUIRED)
 # src/tbnpb_msgs: goal_client, next to the generated msg and srv modules.
 catkin_python_setup()
 
-add_message_files(FILES GraspingState.msg GraspState.msg LockStepAck.msg MuscleStates.msg ToolTipSample.msg)
+add_message_files(FILES GraspingState.msg GraspRequest.msg GraspState.msg LockStepAck.msg MuscleStates.msg ToolTipSample.msg)
 add_service_files(FILES
   ApplyDisturbance.srv EstimateToolTip.srv GetModelInfo.srv JointToMuscle.srv
   MoveAndSettle.srv SetGraspState.srv SetParametricBias.srv UpdateGraspingState.srv)

@@ -6,6 +6,7 @@
 #include <tbnpb_msgs/ApplyDisturbance.h>
 #include <tbnpb_msgs/EstimateToolTip.h>
 #include <tbnpb_msgs/GetModelInfo.h>
+#include <tbnpb_msgs/GraspRequest.h>
 #include <tbnpb_msgs/GraspState.h>
 #include <tbnpb_msgs/GraspingState.h>
 #include <tbnpb_msgs/JointToMuscle.h>
@@ -123,6 +124,7 @@ int main(int argc, char** argv) {
   Echo<tbnpb_msgs::ToolTipSample> e1(nh, "tool_tip_sample");
   Echo<tbnpb_msgs::GraspingState> e2(nh, "grasping_state");
   Echo<tbnpb_msgs::GraspState> e3(nh, "grasp_state");
+  Echo<tbnpb_msgs::GraspRequest> e4(nh, "grasp_request");
 
   std::vector<ros::ServiceServer> services = {nh.advertiseService("estimate", estimate),
                                               nh.advertiseService("update", update),

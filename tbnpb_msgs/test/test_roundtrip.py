@@ -9,7 +9,7 @@ import rostest
 from geometry_msgs.msg import Point, PointStamped, Vector3
 
 from tbnpb_msgs.goal_client import GoalClient
-from tbnpb_msgs.msg import (GraspingState, GraspState, ReachToolTipAction, ReachToolTipGoal,
+from tbnpb_msgs.msg import (GraspingState, GraspRequest, GraspState, ReachToolTipAction, ReachToolTipGoal,
                             ReachToolTipResult, ToolTipSample, TrainAction, TrainGoal)
 from tbnpb_msgs.srv import (ApplyDisturbance, EstimateToolTip, GetModelInfo, JointToMuscle,
                             SetGraspState, SetParametricBias, UpdateGraspingState)
@@ -85,6 +85,12 @@ class RoundTrip(unittest.TestCase):
         gs = GraspState(tool_type=GraspState.TOOL_CONNECTED, l_tool=0.5, phi_tool=0.5235987755982988,
                         psi_tool=-0.1, label='l500_phi30')
         self.assertEqual(self.echo('grasp_state', GraspState, gs), gs)
+
+        r = GraspRequest(label='l300_phi30', description='hold the duster 300 mm from its end, tilted 30 deg',
+                         index=2, count=6, tool_type=GraspState.TOOL_NORMAL, l_tool=0.3,
+                         phi_tool=0.5235987755982988, psi_tool=0.0)
+        r.header.stamp = rospy.Time(12, 5)
+        self.assertEqual(self.echo('grasp_request', GraspRequest, r), r)
 
     def test_estimate(self):
         res = self.service('estimate', EstimateToolTip)(u=[0.1, 0.2, 0.3, 0.4], p=[1.5, -2.0])
