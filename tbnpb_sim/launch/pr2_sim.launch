@@ -1,10 +1,20 @@
 <launch>
   <!-- The PR2 + duster simulator: the robot model and tf (robot_state_publisher) and the
-       simulator node. (launch_scripts/launch/sim.launch adds rviz.) -->
-  <arg name="use_sim_time" default="false" doc="publish /clock and run on simulated time"/>
+       simulator node. (launch_scripts/launch/sim.launch adds rviz.)
+
+       interface:=robot puts the simulator behind what a real PR2 offers, and nothing else:
+       /joint_states, /r_arm_controller/command, /kinect_head/depth_registered/points at the
+       Kinect's 30 Hz, /robot_description and tf from robot_state_publisher, the wall clock at
+       real time (no /clock), the arm held within its soft limits. The simulator's own services,
+       ground truth and markers go under /simulator/ (e.g. /simulator/pr2_sim/set_grasp_state,
+       /simulator/tbnpb_sim/ground_truth/tool_tip), which no node of the stack is told about:
+       only the scoring and the test operator use them. -->
+  <arg name="interface" default="sim" doc="sim (the simulator's services under /pr2_sim) or robot (a real PR2's interface only)"/>
+  <arg name="robot" value="$(eval interface == 'robot')"/>
+  <arg name="use_sim_time" default="false" doc="publish /clock and run on simulated time (not with interface:=robot)"/>
   <arg name="real_time_factor" default="1.0" doc="0 = as fast as possible (needs use_sim_time)"/>
   <arg name="clock_rate" default="1000.0" doc="[Hz] of /clock with use_sim_time (lower for fast runs)"/>
-  <arg name="camera_rate" default="15.0" doc="[Hz] of the head camera's cloud"/>
+  <arg name="camera_rate" default="$(eval 30.0 if interface == 'robot' else 15.0)" doc="[Hz] of the head camera's cloud (the Kinect's 30 behind the robot interface)"/>
   <arg name="tool_type" default="normal"/>
   <arg name="l_tool" default="0.5"/>
   <arg name="phi_tool" default="0.5236" doc="[rad]"/>
@@ -20,12 +30,13 @@
        doc="in lock step (/tbnpb/lock_step): start paused, republishing the first state until ~pause false"/>
   <arg name="output" default="log"/>
 
-  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
+  <param name="/use_sim_time" value="$(eval use_sim_time and not robot)"/>
   <include file="$(find tbnpb_sim)/launch/robot_model.launch"/>
-  <node pkg="tbnpb_sim" type="pr2_sim" name="pr2_sim" output="$(arg output)" required="true">
+  <node pkg="tbnpb_sim" type="pr2_sim" name="pr2_sim" output="$(arg output)" required="true"
+        ns="$(eval 'simulator' if robot else '')">
     <rosparam file="$(find tbnpb_sim)/config/pr2_sim.yaml" command="load"/>
     <rosparam if="$(eval profile == 'real')" file="$(arg real_profile)" command="load"/>
-    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="real_time_factor" value="$(eval 1.0 if robot else real_time_factor)"/>
     <param name="clock_rate" value="$(arg clock_rate)"/>
     <param name="camera_rate" value="$(arg camera_rate)"/>
     <param name="tool_type" value="$(arg tool_type)"/>
@@ -37,5 +48,11 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="lock_step_start_paused" value="$(arg lock_step_start_paused)"/>
     <param name="lock_step_timeout" value="$(arg lock_step_timeout)"/>
+    <param name="soft_limits" value="$(arg robot)"/>
+    <!-- behind the robot interface: what a real PR2 offers keeps its global name -->
+    <remap if="$(arg robot)" from="joint_states" to="/joint_states"/>
+    <remap if="$(arg robot)" from="r_arm_controller/command" to="/r_arm_controller/command"/>
+    <remap if="$(arg robot)" from="kinect_head/depth_registered/points" to="/kinect_head/depth_registered/points"/>
+    <remap if="$(arg robot)" from="robot_description" to="/robot_description"/>
   </node>
 </launch>

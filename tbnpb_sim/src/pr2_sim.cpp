@@ -261,7 +261,8 @@ bool Pr2Sim::setTrajectory(const Trajectory& t, std::string& why, bool* clamped)
         why = "point " + std::to_string(i) + " has NaN or Inf for " + c.joints[k];
         return false;
       }
-      const double lim = model_.joint(c.joints[k])->clamp(v);
+      const JointInfo* j = model_.joint(c.joints[k]);
+      const double lim = params_.soft_limits ? j->clampSoft(v) : j->clamp(v);
       if (lim != v) any_clamped = true;
       v = lim;
     }
@@ -296,6 +297,11 @@ bool Pr2Sim::push(const Eigen::Vector3d& f, double duration, std::string& why) {
   }
   duster_.push(f, duration);
   return true;
+}
+
+void Pr2Sim::hold() {
+  has_traj_ = false;
+  for (const auto& name : params_.arm_joints) target_[name] = q_.at(name);
 }
 
 void Pr2Sim::step() {

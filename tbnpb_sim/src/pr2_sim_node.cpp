@@ -1,16 +1,21 @@
 // pr2_sim: the PR2 + duster simulator as a ROS node (a thin shell over tbnpb_sim::Pr2Sim).
 //
-// Subscribes  r_arm_controller/command (trajectory_msgs/JointTrajectory), ~joint_command
+// Subscribes  r_arm_controller/command (trajectory_msgs/JointTrajectory; one without points
+//             holds the arm where it is, as a PR2's trajectory controller does), ~joint_command
 //             (sensor_msgs/JointState: direct position targets)
 // Publishes   joint_states, kinect_head/depth_registered/points (organised XYZRGB, lazily),
 //             tbnpb_sim/ground_truth/tool_tip (PointStamped, base_link),
 //             tbnpb_sim/ground_truth/grasp_state (tbnpb_msgs/GraspState), tbnpb_sim/tool_markers
 //             (the duster for rviz), /clock with use_sim_time
-// Services    ~set_grasp_state, ~apply_disturbance, ~reset, ~pause (std_srvs/SetBool), ~step
+// Services    ~set_grasp_state, ~apply_disturbance, ~reset, ~pause (std_srvs/SetBool), ~step,
+//             ~move_and_settle; each call is counted under its caller in the diagnostics
+// Parameters  (beyond the physics') ~soft_limits: commands held within the URDF's
+//             <safety_controller> soft limits, as a real PR2's safety controllers hold the arm
+//             (pr2_sim.launch interface:=robot sets it)
 // Diagnostics /diagnostics every ~diagnostic_period [s, wall] (1): the arm commands (rate, age,
-//             refused by reason, clamped) and the simulation (simulated time, the real-time factor
+//             refused by reason, clamped, holds) and the simulation (simulated time, the real-time factor
 //             reached, joint-state rate, refused service calls, moves that did not settle, push
-//             waits timed out, lock-step time-outs)
+//             waits timed out, lock-step time-outs, the service calls by caller)
 // Lock step   with /use_sim_time and /tbnpb/lock_step true, joint_states and the cloud go out only
 //             when the nodes acknowledging them on /lock_step/ack have processed the last ones
 //             (tbnpb_sim/lock_step.h; ~lock_step_timeout [s, wall] bounds the wait for one node)
@@ -56,6 +61,7 @@ class Pr2SimNode {
     pnh_.param("dt", sp.dt, sp.dt);
     pnh_.param("scene_objects", sp.scene_objects, true);
     pnh_.param("backlash", sp.backlash, 0.0);
+    pnh_.param("soft_limits", sp.soft_limits, false);
     std::map<std::string, double> m;
     if (pnh_.getParam("initial_positions", m)) sp.initial = m;
     if (!sp.initial.count("torso_lift_joint")) sp.initial["torso_lift_joint"] = 0.3;
@@ -123,12 +129,12 @@ class Pr2SimNode {
     if (sim_time_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     traj_sub_ = nh_.subscribe("r_arm_controller/command", 10, &Pr2SimNode::onTrajectory, this);
     target_sub_ = pnh_.subscribe("joint_command", 10, &Pr2SimNode::onTargets, this);
-    srvs_.push_back(pnh_.advertiseService("set_grasp_state", &Pr2SimNode::setGrasp, this));
-    srvs_.push_back(pnh_.advertiseService("apply_disturbance", &Pr2SimNode::disturb, this));
-    srvs_.push_back(pnh_.advertiseService("reset", &Pr2SimNode::reset, this));
-    srvs_.push_back(pnh_.advertiseService("pause", &Pr2SimNode::pause, this));
-    srvs_.push_back(pnh_.advertiseService("step", &Pr2SimNode::step, this));
-    srvs_.push_back(pnh_.advertiseService("move_and_settle", &Pr2SimNode::moveAndSettle, this));
+    serve("set_grasp_state", &Pr2SimNode::setGrasp);
+    serve("apply_disturbance", &Pr2SimNode::disturb);
+    serve("reset", &Pr2SimNode::reset);
+    serve("pause", &Pr2SimNode::pause);
+    serve("step", &Pr2SimNode::step);
+    serve("move_and_settle", &Pr2SimNode::moveAndSettle);
     pnh_.param("step_duration", step_duration_, 0.1);
     // it takes the commands and the pushes passed on to it
     gate_ = LockStepLink::fromParams(nh_, pnh_, sim_time_, {"command", "push"});
@@ -195,6 +201,17 @@ class Pr2SimNode {
 
  private:
   ros::Time stamp() const { return sim_time_ ? ros::Time(1.0 + sim_->time()) : ros::Time::now(); }
+
+  // Advertises ~name with `cb`, counting each call under its caller's name for the diagnostics
+  // (behind a robot's interface, the test checks that no node of the stack called one).
+  template <class Req, class Res>
+  void serve(const std::string& name, bool (Pr2SimNode::*cb)(const Req&, Res&)) {
+    using Event = ros::ServiceEvent<Req, Res>;
+    srvs_.push_back(pnh_.advertiseService<Event>(name, boost::function<bool(Event&)>([this, name, cb](Event& e) {
+                                                   sim_stats_.called(name, e.getCallerName());
+                                                   return (this->*cb)(e.getRequest(), e.getResponse());
+                                                 })));
+  }
 
   // What is due at the current simulated time.
   struct Due {
@@ -393,6 +410,17 @@ class Pr2SimNode {
   }
 
   void onTrajectory(const trajectory_msgs::JointTrajectory::ConstPtr& msg) {
+    if (msg->points.empty()) {
+      // a PR2 trajectory controller's stop: the arm holds where it is
+      commands_.received();
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        sim_->hold();
+      }
+      ++holds_;
+      if (gate_) gate_->ack("command", msg->header.stamp);
+      return;
+    }
     Trajectory t;
     t.joints = msg->joint_names;
     for (const auto& p : msg->points) {
@@ -449,6 +477,7 @@ class Pr2SimNode {
     }
     commands_.add(stat, w);
     stat.add("clamped to the joint limits", clamped_.load());
+    stat.add("holds (empty trajectories)", holds_.load());
   }
 
   void diagnoseSimulation(diagnostic_updater::DiagnosticStatusWrapper& stat) {
@@ -464,7 +493,7 @@ class Pr2SimNode {
     diag_joint_states_ = js;
   }
 
-  bool setGrasp(tbnpb_msgs::SetGraspState::Request& req, tbnpb_msgs::SetGraspState::Response& res) {
+  bool setGrasp(const tbnpb_msgs::SetGraspState::Request& req, tbnpb_msgs::SetGraspState::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     GraspState g = sim_->grasp();
     if (!req.tool_type.empty()) g.tool_type = req.tool_type;
@@ -478,7 +507,7 @@ class Pr2SimNode {
     return true;
   }
 
-  bool disturb(tbnpb_msgs::ApplyDisturbance::Request& req, tbnpb_msgs::ApplyDisturbance::Response& res) {
+  bool disturb(const tbnpb_msgs::ApplyDisturbance::Request& req, tbnpb_msgs::ApplyDisturbance::Response& res) {
     // Lock step: an experiment that passed the push on holds simulated time until it is applied
     // (or refused), here at the time it asked; then the end of the push holds it until the
     // experiment has the answer (publishInLockStep).
@@ -535,7 +564,7 @@ class Pr2SimNode {
     return true;
   }
 
-  bool reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  bool reset(const std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     sim_->reset();
     sim_stats_.setTime(sim_->time());
@@ -548,7 +577,7 @@ class Pr2SimNode {
     return true;
   }
 
-  bool pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+  bool pause(const std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     paused_ = req.data;
     sim_stats_.setPaused(paused_);
@@ -560,7 +589,7 @@ class Pr2SimNode {
     return true;
   }
 
-  bool step(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  bool step(const std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!paused_) {
       res.success = false;
@@ -577,7 +606,7 @@ class Pr2SimNode {
   // Moves the arm and steps the simulation synchronously (holding the lock, so the run loop
   // waits) until the tool has settled; every topic keeps being published on the way, unless
   // the request is quiet (then only the state at the end is).
-  bool moveAndSettle(tbnpb_msgs::MoveAndSettle::Request& req, tbnpb_msgs::MoveAndSettle::Response& res) {
+  bool moveAndSettle(const tbnpb_msgs::MoveAndSettle::Request& req, tbnpb_msgs::MoveAndSettle::Response& res) {
     if (!(req.move_time > 0 && req.settle_time >= 0 && req.move_time + req.settle_time <= 30.0)) {
       res.success = false;
       res.message = "need move_time > 0, settle_time >= 0 and move_time + settle_time <= 30 s";
@@ -651,7 +680,7 @@ class Pr2SimNode {
   ros::WallTimer diag_timer_;
   InputStats commands_{"arm command", {"unknown joint", "NaN or Inf", "sizes", "times"}};
   SimulationStats sim_stats_;
-  std::atomic<uint64_t> clamped_{0}, joint_states_sent_{0};
+  std::atomic<uint64_t> clamped_{0}, holds_{0}, joint_states_sent_{0};
   // at the last report (the diagnostics' thread only)
   uint64_t diag_joint_states_ = 0, diag_lock_step_timeouts_ = 0;
 };

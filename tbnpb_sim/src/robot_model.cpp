@@ -22,6 +22,8 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
 
 double JointInfo::clamp(double q) const { return limited() ? std::min(upper, std::max(lower, q)) : q; }
 
+double JointInfo::clampSoft(double q) const { return limited() ? std::min(soft_upper, std::max(soft_lower, q)) : q; }
+
 RobotModel::RobotModel(const std::string& urdf_xml)
     : kin_(std::make_shared<const tbnpb_kinematics::TreeKinematics>(urdf_xml)) {
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
@@ -97,6 +99,16 @@ RobotModel::RobotModel(const std::string& urdf_xml)
       if (j->dynamics) info.damping = j->dynamics->damping;
       if (info.limited() && !(info.lower < info.upper)) {
         throw std::runtime_error("joint " + j->name + " has no usable limits (lower >= upper)");
+      }
+      info.soft_lower = info.lower;
+      info.soft_upper = info.upper;
+      if (j->safety && info.limited()) {
+        info.soft_lower = std::max(info.lower, j->safety->soft_lower_limit);
+        info.soft_upper = std::min(info.upper, j->safety->soft_upper_limit);
+        if (!(info.soft_lower < info.soft_upper)) {
+          throw std::runtime_error("joint " + j->name +
+                                   " has soft limits that leave no range (soft_lower >= soft_upper)");
+        }
       }
       joints_.push_back(info);
       queue.push_back(child);

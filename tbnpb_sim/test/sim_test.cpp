@@ -257,6 +257,49 @@ TEST(Arm, FollowsTrajectoriesWithinLimits) {
   }
 }
 
+TEST(Arm, SoftLimitsHoldTheArmAsTheSafetyControllerDoes) {
+  // the URDF's <safety_controller> limits (pr2_description's): read, and inside the hard ones
+  const JointInfo* elbow = pr2Model().joint("r_elbow_flex_joint");
+  EXPECT_DOUBLE_EQ(elbow->soft_upper, -0.15);
+  EXPECT_DOUBLE_EQ(elbow->soft_lower, -2.1213);
+  EXPECT_DOUBLE_EQ(pr2Model().joint("r_upper_arm_roll_joint")->soft_upper, 0.65);
+  EXPECT_DOUBLE_EQ(pr2Model().joint("r_shoulder_lift_joint")->soft_lower, -0.3536);
+  for (const JointInfo& j : pr2Model().joints()) {
+    if (!j.limited()) continue;
+    EXPECT_LE(j.lower, j.soft_lower) << j.name;
+    EXPECT_LT(j.soft_lower, j.soft_upper) << j.name;
+    EXPECT_LE(j.soft_upper, j.upper) << j.name;
+  }
+  for (bool soft : {false, true}) {
+    SimParams sp = params();
+    sp.soft_limits = soft;
+    Pr2Sim sim(pr2Model(), sp, {}, GraspState());
+    std::string why;
+    bool clamped = false;
+    ASSERT_TRUE(sim.setTargets({"r_elbow_flex_joint"}, {-0.05}, why, &clamped)) << why;
+    EXPECT_EQ(clamped, soft);
+    run(sim, 3.0);
+    // PD tracking settles within 2 mrad (FollowsTrajectoriesWithinLimits)
+    EXPECT_NEAR(sim.positions().at("r_elbow_flex_joint"), soft ? -0.15 : -0.05, 2e-3) << soft;
+  }
+}
+
+TEST(Arm, AHoldStopsTheArmWhereItIs) {
+  Pr2Sim sim(pr2Model(), params(), {}, GraspState());
+  std::string why;
+  ASSERT_TRUE(sim.setTargets({"r_shoulder_pan_joint"}, {-1.5}, why)) << why;
+  run(sim, 0.3);  // on its way: 2.088 rad/s at most
+  const double moving = sim.positions().at("r_shoulder_pan_joint");
+  ASSERT_LT(moving, -0.1);
+  ASSERT_GT(moving, -1.4);
+  sim.hold();
+  run(sim, 2.0);
+  // it stops within the distance its PD loop brakes over (25 rad/s: a few hundredths of a rad
+  // at this speed), far from the command it had
+  EXPECT_NEAR(sim.positions().at("r_shoulder_pan_joint"), moving, 0.15);
+  EXPECT_TRUE(sim.settled(2e-3));
+}
+
 TEST(Arm, RealProfileOffsetsTheJoints) {
   SimParams sp = params();
   sp.joint_offsets["r_shoulder_pan_joint"] = 0.02;

@@ -1,7 +1,8 @@
 <?xml version="1.0"?>
 <!-- tbnpb's PR2 model: the parts the method touches (base, torso lift, head with the Kinect
      frames, right arm with the PR2's joint names, axes, offsets and limits, gripper and
-     r_gripper_tool_frame). Shapes are simple primitives; masses and inertias are plausible,
+     r_gripper_tool_frame; the arm's and the torso's safety_controller soft limits are the real PR2's,
+     pr2_description's, which a real arm's safety controllers enforce). Shapes are simple primitives; masses and inertias are plausible,
      not measured. Frame offsets of the head camera chain are approximate. -->
 <robot name="pr2_tbnpb">
   <material name="white"><color rgba="0.9 0.9 0.9 1"/></material>
@@ -277,6 +278,7 @@
     <origin xyz="-0.05 0 0.739675" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="0.33" effort="10000" velocity="0.013"/>
+    <safety_controller k_velocity="2000000" k_position="100" soft_lower_limit="0.0115" soft_upper_limit="0.325"/>
     <dynamics damping="20000" friction="0"/>
   </joint>
   <joint name="head_pan_joint" type="revolute">
@@ -331,6 +333,7 @@
     <origin xyz="0 -0.188 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-2.2854" upper="0.7146" effort="30" velocity="2.088"/>
+    <safety_controller k_velocity="10" k_position="100" soft_lower_limit="-2.1354" soft_upper_limit="0.5646"/>
     <dynamics damping="10" friction="0"/>
   </joint>
   <joint name="r_shoulder_lift_joint" type="revolute">
@@ -339,6 +342,7 @@
     <origin xyz="0.1 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-0.5236" upper="1.3963" effort="30" velocity="2.082"/>
+    <safety_controller k_velocity="10" k_position="100" soft_lower_limit="-0.3536" soft_upper_limit="1.2963"/>
     <dynamics damping="10" friction="0"/>
   </joint>
   <joint name="r_upper_arm_roll_joint" type="revolute">
@@ -347,6 +351,7 @@
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
     <limit lower="-3.9" upper="0.8" effort="30" velocity="3.27"/>
+    <safety_controller k_velocity="2" k_position="100" soft_lower_limit="-3.75" soft_upper_limit="0.65"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <joint name="r_upper_arm_joint" type="fixed">
@@ -360,6 +365,7 @@
     <origin xyz="0.4 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-2.3213" upper="0" effort="30" velocity="3.3"/>
+    <safety_controller k_velocity="3" k_position="100" soft_lower_limit="-2.1213" soft_upper_limit="-0.15"/>
     <dynamics damping="1" friction="0"/>
   </joint>
   <joint name="r_forearm_roll_joint" type="continuous">
@@ -368,6 +374,7 @@
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
     <limit effort="30" velocity="3.6"/>
+    <safety_controller k_velocity="1"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <joint name="r_forearm_joint" type="fixed">
@@ -381,6 +388,7 @@
     <origin xyz="0.321 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-2.18" upper="0" effort="10" velocity="3.078"/>
+    <safety_controller k_velocity="4" k_position="20" soft_lower_limit="-2.0" soft_upper_limit="-0.1"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <joint name="r_wrist_roll_joint" type="continuous">
@@ -389,6 +397,7 @@
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
     <limit effort="10" velocity="3.6"/>
+    <safety_controller k_velocity="2"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <joint name="r_gripper_palm_joint" type="fixed">

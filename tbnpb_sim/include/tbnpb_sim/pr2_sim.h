@@ -54,6 +54,9 @@ struct SimParams {
   // by noise_seed.
   double joint_noise = 0.0;
   uint64_t noise_seed = 1;
+  // As a real PR2's safety controllers do: a joint stops at the URDF's <safety_controller> soft
+  // limit, so a command beyond it is held there (the arm never arrives). Off: the hard limits.
+  bool soft_limits = false;
 };
 
 // A joint trajectory in the arm's joints: waypoints at times from its start [s].
@@ -71,6 +74,9 @@ class Pr2Sim {
   // Commands. Return false and why for unknown joints, NaN, wrong sizes or times that do not
   // increase; out-of-limit positions are clamped (and *clamped set).
   bool setTrajectory(const Trajectory& t, std::string& why, bool* clamped = nullptr);
+  // Stops the arm where it is (a PR2 trajectory controller's answer to an empty trajectory): the
+  // trajectory is dropped and every arm joint's command becomes its current position.
+  void hold();
   bool setTargets(const std::vector<std::string>& joints, const std::vector<double>& positions, std::string& why,
                   bool* clamped = nullptr);
   bool setGrasp(const GraspState& g, std::string& why);

@@ -19,9 +19,13 @@ struct JointInfo {
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // child joint frame in the parent link
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();
   double lower = 0, upper = 0, velocity = 0, effort = 0, damping = 0;
+  // The URDF's <safety_controller> soft limits (a real arm's safety controller stops the joint
+  // there); the hard limits where the joint has none.
+  double soft_lower = 0, soft_upper = 0;
   bool movable() const { return type != kFixed; }
   bool limited() const { return type == kRevolute || type == kPrismatic; }
   double clamp(double q) const;
+  double clampSoft(double q) const;  // within the soft limits
 };
 
 struct Shape {

@@ -11,6 +11,8 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -60,6 +62,13 @@ class SimulationStats {
     calls_.refused(service, why);
   }
 
+  // A call of one of the simulator's services by the node `caller` (its ROS name), answered or
+  // not: reported per caller, so a test can see that no node of the stack used the simulator.
+  void called(const std::string& service, const std::string& caller) {
+    std::lock_guard<std::mutex> lock(callers_mutex_);
+    ++callers_[caller][service];
+  }
+
   void report(Status& stat, double real_time_factor, const Warning& warning, const Values& values) {
     const InputStats::Window calls = calls_.window();
     const Clock::time_point now = Clock::now();
@@ -89,6 +98,17 @@ class SimulationStats {
     stat.add("moves not settled", unsettled);
     stat.add("push waits timed out", push_timeouts);
     calls_.add(stat, calls);
+    {
+      // "service calls by /test_operator": "set_grasp_state 2, apply_disturbance 1"
+      std::lock_guard<std::mutex> lock(callers_mutex_);
+      for (const auto& [caller, services] : callers_) {
+        std::string counts;
+        for (const auto& [service, n] : services) {
+          counts += (counts.empty() ? "" : ", ") + service + " " + std::to_string(n);
+        }
+        stat.add("service calls by " + caller, counts);
+      }
+    }
     last_ = now;
     last_sim_ = t;
     last_push_timeouts_ = push_timeouts;
@@ -99,6 +119,8 @@ class SimulationStats {
   std::atomic<uint64_t> not_settled_{0}, push_timeouts_{0};
   std::atomic<double> sim_seconds_{0};  // the simulation's time, readable without its lock
   std::atomic<bool> paused_{false};
+  std::mutex callers_mutex_;
+  std::map<std::string, std::map<std::string, uint64_t>> callers_;  // caller -> service -> calls
   // at the last report (the diagnostics' thread only)
   Clock::time_point last_ = Clock::now();
   double last_sim_ = 0;
