@@ -62,3 +62,18 @@ def parse_states(value):
     if len(set(states)) != len(states):
         raise ValueError('the list of grasping states repeats a label: %s' % ', '.join(states))
     return states
+
+
+def describe(text, tool_type='normal'):
+    """What a person does to set the grasp of a label, in words (collect_data's prompt on a robot):
+    e.g. 'hold the duster 300 mm from its end, tilted 30 deg'. l_tool is the stick's length from
+    the gripper to its end, phi_tool its tilt across the parallel gripper, psi_tool about the
+    second axis."""
+    tool = 'connected duster' if tool_type == 'connected' else 'duster'
+    if is_free(text):
+        return 'hold the %s in the free grasp %s (as you grasped it when its data were named)' % (tool, text)
+    l_tool, phi, psi = parse_label(text, with_psi=True)
+    out = 'hold the %s %.0f mm from its end, tilted %.0f deg' % (tool, 1000 * l_tool, math.degrees(phi))
+    if round(math.degrees(psi)):
+        out += ', turned %.0f deg about the second axis' % math.degrees(psi)
+    return out

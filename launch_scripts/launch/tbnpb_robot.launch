@@ -1,0 +1,63 @@
+<launch>
+  <!-- The method's nodes on a real PR2, beside the robot's own bringup: perception, the learning
+       node and the controller, and (duster_task:=true) the duster task. No simulator, no
+       /clock, no robot description of its own: the stack takes from the robot only
+         /joint_states                                 sensor_msgs/JointState
+         /r_arm_controller/command                     trajectory_msgs/JointTrajectory (sent)
+         /kinect_head/depth_registered/points          sensor_msgs/PointCloud2, organised XYZRGB
+         /tf, /tf_static                               the robot's robot_state_publisher
+         /robot_description                            the robot's URDF (its soft limits too)
+         /pr2_ethercat/motors_halted                   std_msgs/Bool (the controller stops on it)
+       and the wall clock (README "On a real PR2"). On the simulator behind the same interface:
+         roslaunch tbnpb_sim pr2_sim.launch interface:=robot
+         roslaunch launch_scripts tbnpb_robot.launch model_path:=$PWD/models/stage2.tbnpb duster_task:=true -->
+  <arg name="model_path" doc="the TBNPB model (launch_scripts/train_models writes models/stage{1,2}.tbnpb; stage 2 is fine-tuned on the robot's data)"/>
+  <arg name="initial_label" default="" doc="the trained state p starts at (empty: the PB table's centre)"/>
+  <arg name="state_path" default="" doc="where p is kept across restarts (empty: not kept)"/>
+  <arg name="mode" default="p" doc="updater mode: p (the paper's) or gauss_newton"/>
+  <arg name="change_detection" default="false"/>
+  <arg name="controller_direction" default="gradient" doc="gradient (the paper's) or gauss_newton"/>
+  <arg name="refine" default="true"/>
+  <arg name="iterations" default="30"/>
+  <!-- perception: the robot's cloud, best in one nodelet manager with the camera driver (a 640 x
+       480 XYZRGB cloud is about 10 MB a frame at 30 Hz): manager:=/kinect_head/kinect_head_nodelet_manager
+       launch_manager:=false on the robot's own machine -->
+  <arg name="cloud" default="/kinect_head/depth_registered/points"/>
+  <arg name="manager" default="tool_tip_perception_manager"/>
+  <arg name="launch_manager" default="true"/>
+  <arg name="perception_params" default="$(find tbnpb_perception)/config/tool_tip_perception.yaml"
+       doc="the colour thresholds of the cloth (rosrun tbnpb_perception calibrate_color writes one for a real cloth)"/>
+  <arg name="surface_offset" default="0.0167" doc="[m] the tip behind the cloth's visible surface"/>
+  <arg name="duster_task" default="false" doc="also run the duster task (its reference posture from working_posture)"/>
+  <arg name="cycles" default="0" doc="the duster task's cycles (0: until stopped)"/>
+  <arg name="working_posture" default="$(find launch_scripts)/config/pr2_working_posture.yaml"/>
+  <arg name="output" default="log"/>
+
+  <include file="$(find tbnpb_perception)/launch/tool_tip_perception.launch">
+    <arg name="input" value="$(arg cloud)"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="launch_manager" value="$(arg launch_manager)"/>
+    <arg name="params" value="$(arg perception_params)"/>
+    <arg name="surface_offset" value="$(arg surface_offset)"/>
+  </include>
+  <include file="$(find tbnpb_learning)/launch/learning.launch">
+    <arg name="model_path" value="$(arg model_path)"/>
+    <arg name="state_path" value="$(arg state_path)"/>
+    <arg name="initial_label" value="$(arg initial_label)"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="change_detection" value="$(arg change_detection)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <include file="$(find tbnpb_control)/launch/tool_tip_controller.launch">
+    <arg name="model_path" value="$(arg model_path)"/>
+    <arg name="refine" value="$(arg refine)"/>
+    <arg name="iterations" value="$(arg iterations)"/>
+    <arg name="direction" value="$(arg controller_direction)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <node if="$(arg duster_task)" pkg="launch_scripts" type="duster_task" name="duster_task" output="screen">
+    <rosparam file="$(find launch_scripts)/config/duster_task.yaml" command="load"/>
+    <rosparam ns="working_posture" file="$(arg working_posture)" command="load"/>
+    <param name="cycles" value="$(arg cycles)"/>
+  </node>
+</launch>
