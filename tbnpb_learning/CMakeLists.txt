@@ -85,6 +85,18 @@ foreach(tool tbnpb_learning_node:learning_node_main train:train_main inspect:ins
   target_compile_options(${exe} PRIVATE ${TBNPB_CORE_FLAGS})
 endforeach()
 
+# The replay of a recorded bag through the node's pairing and updater (src/replay.cpp, no ROS)
+# and its command-line shell `replay` (rosbag, tf2; no master).
+add_library(tbnpb_replay src/replay.cpp)
+target_link_libraries(tbnpb_replay PUBLIC tbnpb_core)
+target_compile_options(tbnpb_replay PRIVATE ${TBNPB_CORE_FLAGS})
+add_executable(tbnpb_replay_tool src/replay_main.cpp)
+set_target_properties(tbnpb_replay_tool PROPERTIES OUTPUT_NAME replay)
+target_include_directories(tbnpb_replay_tool SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(tbnpb_replay_tool tbnpb_replay ${catkin_LIBRARIES})
+target_compile_options(tbnpb_replay_tool PRIVATE ${TBNPB_CORE_FLAGS})
+add_dependencies(tbnpb_replay_tool ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_gencfg)
+
 # libtbnpb_kinematic_data: the kinematic dataset's arm from a URDF (tbnpb_kinematics), for
 # make_kinematic_dataset; kept out of libtbnpb_core, which stays Eigen only.
 add_library(tbnpb_kinematic_data src/urdf_duster_arm.cpp)
@@ -110,7 +122,8 @@ target_link_libraries(schedule_study tbnpb_core)
 target_include_directories(schedule_study SYSTEM PRIVATE ${TBNPB_TEST_SUPPORT_INCLUDE})
 target_compile_options(schedule_study PRIVATE ${TBNPB_CORE_FLAGS})
 
-install(TARGETS tbnpb_core tbnpb_learning_ros tbnpb_kinematic_data tbnpb_learning_node train inspect make_kinematic_dataset bench_core schedule_study
+install(TARGETS tbnpb_core tbnpb_learning_ros tbnpb_kinematic_data tbnpb_replay tbnpb_replay_tool tbnpb_learning_node train inspect
+                make_kinematic_dataset bench_core schedule_study
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
@@ -143,6 +156,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(tbnpb_learning_node_core_test test/node_core_test.cpp)
   target_link_libraries(tbnpb_learning_node_core_test tbnpb_core)
   target_compile_options(tbnpb_learning_node_core_test PRIVATE ${TBNPB_CORE_FLAGS})
+
+  # The replay's core: the node's rules on recorded inputs, its files (no ROS).
+  catkin_add_gtest(tbnpb_learning_replay_test test/replay_test.cpp)
+  target_link_libraries(tbnpb_learning_replay_test tbnpb_replay)
+  target_compile_options(tbnpb_learning_replay_test PRIVATE ${TBNPB_CORE_FLAGS})
 
   catkin_add_gtest(tbnpb_learning_bag_io_test test/bag_io_test.cpp)
   target_link_libraries(tbnpb_learning_bag_io_test tbnpb_learning_ros)
@@ -180,6 +198,8 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
   add_rostest(test/learning_node.test ARGS test_data:=${TD} DEPENDENCIES tbnpb_learning_test_data)
   add_rostest(test/learning_node_diagnostics.test ARGS test_data:=${TD} DEPENDENCIES tbnpb_learning_test_data)
+  # A bag of the running node's inputs and outputs, replayed: the same p and estimates.
+  add_rostest(test/replay.test ARGS test_data:=${TD} DEPENDENCIES tbnpb_learning_test_data tbnpb_replay_tool)
 
   catkin_add_gtest(tbnpb_core_training_test test/training_test.cpp)
   target_link_libraries(tbnpb_core_training_test tbnpb_core)
