@@ -32,27 +32,9 @@
 
   <param name="/use_sim_time" value="$(eval use_sim_time and not robot)"/>
   <include file="$(find tbnpb_sim)/launch/robot_model.launch"/>
-  <node pkg="tbnpb_sim" type="pr2_sim" name="pr2_sim" output="$(arg output)" required="true"
-        ns="$(eval 'simulator' if robot else '')">
-    <rosparam file="$(find tbnpb_sim)/config/pr2_sim.yaml" command="load"/>
-    <rosparam if="$(eval profile == 'real')" file="$(arg real_profile)" command="load"/>
-    <param name="real_time_factor" value="$(eval 1.0 if robot else real_time_factor)"/>
-    <param name="clock_rate" value="$(arg clock_rate)"/>
-    <param name="camera_rate" value="$(arg camera_rate)"/>
-    <param name="tool_type" value="$(arg tool_type)"/>
-    <param name="l_tool" value="$(arg l_tool)"/>
-    <param name="phi_tool" value="$(arg phi_tool)"/>
-    <param name="camera_width" value="$(arg camera_width)"/>
-    <param name="camera_height" value="$(arg camera_height)"/>
-    <param name="control_mode" value="$(arg control_mode)"/>
-    <param name="seed" value="$(arg seed)"/>
-    <param name="lock_step_start_paused" value="$(arg lock_step_start_paused)"/>
-    <param name="lock_step_timeout" value="$(arg lock_step_timeout)"/>
-    <param name="soft_limits" value="$(arg robot)"/>
-    <!-- behind the robot interface: what a real PR2 offers keeps its global name -->
-    <remap if="$(arg robot)" from="joint_states" to="/joint_states"/>
-    <remap if="$(arg robot)" from="r_arm_controller/command" to="/r_arm_controller/command"/>
-    <remap if="$(arg robot)" from="kinect_head/depth_registered/points" to="/kinect_head/depth_registered/points"/>
-    <remap if="$(arg robot)" from="robot_description" to="/robot_description"/>
-  </node>
+  <!-- the node, in /simulator/ behind the robot interface (pr2_sim_node.launch) -->
+  <group if="$(arg robot)" ns="simulator">
+    <include file="$(find tbnpb_sim)/launch/pr2_sim_node.launch" pass_all_args="true"/>
+  </group>
+  <include unless="$(arg robot)" file="$(find tbnpb_sim)/launch/pr2_sim_node.launch" pass_all_args="true"/>
 </launch>
