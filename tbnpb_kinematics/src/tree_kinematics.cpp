@@ -3,6 +3,7 @@
 #include "urdf_model.h"
 
 #include <urdf_parser/urdf_parser.h>
+#include <algorithm>
 #include <fstream>
 #include <kdl_parser/kdl_parser.hpp>
 #include <limits>
@@ -73,6 +74,19 @@ TreeKinematics::TreeKinematics(const std::string& urdf_xml) {
         j.lower = -std::numeric_limits<double>::infinity();
         j.upper = std::numeric_limits<double>::infinity();
       }
+      j.soft_lower = j.lower;
+      j.soft_upper = j.upper;
+      if (uj->type != urdf::Joint::CONTINUOUS && uj->safety) {
+        // urdfdom reads an absent soft_*_limit as 0: only a range within the hard one counts
+        const double lo = std::max(j.lower, uj->safety->soft_lower_limit);
+        const double hi = std::min(j.upper, uj->safety->soft_upper_limit);
+        if (lo < hi) {
+          j.soft_lower = lo;
+          j.soft_upper = hi;
+          j.has_soft_limits = true;
+        }
+      }
+      if (uj->limits && uj->limits->velocity > 0) j.velocity = uj->limits->velocity;
       l.joint = static_cast<int>(joints_.size());
       joints_.push_back(j);
     }

@@ -155,6 +155,44 @@ TEST(TreeKinematics, PosesAxesAndJoints) {
                std::runtime_error);
 }
 
+TEST(TreeKinematics, SoftLimitsAndVelocities) {
+  // the <safety_controller>'s soft limits where they form a range within the hard one; the hard
+  // limits elsewhere: none given, a continuous joint, urdfdom's 0 / 0 for absent attributes
+  const TreeKinematics t(R"(<robot name="x">
+    <link name="a"/><link name="b"/><link name="c"/><link name="d"/><link name="e"/>
+    <joint name="soft" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+      <limit lower="-2.3213" upper="0" effort="1" velocity="3.3"/>
+      <safety_controller k_velocity="3" k_position="100" soft_lower_limit="-2.1213" soft_upper_limit="-0.15"/></joint>
+    <joint name="hard" type="revolute"><parent link="b"/><child link="c"/><axis xyz="0 1 0"/>
+      <limit lower="-1" upper="1" effort="1" velocity="2"/></joint>
+    <joint name="roll" type="continuous"><parent link="c"/><child link="d"/><axis xyz="1 0 0"/>
+      <limit effort="1" velocity="3.6"/><safety_controller k_velocity="1"/></joint>
+    <joint name="absent" type="revolute"><parent link="d"/><child link="e"/><axis xyz="1 0 0"/>
+      <limit lower="-1" upper="1" effort="1" velocity="0"/><safety_controller k_velocity="1"/></joint>
+  </robot>)");
+  const auto& soft = t.joints()[t.jointIndex("soft")];
+  EXPECT_TRUE(soft.has_soft_limits);
+  EXPECT_EQ(soft.soft_lower, -2.1213);
+  EXPECT_EQ(soft.soft_upper, -0.15);
+  EXPECT_EQ(soft.lower, -2.3213) << "the hard limits stay";
+  EXPECT_EQ(soft.velocity, 3.3);
+  const auto& hard = t.joints()[t.jointIndex("hard")];
+  EXPECT_FALSE(hard.has_soft_limits);
+  EXPECT_EQ(hard.soft_lower, -1.0);
+  EXPECT_EQ(hard.soft_upper, 1.0);
+  EXPECT_EQ(hard.velocity, 2.0);
+  const auto& roll = t.joints()[t.jointIndex("roll")];
+  EXPECT_TRUE(roll.continuous());
+  EXPECT_FALSE(roll.has_soft_limits);
+  EXPECT_TRUE(std::isinf(roll.soft_lower) && std::isinf(roll.soft_upper));
+  EXPECT_EQ(roll.velocity, 3.6);
+  const auto& absent = t.joints()[t.jointIndex("absent")];
+  EXPECT_FALSE(absent.has_soft_limits) << "soft limits 0 / 0 are no range";
+  EXPECT_EQ(absent.soft_lower, -1.0);
+  EXPECT_EQ(absent.velocity, 0.0) << "no velocity limit given";
+  EXPECT_FALSE(hard.continuous());
+}
+
 TEST(RigidTool, TheMethodsRule) {
   // the stick along the tool frame's x at phi = psi = 0; phi turns it down (about y), psi about z
   RigidTool tool;

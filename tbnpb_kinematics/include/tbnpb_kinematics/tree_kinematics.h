@@ -1,7 +1,7 @@
 // Forward kinematics of a URDF's whole link tree through KDL (kdl_parser, orocos_kdl), with the
-// joints' limits from urdfdom: every link's pose, and every joint's axis and origin, in the root
-// frame. No ROS. The PR2's RobotModel, the MusashiLarm's simulator, its muscle-length conversion
-// and tests share it.
+// joints' limits from urdfdom (the hard <limit>, the <safety_controller>'s soft limits, the
+// velocity limit): every link's pose, and every joint's axis and origin, in the root frame. No ROS. The PR2's
+// RobotModel, the MusashiLarm's simulator, its muscle-length conversion and tests share it.
 //
 // Eigen across the library boundary: this library is built with Eigen's default allocator, while
 // tbnpb_learning's users build with EIGEN_MALLOC_ALREADY_ALIGNED=0 (tbnpb_learning-extras.cmake).
@@ -22,7 +22,15 @@ class TreeKinematics {
     std::string name, child_link;
     enum Type { kRevolute, kContinuous, kPrismatic } type = kRevolute;
     double lower = 0, upper = 0;  // [rad] or [m]; +-inf for continuous joints
+    // The <safety_controller>'s soft_lower_limit / soft_upper_limit, where a real robot's safety
+    // controller stops the joint, within the hard limits; the hard limits where the URDF gives no
+    // soft ones (no <safety_controller>, a continuous joint, or soft limits that do not form a
+    // non-empty range, such as urdfdom's 0 / 0 for absent attributes).
+    double soft_lower = 0, soft_upper = 0;
+    bool has_soft_limits = false;
+    double velocity = 0;  // <limit velocity> [rad/s] or [m/s]; 0 when the URDF gives none
     bool contains(double q) const { return q >= lower && q <= upper; }
+    bool continuous() const { return type == kContinuous; }
   };
   // The axis of a joint and a point on it, in the root frame.
   struct Axis {
