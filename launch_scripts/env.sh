@@ -2,7 +2,8 @@
 # test and bench; source it yourself to run nodes by hand:  . launch_scripts/env.sh
 #
 # Fixes what bites on these machines (see the README): a pyenv python3 first on PATH, ROS
-# state written into $HOME, and ROS listening beyond this host.
+# state written into $HOME, and (for the project's own single-host scripts) ROS listening
+# beyond this host.
 
 TBNPB_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 export TBNPB_ROOT
@@ -15,12 +16,18 @@ export PATH="/usr/bin:/bin:/usr/sbin:/sbin:$PATH"
 export PYTHON_EXECUTABLE=/usr/bin/python3
 unset PYTHONHOME
 
-# ROS writes its logs and state into the build tree, and stays on this host unless told.
+# ROS writes its logs and state into the build tree.
 export ROS_HOME="${ROS_HOME:-$TBNPB_BUILD/ros_home}"
 export ROS_LOG_DIR="${ROS_LOG_DIR:-$ROS_HOME/log}"
-export ROS_IP="${ROS_IP:-127.0.0.1}"
-export ROS_MASTER_URI="${ROS_MASTER_URI:-http://127.0.0.1:11311}"
-unset ROS_HOSTNAME
+# The project's own scripts that run a whole graph on this host (test, demo, train_models,
+# experiments_all, bench, timing_tests) set TBNPB_LOOPBACK=1 before sourcing this file: their
+# masters and nodes then listen on loopback only. Sourced by hand (a robot's graph spans
+# machines), ROS_IP, ROS_HOSTNAME and ROS_MASTER_URI stay as you set them.
+if [ "${TBNPB_LOOPBACK:-0}" = 1 ]; then
+  export ROS_IP="${ROS_IP:-127.0.0.1}"
+  export ROS_MASTER_URI="${ROS_MASTER_URI:-http://127.0.0.1:11311}"
+  unset ROS_HOSTNAME
+fi
 export ROS_PYTHON_VERSION=3
 mkdir -p "$ROS_LOG_DIR" 2>/dev/null || true
 
