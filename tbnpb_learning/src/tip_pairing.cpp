@@ -19,6 +19,70 @@ std::string format(const char* fmt, double a, double b) {
 
 }  // namespace
 
+JointWrap::JointWrap(const std::vector<bool>& continuous, const VectorD& centre)
+    : continuous_(continuous), centre_(centre) {
+  if (centre.size() != static_cast<Eigen::Index>(continuous.size())) {
+    throw std::invalid_argument("joint wrap: " + std::to_string(centre.size()) + " centres for " +
+                                std::to_string(continuous.size()) + " joints");
+  }
+  for (size_t j = 0; j < continuous.size(); ++j) {
+    if (continuous[j] && !std::isfinite(centre[static_cast<Eigen::Index>(j)])) {
+      throw std::invalid_argument("joint wrap: the centre of continuous joint " + std::to_string(j) + " is not finite");
+    }
+  }
+}
+
+JointWrap JointWrap::fromNames(const std::vector<std::string>& names, const std::vector<std::string>& continuous_names,
+                               const VectorD& input_mean) {
+  if (input_mean.size() < static_cast<Eigen::Index>(names.size())) {
+    throw std::invalid_argument("joint wrap: " + std::to_string(input_mean.size()) + " mean values for " +
+                                std::to_string(names.size()) + " joints");
+  }
+  std::vector<bool> continuous(names.size(), false);
+  for (size_t j = 0; j < names.size(); ++j) {
+    for (const auto& c : continuous_names) continuous[j] = continuous[j] || c == names[j];
+  }
+  return JointWrap(continuous, input_mean.head(static_cast<Eigen::Index>(names.size())));
+}
+
+double JointWrap::wrapTo(double angle, double centre) {
+  if (!std::isfinite(angle)) return angle;
+  const double two_pi = 2 * M_PI;
+  double d = std::fmod(angle - centre + M_PI, two_pi);
+  if (d < 0) d += two_pi;
+  // (fmod's rounding can land on 2 pi itself)
+  if (d >= two_pi) d -= two_pi;
+  return centre - M_PI + d;
+}
+
+double JointWrap::shortestDifference(double a, double b) { return wrapTo(a - b, 0.0); }
+
+void JointWrap::checkSize(const VectorD& u) const {
+  if (u.size() != size()) {
+    throw std::invalid_argument("joint wrap: " + std::to_string(u.size()) + " positions for " + std::to_string(size()) +
+                                " joints");
+  }
+}
+
+VectorD JointWrap::wrap(const VectorD& u) const {
+  if (empty()) return u;
+  checkSize(u);
+  VectorD w = u;
+  for (int j = 0; j < size(); ++j)
+    if (continuous_[static_cast<size_t>(j)]) w[j] = wrapTo(u[j], centre_[j]);
+  return w;
+}
+
+VectorD JointWrap::difference(const VectorD& a, const VectorD& b) const {
+  if (a.size() != b.size()) throw std::invalid_argument("joint wrap: the two postures differ in size");
+  if (empty()) return a - b;
+  checkSize(a);
+  VectorD d = a - b;
+  for (int j = 0; j < size(); ++j)
+    if (continuous_[static_cast<size_t>(j)]) d[j] = shortestDifference(a[j], b[j]);
+  return d;
+}
+
 CommandSource commandSourceFromName(const std::string& name) {
   if (name == "joint_states") return CommandSource::kJointStates;
   if (name == "command") return CommandSource::kCommand;

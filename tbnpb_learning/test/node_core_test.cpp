@@ -285,6 +285,54 @@ TEST_F(StateFileTest, UnreadableFileIsRefused) {
   }
 }
 
+TEST(JointWrap, WrapsContinuousJointsToWithinPiOfTheirCentre) {
+  // a real PR2 reports its rolls unwrapped: any multiple of 2 pi from the trained range
+  const double two_pi = 2 * M_PI;
+  for (double centre : {0.0, 0.04, -2.5, 3.0}) {
+    for (double a : {0.0, 0.3, -3.1, 3.1, 7.0, -20.0, 1e3}) {
+      const double w = JointWrap::wrapTo(a, centre);
+      EXPECT_GE(w, centre - M_PI) << a << " about " << centre;
+      EXPECT_LT(w, centre + M_PI) << a << " about " << centre;
+      const double turns = (a - w) / two_pi;
+      EXPECT_NEAR(turns, std::round(turns), 1e-9) << "a multiple of 2 pi away";
+    }
+  }
+  EXPECT_NEAR(JointWrap::wrapTo(0.3 + 3 * two_pi, 0.0), 0.3, 1e-12);
+  EXPECT_NEAR(JointWrap::wrapTo(-0.3 - two_pi, 0.04), -0.3, 1e-12);
+  // the shortest difference: across the cut at pi
+  EXPECT_NEAR(JointWrap::shortestDifference(3.1, -3.1), 3.1 - (-3.1) - two_pi, 1e-12);
+  EXPECT_NEAR(JointWrap::shortestDifference(0.2 + two_pi, 0.1), 0.1, 1e-12);
+
+  const std::vector<std::string> names = {"pan", "r_forearm_roll_joint", "flex", "r_wrist_roll_joint"};
+  VectorD mean(6);  // dim(u) 4, then 2 of p
+  mean << 0.1, 0.04, -1.7, 0.5, 0.0, 0.0;
+  const JointWrap wrap = JointWrap::fromNames(names, {"r_wrist_roll_joint", "r_forearm_roll_joint"}, mean);
+  ASSERT_EQ(wrap.size(), 4);
+  EXPECT_FALSE(wrap.continuous(0));
+  EXPECT_TRUE(wrap.continuous(1));
+  EXPECT_TRUE(wrap.continuous(3));
+  EXPECT_EQ(wrap.centre(3), 0.5);
+  VectorD u(4);
+  u << 4.0, 0.3 + two_pi, -1.7, 0.5 - 2 * two_pi;
+  const VectorD w = wrap.wrap(u);
+  EXPECT_EQ(w[0], 4.0) << "a revolute joint is never wrapped";
+  EXPECT_NEAR(w[1], 0.3, 1e-12);
+  EXPECT_EQ(w[2], -1.7);
+  EXPECT_NEAR(w[3], 0.5, 1e-12);
+  const VectorD d = wrap.difference(u, w);
+  EXPECT_NEAR(d.cwiseAbs().maxCoeff(), 0.0, 1e-12) << "the same posture";
+  VectorD v = w;
+  v[0] += 0.1;
+  EXPECT_NEAR(wrap.difference(v, u)[0], 0.1, 1e-12);
+  // an empty wrap passes any posture through
+  EXPECT_EQ(JointWrap().wrap(u), u);
+  EXPECT_THROW(wrap.wrap(VectorD::Zero(3)), std::invalid_argument);
+  EXPECT_THROW(JointWrap::fromNames(names, {}, VectorD::Zero(3)), std::invalid_argument);
+  VectorD bad = mean.head(4);
+  bad[1] = std::nan("");
+  EXPECT_THROW(JointWrap({false, true, false, false}, bad), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace tbnpb
 

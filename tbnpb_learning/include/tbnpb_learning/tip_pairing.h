@@ -14,12 +14,52 @@
 #include <cstdint>
 #include <deque>
 #include <string>
+#include <vector>
 
 #include "tbnpb_learning/types.h"
 
 namespace tbnpb {
 
 enum class CommandSource { kJointStates, kCommand };
+
+// Continuous joints (a real PR2's forearm and wrist rolls) are reported unwrapped, any multiple
+// of 2 pi away from the angle the model was trained on. JointWrap maps each continuous joint's
+// angle into [centre - pi, centre + pi), the centre the model's training mean of that joint (the
+// model file's input normalisation), and gives the shortest angular difference; other joints
+// pass unchanged. Which joints are continuous comes from the caller (the controller: the URDF,
+// through tbnpb_kinematics; the learning node: its ~continuous_joints).
+class JointWrap {
+ public:
+  JointWrap() = default;  // wraps nothing, of any size
+  // continuous[j]: joint j is continuous, centre[j] its centre [rad]. Throws std::invalid_argument
+  // when the sizes differ or a continuous joint's centre is not finite.
+  JointWrap(const std::vector<bool>& continuous, const VectorD& centre);
+  // The continuous joints among `names` that are in `continuous_names`, centred on the model's
+  // training mean of u (the first names.size() entries of `input_mean`). Throws as above, and
+  // when input_mean is shorter than names.
+  static JointWrap fromNames(const std::vector<std::string>& names, const std::vector<std::string>& continuous_names,
+                             const VectorD& input_mean);
+
+  // `angle` plus a multiple of 2 pi, in [centre - pi, centre + pi).
+  static double wrapTo(double angle, double centre);
+  // a - b plus a multiple of 2 pi, in [-pi, pi).
+  static double shortestDifference(double a, double b);
+
+  bool empty() const { return continuous_.empty(); }
+  int size() const { return static_cast<int>(continuous_.size()); }
+  bool continuous(int j) const { return j >= 0 && j < size() && continuous_[static_cast<size_t>(j)]; }
+  double centre(int j) const { return centre_[j]; }
+  // u with its continuous joints wrapped (u unchanged when empty()); throws std::invalid_argument
+  // when the size differs from size().
+  VectorD wrap(const VectorD& u) const;
+  // a - b per joint, the shortest angle on continuous joints.
+  VectorD difference(const VectorD& a, const VectorD& b) const;
+
+ private:
+  void checkSize(const VectorD& u) const;
+  std::vector<bool> continuous_;
+  VectorD centre_;
+};
 
 // "joint_states" or "command"; throws std::invalid_argument with the accepted names otherwise.
 CommandSource commandSourceFromName(const std::string& name);
