@@ -362,7 +362,7 @@ int run(const Args& args) {
     throw std::runtime_error("the bag " + args.bag +
                              " has no index (cut short while recording?): `rosbag reindex` it first");
   } catch (const std::exception& e) {
-    throw std::runtime_error("cannot read the bag " + args.bag + ": " + e.what());
+    throw std::runtime_error("cannot read the bag " + args.bag + " (damaged or cut short?): " + e.what());
   }
   rosbag::View everything(bag);
   const std::string command_topic =
@@ -540,6 +540,10 @@ int main(int argc, char** argv) {
   }
   try {
     return run(args);
+  } catch (const ros::Exception& e) {
+    // rosbag's and the messages' deserialisation: a bag that opened but does not read through
+    std::fprintf(stderr, "replay: cannot read the bag %s (damaged or cut short?): %s\n", args.bag.c_str(), e.what());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "replay: %s\n", e.what());
     return 1;
