@@ -4,8 +4,8 @@ project(tbnpb_learning)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-set(ROS_DEPS roscpp rosbag actionlib dynamic_reconfigure tf2_ros tf2_geometry_msgs geometry_msgs sensor_msgs
-             trajectory_msgs visualization_msgs std_srvs diagnostic_updater tbnpb_msgs)
+set(ROS_DEPS roscpp rosbag actionlib dynamic_reconfigure tf2 tf2_msgs tf2_ros tf2_geometry_msgs geometry_msgs
+             sensor_msgs trajectory_msgs visualization_msgs std_srvs diagnostic_updater tbnpb_msgs)
 find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Eigen3 REQUIRED)

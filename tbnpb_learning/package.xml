@@ -12,6 +12,8 @@
   <depend>rosbag</depend>
   <depend>actionlib</depend>
   <depend>dynamic_reconfigure</depend>
+  <depend>tf2</depend>  <!-- replay: tf2::BufferCore over the bag's transforms -->
+  <depend>tf2_msgs</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
   <depend>geometry_msgs</depend>
