@@ -29,7 +29,7 @@ endif()
 
 # libtbnpb_control_core: the tool-tip optimiser over a TBNPB model (libtbnpb_core) and the
 # geometric baseline (tbnpb_kinematics); no ROS: it links the learning core, tbnpb_kinematics and OpenMP only.
-add_library(tbnpb_control_core src/optimizer.cpp src/geometric_model.cpp)
+add_library(tbnpb_control_core src/optimizer.cpp src/geometric_model.cpp src/safety.cpp)
 target_include_directories(tbnpb_control_core PUBLIC include)
 target_include_directories(tbnpb_control_core SYSTEM PUBLIC ${tbnpb_kinematics_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 if(NOT TARGET tbnpb_core)
@@ -72,6 +72,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(tbnpb_control_optimizer_test test/optimizer_test.cpp)
   target_link_libraries(tbnpb_control_optimizer_test tbnpb_control_core)
   target_compile_options(tbnpb_control_optimizer_test PRIVATE -Wall -Wextra)
+  catkin_add_gtest(tbnpb_control_safety_test test/safety_test.cpp)
+  target_link_libraries(tbnpb_control_safety_test tbnpb_control_core)
+  target_compile_options(tbnpb_control_safety_test PRIVATE -Wall -Wextra)
   # The geometric model's test checks the PR2 against the analytic arm (tbnpb_kinematics' test
   # support, header only) and the MusashiLarm against the KDL tree kinematics, on tbnpb_sim's
   # URDFs (tbnpb_sim is a test dependency).

@@ -20,6 +20,10 @@
   <arg name="geometric_psi_tool" default="0.0" doc="[rad]"/>
   <arg name="geometric_fixed_joints" default="{}"
        doc="YAML map joint: position [rad] of chain joints outside u that the geometric mode holds (others follow joint_states)"/>
+  <arg name="joint_limits" default="soft"
+       doc="soft: plan within the URDF's safety_controller soft limits (a real PR2's safety controllers stop the arm there); hard: the hard limits"/>
+  <arg name="enable_streaming" default="false" doc="track ~target (geometry_msgs/PointStamped) at all (~enable_streaming SetBool switches it)"/>
+  <arg name="motors_halted" default="/pr2_ethercat/motors_halted" doc="std_msgs/Bool, true while the motors are halted (run-stop)"/>
   <arg name="output" default="log"/>
   <node ns="tbnpb" pkg="tbnpb_control" type="tool_tip_controller" name="controller" output="$(arg output)">
     <param name="model_path" value="$(arg model_path)"/>
@@ -36,6 +40,9 @@
     <param name="geometric_phi_tool" value="$(arg geometric_phi_tool)"/>
     <param name="geometric_psi_tool" value="$(arg geometric_psi_tool)"/>
     <rosparam param="geometric_fixed_joints" subst_value="true">$(arg geometric_fixed_joints)</rosparam>
+    <param name="joint_limits" value="$(arg joint_limits)"/>
+    <param name="enable_streaming" value="$(arg enable_streaming)"/>
+    <remap from="motors_halted" to="$(arg motors_halted)"/>
     <remap from="joint_states" to="$(arg joint_states)"/>
     <remap from="robot_description" to="/robot_description"/>
     <remap from="command" to="$(arg command)"/>

@@ -14,6 +14,14 @@ GeometricModel::GeometricModel(const std::string& urdf_xml, const std::string& b
   upper_ = Eigen::Map<const VectorD>(chain_.upper().data(), dimU());
 }
 
+void GeometricModel::setLimits(const VectorD& lower, const VectorD& upper) {
+  if (lower.size() != dimU() || upper.size() != dimU() || !(lower.array() <= upper.array()).all()) {
+    throw std::invalid_argument("the IK's limits need dim(u) values each, lower <= upper");
+  }
+  lower_ = lower;
+  upper_ = upper;
+}
+
 Eigen::Isometry3d GeometricModel::toolFrame(const VectorD& u) const {
   if (u.size() != dimU()) throw std::invalid_argument("u has the wrong size");
   return chain_.pose(u);

@@ -20,6 +20,16 @@ using diagnostic_msgs::DiagnosticStatus;
 // Seconds since `t` on the wall clock; -1 when `t` is zero (never).
 double wallAge(const ros::WallTime& t) { return t.isZero() ? -1.0 : (ros::WallTime::now() - t).toSec(); }
 
+// A 3-vector parameter [m]; `fallback` when it is not set; throws when it is not 3 finite numbers.
+Eigen::Vector3d vector3Param(const ros::NodeHandle& pnh, const std::string& name, const Eigen::Vector3d& fallback) {
+  std::vector<double> v;
+  if (!pnh.hasParam(name)) return fallback;
+  if (!pnh.getParam(name, v) || v.size() != 3 || !Eigen::Vector3d(v[0], v[1], v[2]).allFinite()) {
+    throw std::runtime_error("'~" + name + "' must be a list of 3 finite numbers [m]");
+  }
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
 // A modification time [ns since the epoch] as seconds before now.
 double fileAge(int64_t mtime_ns) {
   const int64_t now =
@@ -69,6 +79,50 @@ ToolTipController::ToolTipController(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (!pnh_.getParam("geometric_fixed_joints", fixed_joints_) && pnh_.hasParam("geometric_fixed_joints")) {
     throw std::runtime_error("'~geometric_fixed_joints' must map joint names to positions [rad]");
   }
+  // ---- safety ----
+  pnh_.param<std::string>("joint_limits", joint_limits_, "soft");
+  if (joint_limits_ != "soft" && joint_limits_ != "hard")
+    throw std::runtime_error("'~joint_limits' must be soft or hard");
+  pnh_.param("max_joint_speed_fraction", max_joint_speed_fraction_, 0.5);
+  pnh_.param("max_tip_speed", timing_.tip_speed, 0.25);
+  pnh_.param("hold_duration", hold_duration_, 0.25);
+  if (!(max_joint_speed_fraction_ > 0 && max_joint_speed_fraction_ <= 1) || !(timing_.tip_speed > 0) ||
+      !std::isfinite(timing_.tip_speed) || !(hold_duration_ > 0) || !std::isfinite(hold_duration_)) {
+    throw std::runtime_error(
+        "'~max_joint_speed_fraction' must be in (0, 1], '~max_tip_speed' [m/s] and "
+        "'~hold_duration' [s] > 0");
+  }
+  timing_.min_duration = trajectory_duration_;
+  pnh_.param("joint_state_timeout", input_limits_.joint_state_timeout, 0.5);
+  // (0 by default: the learning node publishes p when a sample changes it, latched, so its age is
+  // the time since the last sample, not a sign of a dead node)
+  pnh_.param("grasping_state_timeout", input_limits_.grasping_state_timeout, 0.0);
+  if (!(input_limits_.joint_state_timeout > 0) || !(input_limits_.grasping_state_timeout >= 0) ||
+      !std::isfinite(input_limits_.joint_state_timeout) || !std::isfinite(input_limits_.grasping_state_timeout)) {
+    throw std::runtime_error(
+        "'~joint_state_timeout' must be > 0 and '~grasping_state_timeout' >= 0 (0: not checked) [s, wall clock]");
+  }
+  int max_failures = 5;
+  pnh_.param("max_consecutive_failures", max_failures, 5);
+  if (max_failures < 1) throw std::runtime_error("'~max_consecutive_failures' must be >= 1");
+  failures_ = FailureGuard(max_failures);
+  pnh_.param("enable_streaming", enable_streaming_, false);
+  // the tool tip's box in the model's frame, a keep-out sphere about a frame (the head's camera)
+  workspace_.min = vector3Param(pnh_, "workspace_min", Eigen::Vector3d(0.3, -0.6, 0.9));
+  workspace_.max = vector3Param(pnh_, "workspace_max", Eigen::Vector3d(1.3, 0.6, 2.0));
+  pnh_.param<std::string>("keep_out_frame", keep_out_frame_, "head_mount_kinect_rgb_link");
+  pnh_.param("keep_out_radius", keep_out_radius_, 0.25);
+  {
+    Workspace w = workspace_;
+    w.keep_out.push_back({keep_out_frame_, Eigen::Vector3d::Zero(), keep_out_radius_});
+    const std::string why = w.validate();
+    if (!why.empty()) throw std::runtime_error("'~workspace_min', '~workspace_max', '~keep_out_radius': " + why);
+  }
+  pnh_.param("trust_region_k", trust_k_, 2.0);
+  pnh_.param("trust_region", trust_margin_, 0.1);
+  if (!(trust_k_ > 0) || !std::isfinite(trust_k_) || !(trust_margin_ >= 0) || !std::isfinite(trust_margin_)) {
+    throw std::runtime_error("'~trust_region_k' must be > 0 and '~trust_region' [rad] >= 0");
+  }
   pnh_.param("diagnostic_stale_after", stale_after_, 1.0);
   if (!(diag_.getPeriod() > 0) || !(stale_after_ > 0)) {
     throw std::runtime_error("'~diagnostic_period' and '~diagnostic_stale_after' must be > 0 [s]");
@@ -79,6 +133,10 @@ ToolTipController::ToolTipController(ros::NodeHandle nh, ros::NodeHandle pnh)
   const std::string why = defaults_.validate(model_->dimU());
   if (!why.empty() && why.find("reference") == std::string::npos) throw std::runtime_error(why);
   readLimits();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    updateModelRanges();
+  }
 
   command_pub_ = nh_.advertise<trajectory_msgs::JointTrajectory>("command", 1);
   joint_state_ack_ = tbnpb_msgs::LockStepAcker(nh_, "joint_states");
@@ -90,6 +148,27 @@ ToolTipController::ToolTipController(ros::NodeHandle nh, ros::NodeHandle pnh)
       nh_.subscribe("joint_states", 10, &ToolTipController::onJointState, this, ros::TransportHints().tcpNoDelay());
   state_sub_ = nh_.subscribe("grasping_state", 1, &ToolTipController::onGraspingState, this);
   target_sub_ = pnh_.subscribe("target", 1, &ToolTipController::onTarget, this);
+  // latched on a real PR2 (/pr2_ethercat/motors_halted)
+  halted_sub_ = nh_.subscribe("motors_halted", 1, &ToolTipController::onMotorsHalted, this);
+  streaming_srv_ = pnh_.advertiseService<std_srvs::SetBool::Request, std_srvs::SetBool::Response>(
+      "enable_streaming", [this](std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        enable_streaming_ = req.data;
+        have_stream_target_ = false;  // a target streamed before does not move the arm once enabled
+        res.success = true;
+        res.message = enable_streaming_ ? "streaming enabled" : "streaming disabled";
+        ROS_INFO("tool_tip_controller: %s", res.message.c_str());
+        return true;
+      });
+  reset_srv_ = pnh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+      "reset_failures", [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        res.message = "failures in a row reset (were " + std::to_string(failures_.consecutive()) + ")";
+        failures_.reset();
+        res.success = true;
+        ROS_INFO("tool_tip_controller: %s", res.message.c_str());
+        return true;
+      });
   double check_period = 1.0;
   pnh_.param("model_check_period", check_period, 1.0);
   if (!(check_period > 0)) throw std::runtime_error("'~model_check_period' must be > 0 [s]");
@@ -103,6 +182,7 @@ ToolTipController::ToolTipController(ros::NodeHandle nh, ros::NodeHandle pnh)
   diag_.add("goals", this, &ToolTipController::diagnoseGoals);
   diag_.add("inputs", this, &ToolTipController::diagnoseInputs);
   diag_.add("model", this, &ToolTipController::diagnoseModel);
+  diag_.add("safety", this, &ToolTipController::diagnoseSafety);
   diag_last_ = ros::WallTime::now();
   diag_timer_ = nh_.createWallTimer(ros::WallDuration(diag_.getPeriod()),
                                     [this](const ros::WallTimerEvent&) { diag_.force_update(); });
@@ -136,14 +216,43 @@ void ToolTipController::readLimits() {
   // the limits from the shared URDF kinematics (continuous joints: unbounded)
   const tbnpb_kinematics::TreeKinematics tree(xml);
   const auto& names = model_->joint_names;
-  lower_.resize(static_cast<Eigen::Index>(names.size()));
-  upper_.resize(lower_.size());
+  const Eigen::Index n = static_cast<Eigen::Index>(names.size());
+  lower_.resize(n);
+  upper_.resize(n);
+  hard_lower_.resize(n);
+  hard_upper_.resize(n);
+  joint_speed_.resize(n);
+  continuous_.assign(names.size(), false);
+  const bool soft = joint_limits_ == "soft";
   for (size_t j = 0; j < names.size(); ++j) {
     const int k = tree.jointIndex(names[j]);
     if (k < 0)
       throw std::runtime_error("the model's joint " + names[j] + " is not a movable joint of robot_description");
-    lower_[static_cast<Eigen::Index>(j)] = tree.joints()[static_cast<size_t>(k)].lower;
-    upper_[static_cast<Eigen::Index>(j)] = tree.joints()[static_cast<size_t>(k)].upper;
+    const auto& joint = tree.joints()[static_cast<size_t>(k)];
+    const Eigen::Index i = static_cast<Eigen::Index>(j);
+    hard_lower_[i] = joint.lower;
+    hard_upper_[i] = joint.upper;
+    lower_[i] = soft ? joint.soft_lower : joint.lower;
+    upper_[i] = soft ? joint.soft_upper : joint.upper;
+    // no velocity limit in the URDF: the 1 rad/s the controller always kept to
+    joint_speed_[i] = max_joint_speed_fraction_ * (joint.velocity > 0 ? joint.velocity : 1.0);
+    continuous_[j] = joint.continuous();
+  }
+  timing_.joint_speed = joint_speed_;
+  if (geometric_) geometric_->setLimits(lower_, upper_);
+}
+
+void ToolTipController::updateModelRanges() {
+  // the continuous joints about the model's training mean; the trust region from its statistics
+  const auto& mean = model_->normalization().input_mean;
+  if (continuous_.size() == model_->joint_names.size() && mean.size() >= model_->dimU()) {
+    wrap_ = tbnpb::JointWrap(continuous_, mean.head(model_->dimU()));
+  }
+  try {
+    trust_ = TrustRegion::fromModel(*model_, trust_k_, trust_margin_);
+  } catch (const std::invalid_argument& e) {
+    trust_ = TrustRegion();
+    ROS_WARN("tool_tip_controller: no trust region: %s", e.what());
   }
 }
 
@@ -184,6 +293,7 @@ bool ToolTipController::reloadModel(std::string& error) {
     model_ = m;
     model_mtime_ns_ = mtime;
     reload_error_.clear();
+    updateModelRanges();
     return true;
   } catch (const std::exception& e) {
     return failed(e.what());
@@ -216,7 +326,8 @@ void ToolTipController::onJointState(const sensor_msgs::JointState::ConstPtr& ms
   }
   ++inputs_.joint_states;
   last_joint_state_wall_ = ros::WallTime::now();
-  u_cur_ = u;
+  // a real PR2 reports its continuous joints unwrapped: u as the model was trained on it
+  u_cur_ = wrap_.empty() ? u : wrap_.wrap(u);
   have_u_ = true;
   speed_ = speed;
   joint_state_stamp_ = msg->header.stamp;
@@ -251,9 +362,36 @@ void ToolTipController::onGraspingState(const tbnpb_msgs::GraspingState::ConstPt
   have_p_ = true;
 }
 
+void ToolTipController::onMotorsHalted(const std_msgs::Bool::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (msg->data && !motors_halted_) ROS_WARN("tool_tip_controller: the motors are halted: goals are refused");
+  if (!msg->data && motors_halted_) ROS_INFO("tool_tip_controller: the motors run again");
+  motors_halted_ = msg->data;
+  have_motors_halted_ = true;
+}
+
+std::string ToolTipController::inputFaultNow(bool lock_step, bool needs_p, bool motors) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  InputState in;
+  in.motors_halted = motors && motors_halted_;
+  InputLimits limits = input_limits_;
+  if (lock_step) {
+    limits.joint_state_timeout = limits.grasping_state_timeout = 0;  // not on the wall clock in lock step
+  } else {
+    in.joint_state_age = wallAge(last_joint_state_wall_);
+    in.grasping_state_age = have_p_ ? wallAge(last_grasping_state_wall_) : -1.0;
+  }
+  return inputFault(in, limits, needs_p);
+}
+
 void ToolTipController::onTarget(const geometry_msgs::PointStamped::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
   ++inputs_.targets;
+  if (!enable_streaming_) {
+    ++inputs_.targets_refused;
+    ROS_WARN_THROTTLE(10.0, "tool_tip_controller: a streamed target ignored: streaming is off (~enable_streaming)");
+    return;
+  }
   stream_target_ = *msg;
   stream_target_received_ = ros::Time::now();
   have_stream_target_ = true;
@@ -339,7 +477,10 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
   std::shared_ptr<const tbnpb::TbnpbModel> model;
   std::unique_ptr<GeometricModel> geometric;  // a copy: joint states update the held joints
   VectorD u_cur, p;
-  bool have_u, have_p;
+  bool have_u, have_p, tripped;
+  int in_a_row;
+  tbnpb::JointWrap wrap;
+  TrustRegion trust;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     model = model_;
@@ -348,6 +489,10 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
     have_p = have_p_;
     u_cur = u_cur_;
     if (model) p = have_p_ ? p_ : VectorD::Zero(model->dimP());
+    wrap = wrap_;
+    trust = trust_;
+    tripped = failures_.tripped();
+    in_a_row = failures_.consecutive();
   }
   if (!have_u) return fail(Result::INVALID_GOAL, "no joint states of the model's joints yet", &GoalCounts::no_input);
   if (!have_p && !geometric) {
@@ -355,9 +500,28 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
                 &GoalCounts::no_input);
   }
   if (!model) return fail(Result::NO_MODEL, "no model", &GoalCounts::no_input);
+  // The safety's refusals before planning: stale inputs (every goal: the plan starts from them);
+  // halted motors and too many failures in a row (goals that would move the arm).
+  {
+    const std::string fault = inputFaultNow(lock_step, !geometric, goal->execute);
+    if (!fault.empty()) {
+      const int code = fault.find("joint state") != std::string::npos ? Result::INVALID_GOAL
+                       : fault.find("grasping") != std::string::npos  ? Result::NO_GRASPING_STATE
+                                                                      : Result::EXECUTION_FAILED;
+      return fail(code, "refused: " + fault, &GoalCounts::input_fault);
+    }
+  }
+  if (goal->execute && tripped) {
+    return fail(Result::EXECUTION_FAILED,
+                "refused: " + std::to_string(in_a_row) +
+                    " executed goals in a row failed (~max_consecutive_failures); call ~reset_failures once the "
+                    "arm is fit to move",
+                &GoalCounts::failures_in_a_row);
+  }
   OptimizerConfig cfg;
   std::string why;
   if (!configure(*goal, model->dimU(), cfg, why)) return fail(Result::INVALID_GOAL, why, &GoalCounts::bad_settings);
+  if (!wrap.empty() && cfg.reference.size() == wrap.size()) cfg.reference = wrap.wrap(cfg.reference);
   geometry_msgs::PointStamped target;
   try {
     target = t.header.frame_id.empty() || t.header.frame_id == model->frame_id
@@ -370,9 +534,16 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
         &GoalCounts::unknown_frame);
   }
   const Eigen::Vector3d x_ref(target.point.x, target.point.y, target.point.z);
+  Workspace workspace;
+  if (!workspaceIn(model->frame_id, !lock_step, workspace, why)) {
+    return fail(Result::TF_ERROR, why, &GoalCounts::unknown_frame);
+  }
+  why = workspace.violation(x_ref, "the target");
+  if (!why.empty()) return fail(Result::INVALID_GOAL, "refused: " + why, &GoalCounts::workspace);
   ToolTipOptimizer opt(*model);
   OptimizerResult r;
   std::string stopped;  // why the solver stopped, for the result's message
+  MatrixD path;         // the estimated tip along the straight joint path
   try {
     if (geometric) {
       // The baseline: a rigid tool on the URDF's kinematics, numerical IK.
@@ -383,6 +554,10 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
       r.loss = ik.tip_error;
       r.iterations = ik.iterations;
       stopped = "geometric IK";
+      path.resize(3, kTipPathSegments + 1);
+      for (int i = 0; i <= kTipPathSegments; ++i) {
+        path.col(i) = geometric->tip(u_cur + (static_cast<double>(i) / kTipPathSegments) * (r.u - u_cur), tool_);
+      }
     } else {
       r = opt.solve(u_cur, p, x_ref, cfg, [&](const IterationReport& it) {
         tbnpb_msgs::ReachToolTipFeedback fb;
@@ -397,6 +572,7 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
         return !server_->isPreemptRequested() && ros::ok();
       });
       stopped = stopReasonName(r.stop_reason);
+      path = tipPath(*model, p, u_cur, r.u - u_cur, kTipPathSegments);
     }
   } catch (const std::invalid_argument& e) {
     return fail(Result::INVALID_GOAL, e.what(), &GoalCounts::bad_settings);
@@ -422,14 +598,28 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
     server_->setPreempted(res, res.message);
     return;
   }
+  // The plan's safety (the result keeps the plan): within the model's trust region (the network is
+  // only trusted near its training postures), the estimated tip and its path within the workspace.
+  if (!geometric) {
+    why = trust.violation(r.u, model->joint_names);
+    if (!why.empty())
+      return fail(Result::UNREACHABLE, "refused: the plan leaves the trust region: " + why, &GoalCounts::trust_region);
+  }
+  why = workspace.violation(r.tip, "the planned tip");
+  for (Eigen::Index i = 1; why.empty() && i < path.cols(); ++i) {
+    why = workspace.violation(path.col(i), "the planned tip's path");
+  }
+  if (!why.empty()) return fail(Result::UNREACHABLE, "refused: " + why, &GoalCounts::workspace);
   const bool reached = r.tip_error <= goal_tolerance_;
   ros::Time arrived;  // lock step: the joint state that decided the arrival, acknowledged below
+  Timing timing;
   if (goal->execute) {
+    timing = trajectoryTiming(r.u - u_cur, pathLength(path), timing_);
     if (lock_step) {
       std::lock_guard<std::mutex> lock(mutex_);
       awaiting_arrival_ = true;  // from here on the joint states are the arrival test's
     }
-    send(model->joint_names, r.u, u_cur, lock_step ? sent : ros::Time());
+    send(model->joint_names, r.u, timing.duration, lock_step ? sent : ros::Time());
     if (lock_step) goal_ack_.ack(sent, {"command"});  // the result goes with the arrival's joint state
     goal_ack.handOver();
     const bool ok = waitArrival(r.u, res, arrived);
@@ -438,13 +628,19 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
       if (lock_step) joint_state_ack_.ack(arrived, {result_input_});
       return;
     }
+    std::lock_guard<std::mutex> lock(mutex_);
+    failures_.success();
   }
   res.success = reached;
   res.error_code = reached ? Result::SUCCESS : Result::UNREACHABLE;
-  char msg[160];
+  char msg[240];
+  char executed[96] = "";
+  if (goal->execute) {
+    std::snprintf(executed, sizeof(executed), ", executed in %.2f s (%s; the tip's estimated path %.0f mm)",
+                  timing.duration, timing.limited_by, 1e3 * timing.tip_travel);
+  }
   std::snprintf(msg, sizeof(msg), "%s: estimated tip error %.1f mm after %d iterations (%s)%s",
-                reached ? "reached" : "best effort", 1e3 * r.tip_error, r.iterations, stopped.c_str(),
-                goal->execute ? ", executed" : "");
+                reached ? "reached" : "best effort", 1e3 * r.tip_error, r.iterations, stopped.c_str(), executed);
   res.message = msg;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -458,20 +654,63 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
   if (lock_step && goal->execute) joint_state_ack_.ack(arrived, {result_input_});
 }
 
-void ToolTipController::send(const std::vector<std::string>& names, const VectorD& u, const VectorD& from,
+bool ToolTipController::workspaceIn(const std::string& frame, bool wait, Workspace& w, std::string& why) {
+  w = workspace_;
+  w.keep_out.clear();
+  if (keep_out_frame_.empty()) return true;
+  try {
+    geometry_msgs::TransformStamped tf;
+    try {
+      tf = tf_.lookupTransform(frame, keep_out_frame_, ros::Time(0));
+    } catch (const tf2::TransformException&) {
+      if (!wait) throw;  // (lock step: simulated time may stand while the node waits)
+      tf = tf_.lookupTransform(frame, keep_out_frame_, ros::Time(0), ros::Duration(0.5));
+    }
+    const auto& o = tf.transform.translation;
+    w.keep_out.push_back({keep_out_frame_, Eigen::Vector3d(o.x, o.y, o.z), keep_out_radius_});
+    return true;
+  } catch (const tf2::TransformException& e) {
+    why = "cannot place the keep-out about '" + keep_out_frame_ + "' in '" + frame + "' (set ~keep_out_frame to " +
+          "a frame of the robot, or empty for none): " + e.what();
+    return false;
+  }
+}
+
+void ToolTipController::send(const std::vector<std::string>& names, const VectorD& u, double duration,
                              const ros::Time& stamp) {
   trajectory_msgs::JointTrajectory traj;
   traj.header.stamp = stamp;
   traj.joint_names = names;
   trajectory_msgs::JointTrajectoryPoint pt;
   pt.positions.assign(u.data(), u.data() + u.size());
-  // at least ~trajectory_duration, and slow enough for 1 rad/s on every joint
-  const double d = std::max(trajectory_duration_, (u - from).cwiseAbs().maxCoeff() / 1.0);
-  pt.time_from_start = ros::Duration(d);
+  pt.velocities.assign(static_cast<size_t>(u.size()), 0.0);  // ends at rest
+  pt.time_from_start = ros::Duration(duration);
   traj.points.push_back(pt);
   command_pub_.publish(traj);
-  last_duration_ = d;
+  last_duration_ = duration;
   last_sent_ = stamp.isZero() ? ros::Time::now() : stamp;
+}
+
+void ToolTipController::hold(const std::string& why, bool posture_known, const ros::Time& stamp) {
+  trajectory_msgs::JointTrajectory traj;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // the current posture, reached in ~hold_duration and at rest; without a posture to trust (stale
+    // joint states) an empty trajectory, which a PR2's trajectory controller takes as a stop
+    if (posture_known && have_u_) {
+      traj.joint_names = model_->joint_names;
+      trajectory_msgs::JointTrajectoryPoint pt;
+      pt.positions.assign(u_cur_.data(), u_cur_.data() + u_cur_.size());
+      pt.velocities.assign(static_cast<size_t>(u_cur_.size()), 0.0);
+      pt.time_from_start = ros::Duration(hold_duration_);
+      traj.points.push_back(pt);
+    }
+    traj.header.stamp = stamp;
+    ++holds_;
+    last_hold_ = why;
+  }
+  command_pub_.publish(traj);
+  ROS_WARN("tool_tip_controller: holding the arm where it is (%s)", why.c_str());
 }
 
 bool ToolTipController::waitArrival(const VectorD& u, Result& res, ros::Time& at) {
@@ -484,11 +723,13 @@ bool ToolTipController::waitArrival(const VectorD& u, Result& res, ros::Time& at
   at = ros::Time::now();
   const ros::Time deadline = ros::Time::now() + ros::Duration(last_duration_ + arrival_timeout_);
   ros::Rate rate(50);
+  std::string fault;
   while (ros::ok() && ros::Time::now() < deadline) {
     if (server_->isPreemptRequested()) {
+      hold("preempted", true);
       res.success = false;
       res.error_code = Result::PREEMPTED;
-      res.message = "preempted while the arm was moving";
+      res.message = "preempted while the arm was moving; holding it where it is";
       {
         std::lock_guard<std::mutex> lock(mutex_);
         ++goals_.preempted;
@@ -496,6 +737,8 @@ bool ToolTipController::waitArrival(const VectorD& u, Result& res, ros::Time& at
       server_->setPreempted(res, res.message);
       return false;
     }
+    fault = inputFaultNow(false, false, true);  // joint states and motors while moving (p is used)
+    if (!fault.empty()) break;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (arrivedAt(ros::Time::now(), u)) return true;
@@ -504,44 +747,51 @@ bool ToolTipController::waitArrival(const VectorD& u, Result& res, ros::Time& at
   }
   res.success = false;
   res.error_code = Result::EXECUTION_FAILED;
-  res.message = "the arm did not reach the command within " + std::to_string(last_duration_ + arrival_timeout_) + " s";
+  res.message = fault.empty() ? "the arm did not reach the command within " +
+                                    std::to_string(last_duration_ + arrival_timeout_) + " s; holding it where it is"
+                              : "stopped while moving: " + fault + "; holding the arm";
+  hold(fault.empty() ? "arrival timeout" : fault, fault.find("joint state") == std::string::npos);
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    ++goals_.execution_failed;
+    ++(fault.empty() ? goals_.execution_failed : goals_.input_fault);
+    failures_.failure();
     last_refusal_ = res.message;
   }
+  ROS_WARN("tool_tip_controller: goal aborted: %s", res.message.c_str());
   server_->setAborted(res, res.message);
   return false;
 }
 
 bool ToolTipController::arrivedAt(const ros::Time& now, const VectorD& u) const {
-  // the trajectory's time is over, every joint is within arrival_tolerance of the command and,
-  // where the joint states give velocities, the arm is at rest (slower than rest_velocity on
-  // every joint; 0 turns that test off)
+  // the trajectory's time is over, every joint is within arrival_tolerance of the command (the
+  // shortest angle on continuous joints) and, where the joint states give velocities, the arm is
+  // at rest (slower than rest_velocity on every joint; 0 turns that test off)
   const bool at_rest = rest_velocity_ <= 0 || speed_ < 0 || speed_ < rest_velocity_;
   return have_u_ && now >= last_sent_ + ros::Duration(last_duration_) &&
-         (u_cur_ - u).cwiseAbs().maxCoeff() < arrival_tolerance_ && at_rest;
+         wrap_.difference(u_cur_, u).cwiseAbs().maxCoeff() < arrival_tolerance_ && at_rest;
 }
 
 bool ToolTipController::waitArrivalInLockStep(const VectorD& u, Result& res, ros::Time& at) {
   // waitArrival's test on each joint state, timed by their stamps; each is acknowledged once
   // tested, but the one that decides, which simulated time waits on until the result is out
   const ros::Time deadline = last_sent_ + ros::Duration(last_duration_ + arrival_timeout_);
-  enum class Outcome { kArrived, kPreempted, kTimedOut, kStopped } outcome = Outcome::kStopped;
+  enum class Outcome { kArrived, kPreempted, kTimedOut, kHalted, kStopped } outcome = Outcome::kStopped;
   {
     std::unique_lock<std::mutex> lock(mutex_);
     while (ros::ok()) {
-      // (a wall-clock bound, so that a preemption is seen while the simulator stands)
+      // (a wall-clock bound, so that a preemption or a halt is seen while the simulator stands)
       if (!joint_state_cv_.wait_for(lock, std::chrono::milliseconds(200), [&] { return !arrival_tests_.empty(); })) {
-        if (!server_->isPreemptRequested()) continue;
+        if (!server_->isPreemptRequested() && !motors_halted_) continue;
         at = joint_state_stamp_;
-        outcome = Outcome::kPreempted;
+        outcome = motors_halted_ ? Outcome::kHalted : Outcome::kPreempted;
         break;
       }
       at = arrival_tests_.front();
       arrival_tests_.pop_front();
       if (server_->isPreemptRequested()) {
         outcome = Outcome::kPreempted;
+      } else if (motors_halted_) {
+        outcome = Outcome::kHalted;
       } else if (arrivedAt(at, u)) {
         outcome = Outcome::kArrived;
       } else if (at > deadline) {
@@ -562,17 +812,26 @@ bool ToolTipController::waitArrivalInLockStep(const VectorD& u, Result& res, ros
         return true;
       case Outcome::kPreempted:
         ++goals_.preempted;
-        res.message = "preempted while the arm was moving";
+        res.message = "preempted while the arm was moving; holding it where it is";
+        break;
+      case Outcome::kHalted:
+        ++goals_.input_fault;
+        failures_.failure();
+        res.message = "stopped while moving: the motors are halted (run-stop); holding the arm";
+        last_refusal_ = res.message;
         break;
       case Outcome::kTimedOut:
       case Outcome::kStopped:
         ++goals_.execution_failed;
-        res.message =
-            "the arm did not reach the command within " + std::to_string(last_duration_ + arrival_timeout_) + " s";
+        failures_.failure();
+        res.message = "the arm did not reach the command within " + std::to_string(last_duration_ + arrival_timeout_) +
+                      " s; holding it where it is";
         last_refusal_ = res.message;
         break;
     }
   }
+  // stamped with the deciding joint state's time (in lock step the simulator counts commands by stamp)
+  hold(outcome == Outcome::kPreempted ? "preempted" : res.message, true, at);
   res.success = false;
   if (outcome == Outcome::kPreempted) {
     res.error_code = Result::PREEMPTED;
@@ -588,25 +847,45 @@ void ToolTipController::onStream(const ros::TimerEvent&) {
   geometry_msgs::PointStamped target;
   std::shared_ptr<const tbnpb::TbnpbModel> model;
   VectorD u_cur, p;
+  TrustRegion trust;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!have_stream_target_ || !have_u_ || !have_p_ || server_->isActive()) return;
+    if (!enable_streaming_ || !have_stream_target_ || !have_u_ || !have_p_ || server_->isActive()) return;
     // a target no longer streamed is dropped: it must not pull the arm back after a goal
     if ((ros::Time::now() - stream_target_received_).toSec() > target_timeout_) return;
+    if (failures_.tripped()) return;
     target = stream_target_;
     model = model_;
     u_cur = u_cur_;
     p = p_;
+    trust = trust_;
   }
   try {
+    std::string why = inputFaultNow(false, true, true);
+    if (!why.empty()) throw std::runtime_error(why);
     if (!target.header.frame_id.empty() && target.header.frame_id != model->frame_id) {
       target = tf_.transform(target, model->frame_id, ros::Duration(0.05));
     }
+    const Eigen::Vector3d x_ref(target.point.x, target.point.y, target.point.z);
+    Workspace workspace;
+    if (!workspaceIn(model->frame_id, false, workspace, why)) throw std::runtime_error(why);
+    why = workspace.violation(x_ref, "the target");
+    if (!why.empty()) throw std::runtime_error(why);
     OptimizerConfig c = defaults_;
     c.constraint = Constraint::kNone;
-    const OptimizerResult r =
-        ToolTipOptimizer(*model).solve(u_cur, p, Eigen::Vector3d(target.point.x, target.point.y, target.point.z), c);
-    send(model->joint_names, r.u, u_cur);
+    c.lower = lower_;
+    c.upper = upper_;
+    if (c.lower.size() != model->dimU()) c.lower = c.upper = VectorD();
+    const OptimizerResult r = ToolTipOptimizer(*model).solve(u_cur, p, x_ref, c);
+    why = trust.violation(r.u, model->joint_names);
+    if (!why.empty()) throw std::runtime_error("the plan leaves the trust region: " + why);
+    const MatrixD path = tipPath(*model, p, u_cur, r.u - u_cur, kTipPathSegments);
+    why = workspace.violation(r.tip, "the planned tip");
+    for (Eigen::Index i = 1; why.empty() && i < path.cols(); ++i) {
+      why = workspace.violation(path.col(i), "the planned tip's path");
+    }
+    if (!why.empty()) throw std::runtime_error(why);
+    send(model->joint_names, r.u, trajectoryTiming(r.u - u_cur, pathLength(path), timing_).duration);
   } catch (const std::exception& e) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -638,6 +917,10 @@ void ToolTipController::diagnoseGoals(diagnostic_updater::DiagnosticStatusWrappe
   stat.add("refused: bad settings or sizes", g.bad_settings);
   stat.add("refused: unknown frame", g.unknown_frame);
   stat.add("refused: no joint or grasping state", g.no_input);
+  stat.add("refused or stopped: stale inputs or motors halted", g.input_fault);
+  stat.add("refused: failures in a row", g.failures_in_a_row);
+  stat.add("refused: outside the workspace", g.workspace);
+  stat.add("refused: outside the trust region", g.trust_region);
   stat.add("best effort (unreachable)", g.unreachable);
   stat.add("preempted", g.preempted);
   stat.add("execution failed", g.execution_failed);
@@ -682,6 +965,44 @@ void ToolTipController::diagnoseInputs(diagnostic_updater::DiagnosticStatusWrapp
   stat.add("streaming targets refused", inputs_.targets_refused);
   inputs_reported_ = inputs_;
   diag_last_ = now;
+}
+
+void ToolTipController::diagnoseSafety(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (motors_halted_) {
+    stat.summary(DiagnosticStatus::ERROR, "the motors are halted: goals that move the arm are refused");
+  } else if (failures_.tripped()) {
+    stat.summaryf(DiagnosticStatus::ERROR,
+                  "%d executed goals in a row failed: goals that move the arm are refused "
+                  "until ~reset_failures",
+                  failures_.consecutive());
+  } else if (holds_ > holds_reported_) {
+    stat.summaryf(DiagnosticStatus::WARN, "the arm was held %llu times since the last report (last: %s)",
+                  static_cast<unsigned long long>(holds_ - holds_reported_), last_hold_.c_str());
+  } else {
+    stat.summaryf(DiagnosticStatus::OK, "%s limits; %d of %d failures in a row; streaming %s", joint_limits_.c_str(),
+                  failures_.consecutive(), failures_.max(), enable_streaming_ ? "on" : "off");
+  }
+  stat.add("joint limits", joint_limits_);
+  stat.add("motors halted", motors_halted_);
+  stat.add("motors_halted received", have_motors_halted_);
+  stat.add("failures in a row", failures_.consecutive());
+  stat.add("max consecutive failures", failures_.max());
+  stat.add("holds sent", holds_);
+  stat.add("last hold", last_hold_);
+  stat.add("streaming enabled", enable_streaming_);
+  stat.add("joint state timeout [s]", input_limits_.joint_state_timeout);
+  stat.add("grasping state timeout [s]", input_limits_.grasping_state_timeout);
+  stat.add("max tip speed [m/s]", timing_.tip_speed);
+  stat.add("max joint speed fraction", max_joint_speed_fraction_);
+  char box[160];
+  std::snprintf(box, sizeof(box), "(%.3f, %.3f, %.3f) .. (%.3f, %.3f, %.3f)", workspace_.min[0], workspace_.min[1],
+                workspace_.min[2], workspace_.max[0], workspace_.max[1], workspace_.max[2]);
+  stat.add("workspace [m]", box);
+  stat.add("keep-out", keep_out_frame_.empty() ? std::string("none")
+                                               : keep_out_frame_ + ", radius " + std::to_string(keep_out_radius_));
+  stat.add("trust region", "mean +- " + std::to_string(trust_k_) + " std + " + std::to_string(trust_margin_) + " rad");
+  holds_reported_ = holds_;
 }
 
 void ToolTipController::diagnoseModel(diagnostic_updater::DiagnosticStatusWrapper& stat) {

@@ -10,11 +10,14 @@ import actionlib
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+import tf2_ros
 from geometry_msgs.msg import Point, PointStamped
 from sensor_msgs.msg import JointState
-from std_srvs.srv import Trigger
+from std_msgs.msg import Bool
+from std_srvs.srv import SetBool, Trigger
+from trajectory_msgs.msg import JointTrajectory
 
-from launch_scripts.robot_model import CONTINUOUS_RANGE, joint_limits
+from launch_scripts.robot_model import CONTINUOUS_RANGE, joint_limits, urdf_joints
 from tbnpb_msgs.goal_client import GoalClient
 from tbnpb_msgs.msg import ReachToolTipAction, ReachToolTipGoal, ReachToolTipResult
 from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, SetParametricBias
@@ -43,6 +46,15 @@ class Controller(unittest.TestCase):
             rospy.wait_for_service(name, timeout=TIMEOUT)
         cls.reset_sim = rospy.ServiceProxy('/pr2_sim/reset', Trigger)
         cls.set_pb = rospy.ServiceProxy('/tbnpb/learning/set_parametric_bias', SetParametricBias)
+        cls.tf_buffer = tf2_ros.Buffer()
+        cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
+        cls.halted_pub = rospy.Publisher('/pr2_ethercat/motors_halted', Bool, queue_size=1, latch=True)
+        cls.traj_lock = threading.Lock()
+        cls.trajectories = []  # (wall time of arrival, JointTrajectory) sent to the arm
+        rospy.Subscriber('/r_arm_controller/command', JointTrajectory, cls.on_trajectory, queue_size=50)
+        cls.failing_trajectories = []  # (wall time, JointTrajectory) of controller_failing (controller.test)
+        rospy.Subscriber('/test/failing_command', JointTrajectory,
+                         lambda m: cls.failing_trajectories.append((time.time(), m)), queue_size=50)
         cls.diag_lock = threading.Lock()
         cls.diag = []  # (wall time of arrival, DiagnosticStatus) of the controller's statuses
         rospy.Subscriber('/diagnostics', DiagnosticArray, cls.on_diagnostics, queue_size=50)
@@ -66,6 +78,27 @@ class Controller(unittest.TestCase):
         while self.truth is None or self.truth.header.stamp <= after:
             self.assertLess(rospy.Time.now(), deadline, 'no ground-truth tip after the reset')
             rospy.sleep(0.05)
+
+    @classmethod
+    def on_trajectory(cls, msg):
+        with cls.traj_lock:
+            cls.trajectories.append((time.time(), msg))
+
+    def trajectories_since(self, since):
+        with self.traj_lock:
+            return [m for t, m in self.trajectories if t >= since]
+
+    def wait_until_at_rest(self, bound, speed=0.02):
+        """The first joint state whose every joint is slower than `speed` [rad/s], within `bound` [s, simulated]."""
+        deadline = rospy.Time.now() + rospy.Duration(bound)
+        while True:
+            js = rospy.wait_for_message('/joint_states', JointState, timeout=TIMEOUT)
+            if max(abs(v) for v in js.velocity) < speed:
+                return js
+            self.assertLess(js.header.stamp, deadline, 'the arm still moves %.0f s later: %r' % (bound, js.velocity))
+
+    def position_of(self, js):
+        return [js.position[js.name.index(n)] for n in self.info.joint_names]
 
     @classmethod
     def on_diagnostics(cls, msg):
@@ -131,15 +164,29 @@ class Controller(unittest.TestCase):
         self.assertLess(err, 0.03, 'the estimated tip ended %.1f mm from the target' % (1e3 * err))
 
     def test_3_preemption(self):
-        # cancelled while the arm moves (the trajectory takes at least 1 s here)
-        target = self.reachable_target([0.3, 0.2, 0.2, 0.2, 0.0, 0.2, 0.0])
+        # cancelled while the arm moves (the trajectory takes at least 1 s here): the arm is held
+        # where it was, it does not go on to the goal's command
+        start = self.current_u()
+        target = self.reachable_target([0.3, 0.2, 0.0, -0.2, 0.0, 0.2, 0.0])
         goal = self.client.send(self.goal(target, execute=True, iterations=30))
         rospy.sleep(0.5)
         goal.cancel()
         self.assertTrue(goal.wait(TIMEOUT), 'no result after the cancel')
+        at_cancel = self.current_u()
         self.assertEqual(goal.status, actionlib.GoalStatus.PREEMPTED, goal.text)
         self.assertEqual(goal.result.error_code, ReachToolTipResult.PREEMPTED)
         self.assertIn('preempted', goal.text)
+        self.assertIn('holding', goal.text)
+        command = goal.result.command
+        self.assertEqual(len(command), len(start))
+        stopped = self.position_of(self.wait_until_at_rest(2.0))
+        travel = max(abs(c - s) for c, s in zip(command, start))
+        moved_on = max(abs(a - b) for a, b in zip(stopped, at_cancel))
+        left = max(abs(a - b) for a, b in zip(stopped, command))
+        self.assertGreater(travel, 0.05, 'the move is too short to be cut')
+        self.assertLess(moved_on, 0.05, 'the arm went on %.3f rad after the preemption' % moved_on)
+        self.assertGreater(left, 0.25 * travel,
+                           'the arm went on to the command: %.3f rad from it (the move %.3f rad)' % (left, travel))
 
     def test_4_bad_goals(self):
         p = Point(0.8, -0.1, 1.6)
@@ -159,13 +206,20 @@ class Controller(unittest.TestCase):
             self.assertEqual(state, actionlib.GoalStatus.ABORTED, text)
             self.assertEqual(res.error_code, code, res.message)
             self.assertIn(text, status_text)
-        # far outside the workspace: best effort, never a command outside the joint limits
-        state, res, _ = self.run_goal(self.goal(Point(5.0, 5.0, 5.0)))
+        # far outside the workspace box: refused as such
+        state, res, text = self.run_goal(self.goal(Point(5.0, 5.0, 5.0)))
         self.assertEqual(state, actionlib.GoalStatus.ABORTED)
-        self.assertEqual(res.error_code, ReachToolTipResult.UNREACHABLE)
-        self.assertGreater(res.tip_error, 1.0)
+        self.assertEqual(res.error_code, ReachToolTipResult.INVALID_GOAL, res.message)
+        self.assertIn('outside the workspace box', text)
+        # in the box but out of reach (its far corner): best effort, or a plan refused beyond the
+        # trust region; never a command outside the joint limits
+        state, res, text = self.run_goal(self.goal(Point(1.29, -0.59, 0.91)))
+        self.assertEqual(state, actionlib.GoalStatus.ABORTED)
+        self.assertEqual(res.error_code, ReachToolTipResult.UNREACHABLE, res.message)
+        self.assertTrue('best effort' in text or 'trust region' in text, text)
         # the limits of the URDF the controller runs on (continuous joints: none)
         limits = joint_limits(rospy.get_param('/robot_description'), joints=res.joint_names)
+        self.assertEqual(len(res.command), len(res.joint_names))
         for name, q in zip(res.joint_names, res.command):
             if limits[name] != CONTINUOUS_RANGE:
                 self.assertGreaterEqual(q, limits[name][0] - 1e-9, name)
@@ -176,6 +230,8 @@ class Controller(unittest.TestCase):
         self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message)
 
     def test_5_geometric_baseline(self):
+        # (this server reads the joint states with the continuous joints unwrapped by whole turns,
+        # as a real PR2 reports them: it arrives only if it wraps them, controller.test)
         client = GoalClient('/tbnpb/controller_geometric/reach', ReachToolTipAction)
         self.assertTrue(client.wait_for_server(TIMEOUT))
         target = self.reachable_target([-0.1, 0.1, 0.1, -0.1, 0.0, 0.1, 0.0])
@@ -190,16 +246,27 @@ class Controller(unittest.TestCase):
         self.assertLess(err, TRUTH_TOLERANCE, 'the geometric baseline ended %.1f mm from the target' % (1e3 * err))
 
     def test_6_streaming_target(self):
-        # targets on ~target are tracked at ~stream_rate while no goal is active
+        # targets on ~target are tracked at ~stream_rate while no goal is active, once streaming
+        # is enabled (~enable_streaming false by default: any publisher would move the arm)
         pub = rospy.Publisher('/tbnpb/controller/target', PointStamped, queue_size=1)
         deadline = rospy.Time.now() + rospy.Duration(TIMEOUT)
         while pub.get_num_connections() == 0 and rospy.Time.now() < deadline:
             rospy.sleep(0.05)
+        enable = rospy.ServiceProxy('/tbnpb/controller/enable_streaming', SetBool)
+        self.assertFalse(rospy.get_param(NODE + '/enable_streaming'), 'streaming must be off by default')
         target = self.reachable_target([0.1, 0.1, -0.1, 0.1, 0.0, -0.1, 0.0])
         msg = PointStamped(point=target)
         msg.header.frame_id = 'base_link'
         start = self.truth.point
         d0 = math.dist((start.x, start.y, start.z), (target.x, target.y, target.z))
+        self.assertGreater(d0, 0.05, 'the target is too near the start to tell')
+        self.stream(pub, msg, 3.0)
+        t = self.truth.point
+        still = math.dist((t.x, t.y, t.z), (start.x, start.y, start.z))
+        self.assertLess(still, 0.01, 'streaming off, the tip still moved %.1f mm' % (1e3 * still))
+        r = enable(True)
+        self.assertTrue(r.success, r.message)
+        self.addCleanup(lambda: enable(False))
         self.stream(pub, msg, 10.0)
         t = self.truth.point
         d = math.dist((t.x, t.y, t.z), (target.x, target.y, target.z))
@@ -287,6 +354,178 @@ class Controller(unittest.TestCase):
         _, values = self.wait_status('model', lambda s, v: True, after)
         self.assertEqual(int(values['reloads']), reloads + 1, values)
         self.assertEqual(values['reload failures'], '0')
+
+    def test_9_trajectory_ends_at_rest_within_the_speed_limits(self):
+        # one point, zero velocities; its duration the largest of ~trajectory_duration (1 s here),
+        # what the joints' velocity limits (x 0.5) need and what the tip's 0.25 m/s needs along the
+        # model's estimate of its path (9 postures on the straight joint path)
+        start = self.current_u()
+        target = self.reachable_target([0.3, 0.2, 0.0, -0.2, 0.0, 0.2, 0.0])
+        sent = time.time()
+        state, res, text = self.run_goal(self.goal(target, execute=True, iterations=30))
+        self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, text)
+        mine = [m for m in self.trajectories_since(sent) if list(m.points[-1].positions) == list(res.command)]
+        self.assertEqual(len(mine), 1, 'the goal\'s trajectory, once')
+        traj = mine[0]
+        self.assertEqual(len(traj.points), 1)
+        self.assertEqual(list(traj.joint_names), list(self.info.joint_names))
+        self.assertEqual(list(traj.points[0].velocities), [0.0] * len(start), 'it ends at rest')
+        joints = urdf_joints(rospy.get_param('/robot_description'))
+        need_joints = max(abs(c - s) / (0.5 * joints[n].velocity) for n, c, s in zip(self.info.joint_names,
+                                                                                     res.command, start))
+        tips = []
+        for i in range(9):
+            r = self.estimate(u=[s + i / 8.0 * (c - s) for s, c in zip(start, res.command)], p=[])
+            self.assertTrue(r.success, r.message)
+            tips.append((r.tip.x, r.tip.y, r.tip.z))
+        need_tip = sum(math.dist(a, b) for a, b in zip(tips, tips[1:])) / 0.25
+        self.assertGreater(need_tip, 1.0, 'the move is too short for the tip\'s limit to matter')
+        expected = max(1.0, need_joints, need_tip)
+        d = traj.points[0].time_from_start.to_sec()
+        # (the controller's start posture is its last joint state, ours one read before: the arm rests)
+        self.assertAlmostEqual(d, expected, delta=0.02 * expected,
+                               msg='duration %.3f s, expected %.3f s (joints %.3f, tip %.3f)' % (
+                                   d, expected, need_joints, need_tip))
+        self.assertIn('tip speed', text)
+
+    def test_10_plans_within_the_soft_limits(self):
+        # the model's tip at a posture with the elbow beyond its soft limit (-0.15 rad; hard 0): the
+        # plan that reaches it with the hard limits lies beyond the soft one; the plan keeps to it
+        joints = urdf_joints(rospy.get_param('/robot_description'))
+        elbow = joints['r_elbow_flex_joint']
+        self.assertLess(elbow.soft_upper, elbow.upper - 0.1, 'robot_description has no soft limit on the elbow')
+        u0 = self.current_u()
+        i = list(self.info.joint_names).index('r_elbow_flex_joint')
+        offsets = [0.0] * len(u0)
+        offsets[i] = -0.03 - u0[i]
+        target = self.reachable_target(offsets)
+        state, res, text = self.run_goal(self.goal(target, iterations=30))
+        self.assertIn(state, (actionlib.GoalStatus.SUCCEEDED, actionlib.GoalStatus.ABORTED), text)
+        self.assertIn(res.error_code, (ReachToolTipResult.SUCCESS, ReachToolTipResult.UNREACHABLE), text)
+        self.assertEqual(len(res.command), len(u0))
+        for name, q in zip(res.joint_names, res.command):
+            j = joints[name]
+            if not j.continuous:
+                self.assertGreaterEqual(q, j.soft_lower - 1e-9, '%s at %.4f, soft limits %r' % (
+                    name, q, (j.soft_lower, j.soft_upper)))
+                self.assertLessEqual(q, j.soft_upper + 1e-9, '%s at %.4f, soft limits %r' % (
+                    name, q, (j.soft_lower, j.soft_upper)))
+
+    def set_halted(self, halted):
+        self.halted_pub.publish(Bool(data=halted))
+        self.wait_status('safety', lambda s, v: v['motors halted'] == str(halted), time.time())
+
+    def test_11_motors_halted(self):
+        # /pr2_ethercat/motors_halted true: a goal that would move the arm is refused with the reason
+        # (and the safety status is an ERROR); planning alone is still served; false again: it moves
+        self.addCleanup(self.set_halted, False)
+        target = self.reachable_target([0.05, 0.0, 0.0, 0.05, 0.0, 0.0, 0.0])
+        self.set_halted(True)
+        state, res, text = self.run_goal(self.goal(target, execute=True, iterations=30))
+        self.assertEqual(state, actionlib.GoalStatus.ABORTED, text)
+        self.assertEqual(res.error_code, ReachToolTipResult.EXECUTION_FAILED, text)
+        self.assertIn('motors are halted', text)
+        status, _ = self.wait_status('safety', lambda s, v: True, time.time())
+        self.assertEqual(status.level, DiagnosticStatus.ERROR, status.message)
+        self.assertIn('halted', status.message)
+        state, res, text = self.run_goal(self.goal(target, iterations=30))
+        self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, text)
+        self.set_halted(False)
+        state, res, text = self.run_goal(self.goal(target, execute=True, iterations=30))
+        self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, text)
+
+    def test_12_failures_in_a_row_and_the_hold(self):
+        # controller_failing's arm never moves (controller.test): each executed goal times out and
+        # the hold is sent (the current posture, at rest, in ~hold_duration); after
+        # ~max_consecutive_failures (2) goals that would move the arm are refused until ~reset_failures
+        client = GoalClient('/tbnpb/controller_failing/reach', ReachToolTipAction)
+        self.assertTrue(client.wait_for_server(TIMEOUT))
+        reset = rospy.ServiceProxy('/tbnpb/controller_failing/reset_failures', Trigger)
+        r = reset()  # (whatever ran before)
+        self.assertTrue(r.success, r.message)
+        target = self.reachable_target([0.05, 0.0, 0.0, 0.05, 0.0, 0.0, 0.0])
+        for attempt in range(2):
+            sent = time.time()
+            state, res, text = self.run_goal(self.goal(target, execute=True, iterations=30), client=client)
+            self.assertEqual(state, actionlib.GoalStatus.ABORTED, text)
+            self.assertEqual(res.error_code, ReachToolTipResult.EXECUTION_FAILED, text)
+            self.assertIn('did not reach', text)
+            now = self.current_u()
+            time.sleep(0.2)  # (the hold goes out just before the result)
+            trajs = [m for t, m in list(self.failing_trajectories) if t >= sent]
+            self.assertEqual(len(trajs), 2, 'the command, then the hold: %r' % trajs)
+            self.assertEqual(list(trajs[0].points[-1].positions), list(res.command))
+            hold = trajs[1].points
+            self.assertEqual(len(hold), 1)
+            self.assertAlmostEqual(hold[0].time_from_start.to_sec(), 0.25, places=6)
+            self.assertEqual(list(hold[0].velocities), [0.0] * len(now))
+            self.assertLess(max(abs(a - b) for a, b in zip(hold[0].positions, now)), 0.05,
+                            'the hold is not where the arm is')
+        state, res, text = self.run_goal(self.goal(target, execute=True), client=client)
+        self.assertEqual(state, actionlib.GoalStatus.ABORTED, text)
+        self.assertEqual(res.error_code, ReachToolTipResult.EXECUTION_FAILED, text)
+        self.assertIn('2 executed goals in a row failed', text)
+        state, res, text = self.run_goal(self.goal(target, iterations=30), client=client)
+        self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, 'planning alone is served: ' + text)
+        r = reset()
+        self.assertTrue(r.success, r.message)
+        state, res, text = self.run_goal(self.goal(target, execute=True, iterations=30), client=client)
+        self.assertIn('did not reach', text, 'after the reset it moves again')
+        reset()
+
+    def test_13_keep_out_and_trust_region(self):
+        # a target inside the keep-out about the head's camera (0.25 m) is refused as such: by the
+        # default box already (it starts 0.3 m ahead of the camera), by the keep-out itself where the
+        # box reaches the head (controller_failing's, controller.test)
+        tf = self.tf_buffer.lookup_transform('base_link', 'head_mount_kinect_rgb_link', rospy.Time(0),
+                                             rospy.Duration(TIMEOUT))
+        c = tf.transform.translation
+        point = Point(c.x + 0.15, c.y, c.z)
+        state, res, text = self.run_goal(self.goal(point))
+        self.assertEqual(state, actionlib.GoalStatus.ABORTED, text)
+        self.assertEqual(res.error_code, ReachToolTipResult.INVALID_GOAL, text)
+        self.assertIn('outside the workspace box', text)
+        client = GoalClient('/tbnpb/controller_failing/reach', ReachToolTipAction)
+        self.assertTrue(client.wait_for_server(TIMEOUT))
+        state, res, text = self.run_goal(self.goal(point), client=client)
+        self.assertEqual(state, actionlib.GoalStatus.ABORTED, text)
+        self.assertEqual(res.error_code, ReachToolTipResult.INVALID_GOAL, text)
+        self.assertIn("keep-out 'head_mount_kinect_rgb_link'", text)
+        # (just outside the sphere, the same server plans)
+        state, res, text = self.run_goal(self.goal(Point(c.x + 0.3, c.y, c.z)), client=client)
+        self.assertNotIn('keep-out', text)
+        # a plan pulled beyond the training postures (a reference 1.1 rad up the shoulder lift, a
+        # heavy weight on it): refused, the joint named
+        u0 = self.current_u()
+        ref = list(u0)
+        i = list(self.info.joint_names).index('r_shoulder_lift_joint')
+        ref[i] += 1.1
+        target = self.reachable_target([0.05, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+        state, res, text = self.run_goal(self.goal(target, constraint='near_reference', reference_command=ref,
+                                                   alpha=2.0, iterations=30))
+        self.assertEqual(state, actionlib.GoalStatus.ABORTED, text)
+        self.assertEqual(res.error_code, ReachToolTipResult.UNREACHABLE, text)
+        self.assertIn('trust region', text)
+        self.assertIn('r_shoulder_lift_joint', text)
+
+    def test_14_stale_joint_states(self):
+        # the simulator paused: no joint states; after ~joint_state_timeout (0.5 s, wall clock) a
+        # goal is refused with the reason (simulated time stands: wall-clock waits here)
+        pause = rospy.ServiceProxy('/pr2_sim/pause', SetBool)
+        target = self.reachable_target([0.05, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+        r = pause(True)
+        self.assertTrue(r.success, r.message)
+        self.addCleanup(lambda: pause(False))
+        time.sleep(1.0)
+        state, res, text = self.run_goal(self.goal(target, iterations=30))
+        self.assertEqual(state, actionlib.GoalStatus.ABORTED, text)
+        self.assertEqual(res.error_code, ReachToolTipResult.INVALID_GOAL, text)
+        self.assertIn('stale joint states', text)
+        r = pause(False)
+        self.assertTrue(r.success, r.message)
+        time.sleep(0.5)
+        state, res, text = self.run_goal(self.goal(target, iterations=30))
+        self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, text)
 
 
 if __name__ == '__main__':

@@ -42,6 +42,9 @@ class GeometricModel {
   std::vector<std::string> heldJoints() const { return chain_.heldJoints(); }
   const VectorD& lower() const { return lower_; }
   const VectorD& upper() const { return upper_; }
+  // The limits the IK keeps to (by default the URDF's hard limits of u; the controller sets the
+  // soft ones). Throws std::invalid_argument unless both have dim(u) values, lower <= upper.
+  void setLimits(const VectorD& lower, const VectorD& upper);
 
   Eigen::Isometry3d toolFrame(const VectorD& u) const;  // tip_frame in base_frame
   Eigen::Vector3d tip(const VectorD& u, const RigidTool& tool) const;
