@@ -113,6 +113,14 @@ Replay::Replay(const TbnpbModel& model, const VectorD& p0, const UpdaterConfig& 
     throw std::invalid_argument(std::to_string(model_.joint_names.size()) + " joint names for a model of dim(u) " +
                                 std::to_string(model_.dimU()));
   }
+  for (const std::string& name : options_.continuous_joints) {
+    if (std::find(model_.joint_names.begin(), model_.joint_names.end(), name) == model_.joint_names.end()) {
+      throw std::invalid_argument("continuous joint " + name + " is not one of the model's joints");
+    }
+  }
+  if (!options_.continuous_joints.empty()) {
+    wrap_ = JointWrap::fromNames(model_.joint_names, options_.continuous_joints, model_.normalization().input_mean);
+  }
   // the node: the updater made with the configuration, then the configuration set again by the
   // dynamic_reconfigure server's first callback
   updater_.setConfig(config);
@@ -160,7 +168,7 @@ void Replay::jointState(int64_t stamp, int64_t received, const std::vector<std::
     return;
   }
   const int64_t t = stamp == 0 ? received : stamp;
-  commandVector(t, u, t);
+  commandVector(t, wrap_.wrap(u), t);
 }
 
 void Replay::command(int64_t stamp, int64_t received, const std::vector<std::string>& names,

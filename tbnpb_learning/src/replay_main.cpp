@@ -47,7 +47,8 @@ const char* kUsage =
     "  --NAME VALUE           one of the node's parameters, over the file's: the updater's (mode,\n"
     "                         change_detection, n_thre, n_max, c_collect_deg, lr_p, gn_*, change_*, ...),\n"
     "                         command_source, pairing_tolerance, max_tip_age, estimate_rate,\n"
-    "                         initial_label, initial_p ([a, b]), joint_names ([j1, j2, ...])\n"
+    "                         initial_label, initial_p ([a, b]), joint_names ([j1, j2, ...]),\n"
+    "                         continuous_joints ([j1, ...]: joint-state angles wrapped, as the node's)\n"
     "  --state FILE           p at the start from the node's state file (its ~state_path)\n"
     "  --initial-from-bag     p at the start from the bag's first grasping state\n"
     "  --lock-step            command_source command: the node ran in lock step (estimates\n"
@@ -76,7 +77,7 @@ struct UsageError : std::runtime_error {
 
 // The node's parameters that are not the updater's.
 const std::set<std::string> kNodeParams = {"command_source", "pairing_tolerance", "max_tip_age", "estimate_rate",
-                                           "initial_label",  "initial_p",         "joint_names"};
+                                           "initial_label",  "initial_p",         "joint_names", "continuous_joints"};
 // Node parameters that mean nothing offline.
 const std::set<std::string> kIgnoredParams = {"model_path", "state_path", "adapted_model_path", "diagnostic_period"};
 
@@ -322,6 +323,9 @@ int run(const Args& args) {
   if (params.count("max_tip_age")) options.max_tip_age = toDouble(params.at("max_tip_age"), "'max_tip_age'");
   if (params.count("estimate_rate")) options.estimate_rate = toDouble(params.at("estimate_rate"), "'estimate_rate'");
   options.lock_step = args.lock_step;
+  if (params.count("continuous_joints")) {
+    options.continuous_joints = toList(params.at("continuous_joints"), "'continuous_joints'");
+  }
   const std::string why = options.validate();
   if (!why.empty()) throw std::invalid_argument(why);
 

@@ -95,6 +95,22 @@ TEST(Replay, JointStatesOfOtherJointsAreIgnoredNotRefused) {
   EXPECT_EQ(r.tips().back().u, vec({1.0, 2.0, 3.0}));
 }
 
+TEST(Replay, WrapsTheContinuousJointsOfJointStates) {
+  ReplayOptions o;
+  o.continuous_joints = {"c"};
+  TbnpbModel m = tinyModel();
+  m.normalization().input_mean[2] = 1.0;  // the training mean of c: wrapped into [1 - pi, 1 + pi)
+  Replay r(m, VectorD::Zero(2), UpdaterConfig(), o);
+  r.jointState(kT0, kT0, kNames, {0.5, 7.0, 1.0 + 4 * M_PI + 0.25});
+  r.tip(kT0, kT0, 0.1, 0.2, 0.3, nullptr);
+  ASSERT_TRUE(r.tips().back().paired());
+  EXPECT_DOUBLE_EQ(r.tips().back().u[0], 0.5);
+  EXPECT_DOUBLE_EQ(r.tips().back().u[1], 7.0);  // not continuous: as it came
+  EXPECT_NEAR(r.tips().back().u[2], 1.25, 1e-12);
+  o.continuous_joints = {"r_forearm_roll_joint"};
+  EXPECT_THROW(Replay(m, VectorD::Zero(2), UpdaterConfig(), o), std::invalid_argument);
+}
+
 TEST(Replay, EstimatesAreThrottledByTheJointStatesStamps) {
   ReplayOptions o;
   o.estimate_rate = 10.0;

@@ -3,7 +3,8 @@
 // reads a bag and feeds its messages here in the bag's order; this class applies the node's
 // rules to them with the bag's receipt times standing for the node's clock:
 //
-//  - a joint state (or command) names the model's joints -> u; it goes to the pairing
+//  - a joint state (or command) names the model's joints -> u (a joint state's continuous joints
+//    wrapped, JointWrap); it goes to the pairing
 //    (TipPairing, the node's) and an estimate h(u, p) is published at most once per
 //    1 / estimate_rate by the joint states' stamps (commands: by the receipt time, or by their
 //    stamps when the node ran in lock step);
@@ -39,6 +40,9 @@ struct ReplayOptions {
   // ~command_source command in lock step: the node throttles its estimates by the commands'
   // stamps instead of its clock (it cannot tell from the bag).
   bool lock_step = false;
+  // ~continuous_joints: the model's joints whose joint-state angles are wrapped to within pi of
+  // the model's training mean (JointWrap, the node's) before they become u.
+  std::vector<std::string> continuous_joints;
   std::string validate() const;  // empty when usable
 };
 
@@ -118,6 +122,7 @@ class Replay {
 
   TbnpbModel model_;
   ReplayOptions options_;
+  JointWrap wrap_;  // of the joint states' u
   GraspingStateUpdater updater_;
   TipPairing pairing_;
   int64_t last_estimate_ = 0;  // [ns] 0: none yet
