@@ -4,8 +4,8 @@ project(tbnpb_control)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-set(ROS_DEPS roscpp actionlib tf2_ros tf2_geometry_msgs geometry_msgs sensor_msgs trajectory_msgs diagnostic_updater
-             tbnpb_learning tbnpb_msgs)
+set(ROS_DEPS roscpp actionlib tf2_ros tf2_geometry_msgs geometry_msgs sensor_msgs trajectory_msgs std_msgs std_srvs
+             diagnostic_updater tbnpb_learning tbnpb_msgs)
 find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED urdfdom)

@@ -16,6 +16,8 @@
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>trajectory_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
   <depend>diagnostic_updater</depend>
   <depend>liburdfdom-dev</depend>
   <depend>tbnpb_kinematics</depend>

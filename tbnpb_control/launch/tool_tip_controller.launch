@@ -24,6 +24,12 @@
        doc="soft: plan within the URDF's safety_controller soft limits (a real PR2's safety controllers stop the arm there); hard: the hard limits"/>
   <arg name="enable_streaming" default="false" doc="track ~target (geometry_msgs/PointStamped) at all (~enable_streaming SetBool switches it)"/>
   <arg name="motors_halted" default="/pr2_ethercat/motors_halted" doc="std_msgs/Bool, true while the motors are halted (run-stop)"/>
+  <arg name="workspace_min" default="[0.3, -0.6, 0.9]"
+       doc="[m] the tool tip's box in the model's frame (the PR2's default contains the duster task); targets, plans and their paths outside it are refused"/>
+  <arg name="workspace_max" default="[1.3, 0.6, 2.0]" doc="[m]"/>
+  <arg name="keep_out_frame" default="head_mount_kinect_rgb_link"
+       doc="a keep-out sphere about this frame's origin (the head camera; empty: none)"/>
+  <arg name="keep_out_radius" default="0.25" doc="[m]"/>
   <arg name="output" default="log"/>
   <node ns="tbnpb" pkg="tbnpb_control" type="tool_tip_controller" name="controller" output="$(arg output)">
     <param name="model_path" value="$(arg model_path)"/>
@@ -42,6 +48,10 @@
     <rosparam param="geometric_fixed_joints" subst_value="true">$(arg geometric_fixed_joints)</rosparam>
     <param name="joint_limits" value="$(arg joint_limits)"/>
     <param name="enable_streaming" value="$(arg enable_streaming)"/>
+    <rosparam param="workspace_min" subst_value="true">$(arg workspace_min)</rosparam>
+    <rosparam param="workspace_max" subst_value="true">$(arg workspace_max)</rosparam>
+    <param name="keep_out_frame" value="$(arg keep_out_frame)"/>
+    <param name="keep_out_radius" value="$(arg keep_out_radius)"/>
     <remap from="motors_halted" to="$(arg motors_halted)"/>
     <remap from="joint_states" to="$(arg joint_states)"/>
     <remap from="robot_description" to="/robot_description"/>
