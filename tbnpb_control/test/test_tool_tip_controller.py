@@ -527,6 +527,29 @@ class Controller(unittest.TestCase):
         state, res, text = self.run_goal(self.goal(target, iterations=30))
         self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, text)
 
+    def test_15_learning_node_wraps_its_joint_states(self):
+        # the learning node reads the joint states unwrapped by whole turns (controller.test) and
+        # wraps its ~continuous_joints about the model's training mean: the tip it estimates from
+        # them is the model's at the simulator's own (wrapped) angles
+        u = self.current_u()
+        r = self.estimate(u=u, p=[])
+        self.assertTrue(r.success, r.message)
+        after = rospy.Time.now()
+        deadline = after + rospy.Duration(TIMEOUT)
+        while True:
+            est = rospy.wait_for_message('/tbnpb/estimated_tool_tip', PointStamped, timeout=TIMEOUT)
+            if est.header.stamp > after:
+                break
+            self.assertLess(rospy.Time.now(), deadline, 'no estimate from the joint states')
+        err = math.dist((est.point.x, est.point.y, est.point.z), (r.tip.x, r.tip.y, r.tip.z))
+        self.assertLess(err, 1e-3, 'the estimate from the unwrapped joint states is %.1f mm off' % (1e3 * err))
+        # (the positive control: the model's tip a turn away is elsewhere, or the test shows nothing)
+        i = list(self.info.joint_names).index('r_wrist_roll_joint')
+        turned = list(u)
+        turned[i] -= 4 * math.pi
+        far = self.estimate(u=turned, p=[])
+        self.assertGreater(math.dist((far.tip.x, far.tip.y, far.tip.z), (r.tip.x, r.tip.y, r.tip.z)), 0.01)
+
 
 if __name__ == '__main__':
     rospy.init_node('test_tool_tip_controller')

@@ -92,6 +92,14 @@ LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     throw std::runtime_error("model " + model_path_ +
                              " has no joint names: set '~joint_names' (or train with --joint-names)");
   }
+  if (pnh_.hasParam("continuous_joints") && !pnh_.getParam("continuous_joints", continuous_joints_)) {
+    throw std::runtime_error("'~continuous_joints' must be a list of joint names");
+  }
+  for (const auto& c : continuous_joints_) {
+    if (std::find(model->joint_names.begin(), model->joint_names.end(), c) == model->joint_names.end()) {
+      throw std::runtime_error("'~continuous_joints': " + c + " is not a joint of the model");
+    }
+  }
   VectorD p0 = initialP(*model);
   model_mtime_ = modificationTime(model_path_);
   if (state_path_.empty()) {
@@ -191,6 +199,8 @@ void LearningNode::installModel(std::shared_ptr<const TbnpbModel> model, const V
   if (updater_ && updater_->model().dimU() == model->dimU()) {
     for (size_t i = 0; i < updater_->bufferU().size(); ++i) next->add(updater_->bufferU()[i], updater_->bufferX()[i]);
   }
+  // (the wrap's centres: the new model's training mean of u)
+  wrap_ = JointWrap::fromNames(model->joint_names, continuous_joints_, model->normalization().input_mean);
   model_ = std::move(model);
   updater_ = std::move(next);
   publishState();
@@ -265,6 +275,7 @@ void LearningNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
   }
   ++commands_.received;
   commands_.last = Clock::now();
+  u = wrap_.wrap(u);  // a real PR2's continuous joints, unwrapped, into the trained range
   // (the estimates' period by the joint states' stamps: in lock step /clock may lag them)
   const ros::Time stamp = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
   if (onCommandVector(stamp, u, stamp)) processed.passOn("estimated_tip");

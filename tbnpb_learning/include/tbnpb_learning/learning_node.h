@@ -119,6 +119,11 @@ class LearningNode {
   std::unique_ptr<GraspingStateUpdater> updater_;
   UpdaterConfig updater_config_;
   std::unique_ptr<TipPairing> pairing_;  // tips with the commands or joint states (ROS time [s])
+  // ~continuous_joints (joints of u a real robot reports unwrapped: the PR2's forearm and wrist
+  // rolls) and their wrap to within pi of the model's training mean, applied to the joint states' u
+  // (not to commands: the controller sends them wrapped; the replay does the same)
+  std::vector<std::string> continuous_joints_;
+  JointWrap wrap_;
   ros::Time last_estimate_pub_;
   double estimate_period_ = 0.1;
   VectorD last_measured_;
