@@ -36,6 +36,7 @@
     <param name="lock_step_start_paused" value="$(arg lock_step_start_paused)"/>
     <param name="lock_step_timeout" value="$(arg lock_step_timeout)"/>
     <param name="soft_limits" value="$(arg robot)"/>
+    <param name="camera_thread" value="$(arg robot)"/>
     <!-- behind the robot interface: what a real PR2 offers keeps its global name -->
     <remap if="$(arg robot)" from="joint_states" to="/joint_states"/>
     <remap if="$(arg robot)" from="r_arm_controller/command" to="/r_arm_controller/command"/>

@@ -10,8 +10,11 @@
 // Services    ~set_grasp_state, ~apply_disturbance, ~reset, ~pause (std_srvs/SetBool), ~step,
 //             ~move_and_settle; each call is counted under its caller in the diagnostics
 // Parameters  (beyond the physics') ~soft_limits: commands held within the URDF's
-//             <safety_controller> soft limits, as a real PR2's safety controllers hold the arm
-//             (pr2_sim.launch interface:=robot sets it)
+//             <safety_controller> soft limits, as a real PR2's safety controllers hold the arm;
+//             ~camera_thread (wall clock only): the camera renders in a thread of its own, so the
+//             physics keeps real time whatever rendering costs, frames it cannot keep up with are
+//             dropped (counted), and each is stamped when sent, as a Kinect's driver does
+//             (pr2_sim.launch interface:=robot sets both)
 // Diagnostics /diagnostics every ~diagnostic_period [s, wall] (1): the arm commands (rate, age,
 //             refused by reason, clamped, holds) and the simulation (simulated time, the real-time factor
 //             reached, joint-state rate, refused service calls, moves that did not settle, push
@@ -36,6 +39,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -104,8 +108,11 @@ class Pr2SimNode {
     pnh_.param("camera_width", w, 640);
     pnh_.param("camera_height", h, 480);
     pnh_.param("camera_noise", camera_noise_, true);
+    pnh_.param("camera_thread", camera_thread_, false);
     pnh_.param("seed", seed, 1);
     if (!((w == 640 && h == 480) || (w == 320 && h == 240))) throw std::runtime_error("camera: 640x480 or 320x240");
+    if (camera_thread_ && sim_time_)
+      throw std::runtime_error("'~camera_thread' is for the wall clock (no /use_sim_time)");
     cp.seed = static_cast<uint64_t>(seed);
     pnh_.param("depth_step_at_1m", cp.depth_step_at_1m, 0.0);
     if (!(cp.depth_step_at_1m >= 0 && cp.depth_step_at_1m < 0.1)) {
@@ -147,9 +154,21 @@ class Pr2SimNode {
     diag_.add("simulation", this, &Pr2SimNode::diagnoseSimulation);
     sim_stats_.start();
     diag_timer_ = reportOnWallClock(nh_, pnh_, diag_);
+    if (camera_thread_) render_thread_ = std::thread([this] { renderLoop(); });  // last: nothing throws after it
     ROS_INFO("pr2_sim: %s control, %s duster (l %.2f m, phi %.0f deg), camera %dx%d at %.0f Hz, %s",
              sp.control_mode.c_str(), g.tool_type.c_str(), g.l_tool, g.phi_tool * 180 / M_PI, w, h, cam_rate,
              sim_time_ ? (gate_ ? "simulated time in lock step" : "simulated time") : "wall time");
+  }
+
+  ~Pr2SimNode() {
+    if (render_thread_.joinable()) {
+      {
+        std::lock_guard<std::mutex> lock(frame_mutex_);
+        stop_rendering_ = true;
+      }
+      frame_cv_.notify_all();
+      render_thread_.join();
+    }
   }
 
   void run() {
@@ -380,6 +399,20 @@ class Pr2SimNode {
   }
 
   void publishCloud(const ros::Time& now) {
+    if (camera_thread_) {
+      // the scene as it is now, rendered beside the physics; a frame due while the last one is
+      // still being rendered is dropped, as a camera's driver drops what it cannot send
+      std::lock_guard<std::mutex> lock(frame_mutex_);
+      if (frame_pending_ || rendering_) {
+        ++frames_dropped_;
+        return;
+      }
+      frame_scene_ = sim_->scene();
+      frame_pose_ = sim_->cameraPose();
+      frame_pending_ = true;
+      frame_cv_.notify_one();
+      return;
+    }
     // lock step: frame k's noise whether or not frames went out before the detector subscribed
     if (gate_) camera_->seedFrame(static_cast<uint64_t>(std::llround(sim_->time() / cam_period_)));
     sim_->render(*camera_, image_, camera_noise_);
@@ -387,6 +420,31 @@ class Pr2SimNode {
     toCloud(image_, sim_->params().camera_frame, now, *c);
     cloud_pub_.publish(c);
     if (gate_) last_cloud_ = c;
+  }
+
+  // ~camera_thread: renders the frames publishCloud hands over, outside the simulation's lock, and
+  // stamps each when it is sent (a Kinect's driver stamps a frame on arrival, after its exposure).
+  void renderLoop() {
+    std::vector<Primitive> scene;
+    Eigen::Isometry3d pose;
+    while (true) {
+      {
+        std::unique_lock<std::mutex> lock(frame_mutex_);
+        frame_cv_.wait(lock, [this] { return frame_pending_ || stop_rendering_; });
+        if (stop_rendering_) return;
+        scene.swap(frame_scene_);
+        pose = frame_pose_;
+        frame_pending_ = false;
+        rendering_ = true;
+      }
+      camera_->render(scene, pose, image_, camera_noise_);
+      sensor_msgs::PointCloud2Ptr c = boost::make_shared<sensor_msgs::PointCloud2>();
+      toCloud(image_, sim_->params().camera_frame, ros::Time::now(), *c);
+      cloud_pub_.publish(c);
+      ++frames_sent_;
+      std::lock_guard<std::mutex> lock(frame_mutex_);
+      rendering_ = false;
+    }
   }
 
   // Lock step, paused: the state it stands at goes out again (the same messages: a joint state
@@ -488,6 +546,12 @@ class Pr2SimNode {
         [&](Status& s, double wall) {
           s.add("joint state rate [Hz]", static_cast<double>(js - diag_joint_states_) / wall);
           s.add("joint states published", js);
+          if (camera_thread_) {
+            const uint64_t sent = frames_sent_.load();
+            s.add("camera rate [Hz]", static_cast<double>(sent - diag_frames_) / wall);
+            s.add("camera frames dropped (rendering behind)", frames_dropped_.load());
+            diag_frames_ = sent;
+          }
           addLockStepValues(gate_.get(), s);
         });
     diag_joint_states_ = js;
@@ -656,7 +720,15 @@ class Pr2SimNode {
   std::unique_ptr<DepthCamera> camera_;
   DepthImage image_;
   std::mutex mutex_;
-  bool sim_time_ = false, paused_ = false, camera_noise_ = true;
+  bool sim_time_ = false, paused_ = false, camera_noise_ = true, camera_thread_ = false;
+  // ~camera_thread: the frame handed to the render thread (frame_mutex_), and the thread
+  std::mutex frame_mutex_;
+  std::condition_variable frame_cv_;
+  std::vector<Primitive> frame_scene_;
+  Eigen::Isometry3d frame_pose_ = Eigen::Isometry3d::Identity();
+  bool frame_pending_ = false, rendering_ = false, stop_rendering_ = false;
+  std::atomic<uint64_t> frames_sent_{0}, frames_dropped_{0};
+  std::thread render_thread_;
   int pending_steps_ = 0;
   double rtf_ = 1.0, js_period_ = 0.01, cam_period_ = 1.0 / 15, gt_period_ = 0.02, step_duration_ = 0.1;
   double clock_period_ = 0.001, next_clock_ = 0;
@@ -682,7 +754,7 @@ class Pr2SimNode {
   SimulationStats sim_stats_;
   std::atomic<uint64_t> clamped_{0}, holds_{0}, joint_states_sent_{0};
   // at the last report (the diagnostics' thread only)
-  uint64_t diag_joint_states_ = 0, diag_lock_step_timeouts_ = 0;
+  uint64_t diag_joint_states_ = 0, diag_lock_step_timeouts_ = 0, diag_frames_ = 0;
 };
 
 }  // namespace tbnpb_sim

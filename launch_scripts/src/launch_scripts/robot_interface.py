@@ -200,11 +200,12 @@ class Operator:
         req.header.stamp = rospy.Time.now()
         with self.cv:
             self.asked = label
+        answer = 'rosservice call %s' % rospy.resolve_name('~grasp_set')
         sys.stderr.write('\n[collect_data] ==== grasping state %d of %d: %s ====\n'
                          '[collect_data] %s%s.\n'
-                         '[collect_data] The arm holds still. Then %s (or call %s).\n' % (
+                         '[collect_data] The arm holds still. When the grasp is set: %s\n' % (
                              index, count, label, req.description[0].upper(), req.description[1:],
-                             'press Enter' if self.tty else 'answer', rospy.resolve_name('~grasp_set')))
+                             'press Enter (or %s)' % answer if self.tty else answer))
         sys.stderr.flush()
         self.pub.publish(req)
         with self.cv:
