@@ -7,7 +7,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-set(ROS_DEPS roscpp nodelet nodelet_topic_tools pluginlib dynamic_reconfigure diagnostic_updater sensor_msgs
+set(ROS_DEPS roscpp roslib nodelet nodelet_topic_tools pluginlib dynamic_reconfigure diagnostic_updater sensor_msgs
              geometry_msgs std_msgs visualization_msgs tf2 tf2_ros tf2_geometry_msgs pcl_conversions tbnpb_msgs)
 find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
 find_package(PCL REQUIRED COMPONENTS common filters segmentation search kdtree)
@@ -50,6 +50,15 @@ add_executable(synthetic_cloud_publisher src/ros/synthetic_cloud_publisher.cpp)
 target_link_libraries(synthetic_cloud_publisher tbnpb_perception_nodelets)
 target_compile_options(synthetic_cloud_publisher PRIVATE ${PERCEPTION_FLAGS})
 
+# The colour calibration for a real cloth: its core (no ROS) and `rosrun tbnpb_perception calibrate_color`.
+add_library(tbnpb_perception_calibration src/color_calibration.cpp)
+target_link_libraries(tbnpb_perception_calibration PUBLIC tbnpb_perception_core)
+target_compile_options(tbnpb_perception_calibration PRIVATE ${PERCEPTION_FLAGS})
+add_executable(tbnpb_perception_calibrate_color src/ros/calibrate_color_main.cpp)
+set_target_properties(tbnpb_perception_calibrate_color PROPERTIES OUTPUT_NAME calibrate_color)
+target_link_libraries(tbnpb_perception_calibrate_color tbnpb_perception_calibration tbnpb_perception_nodelets)
+target_compile_options(tbnpb_perception_calibrate_color PRIVATE ${PERCEPTION_FLAGS})
+
 # Benchmark: rosrun tbnpb_perception bench (one JSON line). The target is named for the package (CMake target
 # names are global to the workspace); the executable is plain `bench`.
 add_executable(tbnpb_perception_bench bench/bench.cpp)
@@ -58,6 +67,7 @@ target_link_libraries(tbnpb_perception_bench tbnpb_perception_core)
 target_compile_options(tbnpb_perception_bench PRIVATE ${PERCEPTION_FLAGS})
 
 install(TARGETS tbnpb_perception_core tbnpb_perception_nodelets synthetic_cloud_publisher tbnpb_perception_bench
+                tbnpb_perception_calibration tbnpb_perception_calibrate_color
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
@@ -71,6 +81,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(tbnpb_perception_core_test tbnpb_perception_core)
   target_compile_options(tbnpb_perception_core_test PRIVATE ${PERCEPTION_FLAGS})
 
+  catkin_add_gtest(tbnpb_perception_calibration_test test/calibration_test.cpp)
+  target_link_libraries(tbnpb_perception_calibration_test tbnpb_perception_calibration)
+  target_compile_options(tbnpb_perception_calibration_test PRIVATE ${PERCEPTION_FLAGS})
+  target_compile_definitions(tbnpb_perception_calibration_test PRIVATE
+                             TBNPB_PERCEPTION_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
   catkin_add_gtest(tbnpb_perception_bridge_test test/bridge_test.cpp)
   target_link_libraries(tbnpb_perception_bridge_test tbnpb_perception_nodelets)
   target_compile_options(tbnpb_perception_bridge_test PRIVATE ${PERCEPTION_FLAGS})
@@ -81,4 +97,6 @@ if(CATKIN_ENABLE_TESTING)
   # test/tool_tip_rate.test (the output rates) runs in launch_scripts/timing_tests
   add_rostest(test/tool_tip_perception.test DEPENDENCIES synthetic_cloud_publisher tbnpb_perception_nodelets)
   add_rostest(test/bad_input.test DEPENDENCIES tbnpb_perception_nodelets)
+  # calibrate_color on the simulator (tbnpb_sim's pr2_sim, a test dependency)
+  add_rostest(test/calibrate_color.test DEPENDENCIES tbnpb_perception_calibrate_color tbnpb_perception_nodelets)
 endif()

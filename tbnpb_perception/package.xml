@@ -9,6 +9,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>tbnpb_msgs</depend>
   <depend>roscpp</depend>
+  <depend>roslib</depend>  <!-- calibrate_color: the package's own parameter file -->
   <depend>nodelet</depend>
   <depend>nodelet_topic_tools</depend>
   <depend>pluginlib</depend>
@@ -31,6 +32,9 @@
   <test_depend>roslaunch</test_depend>
   <test_depend>rosgraph</test_depend>
   <test_depend>diagnostic_msgs</test_depend>
+  <test_depend>tbnpb_sim</test_depend>  <!-- calibrate_color.test: the simulator's camera and ground truth -->
+  <test_depend>python3-numpy</test_depend>
+  <test_depend>python3-yaml</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
