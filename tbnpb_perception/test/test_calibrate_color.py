@@ -113,8 +113,9 @@ class CalibrateColor(unittest.TestCase):
         self.assertTrue(all(0.0 <= fitted[k] <= 1.0 for k in COLOUR_KEYS[2:]), fitted)
         self.assertLess(fitted['s_min'], fitted['s_max'])
         self.assertLess(fitted['v_min'], fitted['v_max'])
-        # the simulator's cloth is red: its hue range wraps through 0
-        self.assertGreater(fitted['h_min'], fitted['h_max'], 'a red cloth\'s range does not wrap: %s' % fitted)
+        # the simulator's cloth is pink-red, about 342 deg (the shipped bounds: 340 .. 20)
+        centre = fitted['h_min'] + ((fitted['h_max'] - fitted['h_min']) % 360.0) / 2.0
+        self.assertLess(abs((centre - 342.0 + 180.0) % 360.0 - 180.0), 15.0, fitted)
         tips = self.tips_with(out, 8.0)
         self.assertGreaterEqual(len(tips), 10, 'the detector with the fitted file gave %d tips in 8 s' % len(tips))
         errors = [d for _, d in tips]

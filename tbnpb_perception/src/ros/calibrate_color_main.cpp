@@ -54,6 +54,8 @@ const char* kUsage =
     "  --hue-margin DEG        ... widened by these margins (10 deg, 0.1, 0.1)\n"
     "  --saturation-margin M\n"
     "  --value-margin M\n"
+    "  --hue-window DEG        the cloth's colour: the selected points within this of the commonest hue (20);\n"
+    "                          grey ones (below 0.15 saturation) and other colours are left out of the fit\n"
     "  --min-points N          fewer cloth points than this in all the frames together is an error (50)\n"
     "  --base FILE             the file the other parameters are taken from ($(rospack find\n"
     "                          tbnpb_perception)/config/tool_tip_perception.yaml)\n"
@@ -120,6 +122,8 @@ Args parse(int argc, char** argv) {
       a.calib.high_percentile = static_cast<float>(number(next(i, s), s));
     } else if (s == "--hue-margin") {
       a.calib.hue_margin = static_cast<float>(number(next(i, s), s));
+    } else if (s == "--hue-window") {
+      a.calib.hue_window = static_cast<float>(number(next(i, s), s));
     } else if (s == "--saturation-margin") {
       a.calib.saturation_margin = static_cast<float>(number(next(i, s), s));
     } else if (s == "--value-margin") {
@@ -195,6 +199,7 @@ int run(const Args& args) {
   struct Frame {
     sensor_msgs::PointCloud2::ConstPtr msg;
     Eigen::Vector3d centroid;  // of the selected points, cloud frame
+    std::size_t selected = 0;
   };
   std::vector<Frame> frames;
   std::vector<tp::Hsv> cloth, others;
@@ -267,12 +272,8 @@ int run(const Args& args) {
     }
     std::printf("  frame %zu: %zu cloth points\n", frames.size() + 1, selected.size());
     std::fflush(stdout);
-    if (!selected.empty())
-      frames.push_back(f);
-    else {
-      ++refused;
-      last_refusal = "no point selected in a frame";
-    }
+    f.selected = selected.size();
+    frames.push_back(f);  // (one without the cloth too: the fit says what is missing)
   }
   if (!ros::ok()) throw std::runtime_error("interrupted");
 
@@ -286,9 +287,11 @@ int run(const Args& args) {
   tp::DetectorParams dp;
   dp.filter.hsv = fit.range;
   tp::ToolTipDetector detector(dp);
-  int found = 0, near = 0;
+  int found = 0, near = 0, with_cloth = 0;
   double distance_sum = 0;
   for (const Frame& f : frames) {
+    if (f.selected == 0) continue;
+    ++with_cloth;
     tp::CloudView view;
     std::string why;
     if (!tp::makeView(*f.msg, &view, &why)) continue;
@@ -300,18 +303,23 @@ int run(const Args& args) {
     if (d < 0.05) ++near;
   }
 
-  std::printf("cloth points: %zu in %zu frames (%zu with a hue); background points sampled: %zu\n", cloth.size(),
-              frames.size(), fit.hue_points, others.size());
+  std::printf(
+      "selected: %zu points in %zu frames, %zu with a hue, %zu of the cloth's colour (within %.0f deg of the "
+      "commonest hue); background points sampled: %zu\n",
+      cloth.size(), frames.size(), fit.hue_points, fit.cloth_points, args.calib.hue_window, others.size());
   std::printf("fitted: hue %.1f .. %.1f deg%s (centre %.1f, percentiles %.1f deg apart, +- %.1f margin)\n",
               fit.range.h_min, fit.range.h_max, fit.wraps() ? " (wraps through 0)" : "", fit.hue_centre, fit.hue_spread,
               args.calib.hue_margin);
   std::printf("        saturation %.3f .. %.3f (percentiles %.3f .. %.3f), value %.3f .. %.3f (%.3f .. %.3f)\n",
               fit.range.s_min, fit.range.s_max, fit.s_low, fit.s_high, fit.range.v_min, fit.range.v_max, fit.v_low,
               fit.v_high);
-  std::printf("passing: %.1f%% of the cloth's points, %.2f%% of the background's\n", cloth_share, others_share);
-  std::printf("check: the detector found a tip in %d of %zu frames, %d within 5 cm of the cloth (mean %.1f mm)\n",
-              found, frames.size(), near, found ? 1e3 * distance_sum / found : 0.0);
-  const bool ok = 2 * near >= static_cast<int>(frames.size());
+  std::printf(
+      "passing: %zu of the selected points (%.1f%%; %.1f%% of the cloth's colour), %.2f%% of the background's\n",
+      cloth_pass, cloth_share, 100.0 * cloth_pass / std::max<std::size_t>(1, fit.cloth_points), others_share);
+  std::printf(
+      "check: the detector found a tip in %d of the %d frames with the cloth, %d within 5 cm of it (mean %.1f mm)\n",
+      found, with_cloth, near, found ? 1e3 * distance_sum / found : 0.0);
+  const bool ok = 2 * near >= with_cloth;
   if (!ok && !args.force) {
     throw std::runtime_error(
         "the fitted bounds do not pick the cloth out (the detector's tip is elsewhere in most frames: something "
@@ -322,14 +330,15 @@ int run(const Args& args) {
   std::strftime(when, sizeof(when), "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
   std::ostringstream header;
   header << "Colour bounds fitted by `rosrun tbnpb_perception calibrate_color` on " << when << "\n"
-         << "to " << cloth.size() << " points of the cloth in " << frames.size() << " frames of " << args.input << " ("
+         << "to the " << fit.cloth_points << " points of the cloth's colour among " << cloth.size() << " selected in "
+         << frames.size() << " frames of " << args.input << " ("
          << (args.have_point ? "within " + fmt("%.3f m of a point in ", args.radius) + args.frame
                              : std::string("the nearest cluster in the image's centre"))
          << "):\n"
          << fmt("the %.0fth .. %.0fth percentiles", args.calib.low_percentile, args.calib.high_percentile)
          << fmt(" widened by %.1f deg, %.2f, %.2f;", args.calib.hue_margin, args.calib.saturation_margin,
                 args.calib.value_margin)
-         << fmt(" passing %.1f%% of the cloth's points, %.2f%% of the rest.", cloth_share, others_share) << "\n"
+         << fmt(" passing %.1f%% of the selected points, %.2f%% of the rest.", cloth_share, others_share) << "\n"
          << "The other parameters are those of " << base_path << ".\n"
          << (ok ? "" : "The check failed (written with --force).\n");
   tp::writeFileAtomically(args.out, tp::calibratedYaml(base, fit.range, header.str()));
