@@ -16,6 +16,7 @@ import rospy
 import rostest
 import yaml
 from geometry_msgs.msg import PointStamped
+from std_msgs.msg import Int32
 
 COLOUR_KEYS = ('h_min', 'h_max', 's_min', 's_max', 'v_min', 'v_max')
 
@@ -37,8 +38,10 @@ class CalibrateColor(unittest.TestCase):
         cls.lock = threading.Lock()
         cls.truth = None
         cls.tips = []
+        cls.frames_seen = 0  # by the detector: its cluster count, one a frame
         rospy.Subscriber('/tbnpb_sim/ground_truth/tool_tip', PointStamped, cls.on_truth)
         rospy.Subscriber('/tool_tip/measured', PointStamped, cls.on_tip)
+        rospy.Subscriber('/tool_tip/detector/cluster_num', Int32, cls.on_cluster_num)
         deadline = time.time() + cls.timeout
         while cls.truth is None and time.time() < deadline:
             time.sleep(0.05)
@@ -58,6 +61,11 @@ class CalibrateColor(unittest.TestCase):
         with cls.lock:
             cls.tips.append(msg)
 
+    @classmethod
+    def on_cluster_num(cls, msg):
+        with cls.lock:
+            cls.frames_seen += 1
+
     def calibrate(self, out, args):
         return subprocess.run([self.tool, '--out', out, '--frames', str(self.frames)] + args, stdout=subprocess.PIPE,
                               stderr=subprocess.PIPE, universal_newlines=True, timeout=self.timeout + 60)
@@ -71,9 +79,10 @@ class CalibrateColor(unittest.TestCase):
 
     def tips_with(self, params, seconds):
         """The perception launch file run with a parameter file: the tips of `seconds`, each with its distance
-        to the ground truth."""
+        to the ground truth (and a check that the detector ran on the frames meanwhile)."""
         with self.lock:
             del self.tips[:]
+            type(self).frames_seen = 0
         launch = subprocess.Popen(['roslaunch', 'tbnpb_perception', 'tool_tip_perception.launch', 'params:=' + params,
                                    'surface_offset:=%g' % self.surface_offset],
                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -89,7 +98,8 @@ class CalibrateColor(unittest.TestCase):
                 launch.kill()
                 launch.wait()
         with self.lock:
-            tips, truth = list(self.tips), self.truth
+            tips, truth, frames = list(self.tips), self.truth, type(self).frames_seen
+        self.assertGreaterEqual(frames, 10, 'the detector processed %d frames in %g s' % (frames, seconds))
         true = np.array([truth.point.x, truth.point.y, truth.point.z])
         return [(m, float(np.linalg.norm(np.array([m.point.x, m.point.y, m.point.z]) - true))) for m in tips]
 
