@@ -7,7 +7,7 @@ catkin_package()
 
 catkin_install_python(PROGRAMS scripts/arm_motion scripts/collect_data scripts/demo_recorder scripts/duster_task
                       scripts/experiment scripts/leave_one_grasp_out scripts/real_sources scripts/same_seed scripts/merge_samples scripts/rviz_screenshot
-                      scripts/state_display scripts/test_operator
+                      scripts/state_display scripts/test_operator scripts/robot_workflow
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/musashi_bench DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch rviz config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

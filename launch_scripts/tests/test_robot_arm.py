@@ -77,7 +77,8 @@ class AtRest(unittest.TestCase):
 
     def test_arm_then_tip(self):
         command = [0.0] * 7
-        rest = robot_arm.RestTest(ARM, command, tolerance=0.02, rest_velocity=0.02, frames=3, spread=0.003)
+        rest = robot_arm.RestTest(ARM, command, tolerance=0.02, rest_velocity=0.02, frames=3, spread=0.003,
+                                  window=0.1)
         self.assertFalse(rest.joint_state(1.0, [0.05] + [0.0] * 6, [0.0] * 7))  # not there yet
         self.assertIsNone(rest.tip(1.0, (1, 0, 0)))  # a tip before rest does not count
         self.assertFalse(rest.joint_state(1.1, [0.0] * 7, [0.1] + [0.0] * 6))  # there, too fast
@@ -87,12 +88,27 @@ class AtRest(unittest.TestCase):
         self.assertIsNone(rest.tip(1.28, (1.01, 0, 0)))  # swinging: 1 cm
         self.assertIsNone(rest.tip(1.31, (1.0, 0, 0)))
         self.assertIsNone(rest.tip(1.34, (1.001, 0, 0)))  # the 1 cm frame is still in the window
-        steady = rest.tip(1.37, (1.0, 0, 0))
+        self.assertIsNone(rest.tip(1.37, (1.0, 0, 0)))
+        self.assertIsNone(rest.tip(1.40, (1.0, 0, 0)))  # the window (1.30-1.40) reaches back to 1.28's frame
+        steady = rest.tip(1.43, (1.0, 0, 0))  # 1.31 .. 1.43
         self.assertIsNotNone(steady)
-        self.assertAlmostEqual(steady[0], 1.000333, places=5)
+        self.assertAlmostEqual(steady[0], 1.0002, places=5)
         # moving again starts over
-        self.assertFalse(rest.joint_state(1.4, [0.1] * 7, [0.0] * 7))
-        self.assertIsNone(rest.tip(1.41, (1.0, 0, 0)))
+        self.assertFalse(rest.joint_state(1.5, [0.1] * 7, [0.0] * 7))
+        self.assertIsNone(rest.tip(1.51, (1.0, 0, 0)))
+
+    def test_a_swings_turning_point_is_not_rest(self):
+        # the cloth as a 0.9 s pendulum with 2 cm of amplitude, seen at 30 Hz: a few frames about a
+        # turning point lie within 3 mm, the default window of 0.6 s never does
+        rest = robot_arm.RestTest(ARM, [0.0] * 7)
+        rest.joint_state(0.0, [0.0] * 7, [0.0] * 7)
+        for k in range(1, 90):
+            t = k / 30.0
+            self.assertIsNone(rest.tip(t, (0.02 * math.cos(2 * math.pi * t / 0.9), 0, 0)), t)
+        few = robot_arm.RestTest(ARM, [0.0] * 7, frames=3, window=0.05)
+        few.joint_state(0.0, [0.0] * 7, [0.0] * 7)
+        found = [few.tip(k / 30.0, (0.02 * math.cos(2 * math.pi * (k / 30.0) / 0.9), 0, 0)) for k in range(1, 40)]
+        self.assertTrue(any(f is not None for f in found), 'a short window takes a turning point for rest')
 
     def test_bad_settings_are_refused(self):
         with self.assertRaises(ValueError):

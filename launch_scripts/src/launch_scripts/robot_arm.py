@@ -93,17 +93,19 @@ class RestTest:
     """When the arm has arrived and rests, and the tool tip has come to rest after it.
 
     arrived: every joint within `tolerance` [rad] of the command (continuous joints the shortest way)
-    and slower than `rest_velocity` [rad/s]. The tip is steady once `frames` perceived tips stamped
-    after the arm came to rest all lie within `spread` [m] of their mean (the cloth has stopped
-    swinging); a frame farther than that starts the window again.
+    and slower than `rest_velocity` [rad/s]. The tip is steady once the perceived tips stamped
+    after the arm came to rest span `window` seconds (at least `frames` of them) and all of that
+    last `window` lie within `spread` [m] of their mean. The window must outlast half a swing of
+    the cloth (a 0.2 m pendulum swings with a period of 0.9 s), or a swing's turning point, where
+    the cloth stands still for a moment, would pass for rest.
     """
 
-    def __init__(self, joints, command, tolerance=0.02, rest_velocity=0.02, frames=5, spread=0.003):
-        if frames < 2 or spread <= 0 or tolerance <= 0 or rest_velocity <= 0:
-            raise ValueError('need frames >= 2, spread > 0, tolerance > 0 and rest_velocity > 0')
+    def __init__(self, joints, command, tolerance=0.02, rest_velocity=0.02, frames=5, spread=0.003, window=0.6):
+        if frames < 2 or spread <= 0 or tolerance <= 0 or rest_velocity <= 0 or window <= 0:
+            raise ValueError('need frames >= 2, spread > 0, tolerance > 0, rest_velocity > 0 and window > 0')
         self.joints, self.command = joints, list(command)
         self.tolerance, self.rest_velocity = tolerance, rest_velocity
-        self.frames, self.spread = frames, spread
+        self.frames, self.spread, self.window = frames, spread, window
         self.rest_since = None  # stamp of the first joint state at rest [s]
         self.tips = []  # (stamp, xyz) after rest_since
 
@@ -123,11 +125,13 @@ class RestTest:
         """A perceived tip; returns the steady tip (the window's mean) once it is steady, else None."""
         if self.rest_since is None or stamp < self.rest_since:
             return None
-        self.tips.append(np.asarray(xyz, dtype=float))
-        del self.tips[:-self.frames]
-        if len(self.tips) < self.frames:
+        self.tips.append((stamp, np.asarray(xyz, dtype=float)))
+        # keep the tips of the last window, and the one just before it (the window is spanned)
+        while len(self.tips) > 1 and self.tips[1][0] <= stamp - self.window:
+            self.tips.pop(0)
+        if stamp - self.tips[0][0] < self.window or len(self.tips) < self.frames:
             return None
-        window = np.array(self.tips)
+        window = np.array([x for _, x in self.tips])
         mean = window.mean(axis=0)
         if np.max(np.linalg.norm(window - mean, axis=1)) > self.spread:
             return None
