@@ -8,12 +8,14 @@ goes out only once both nodes have acknowledged the last one on /lock_step/ack (
 /tbnpb/lock_step), and their outputs have come. The test writes the bag itself (rosbag's Python
 API), each input stamped in the bag with the time it was published, each output with the time it
 came: the order the nodes saw, which `rosbag record` cannot promise for messages on two topics that
-come within a millisecond of each other."""
+come within a millisecond of each other. `rosbag record` records the same run beside it (test_4):
+with the acknowledgements between the messages its order is the nodes' too."""
 import csv
 import json
 import math
 import os
 import shutil
+import signal
 import subprocess
 import tempfile
 import threading
@@ -21,6 +23,7 @@ import time
 import unittest
 
 import rosbag
+import rosgraph
 import roslib.packages
 import rospkg
 import rospy
@@ -37,6 +40,9 @@ NODES = {'/tbnpb/learning': '/tbnpb', '/tbnpb_gn/learning': '/tbnpb_gn'}
 MAX_TIP_AGE = 3600.0  # [s] the nodes' and the replay's: the made-up stamps are never stale ...
 STALE_AGE = 7200.0  # [s] ... but for one tip this old
 STEP = 0.25  # [s] between the stream's joint states
+RECORDER = 'replay_test_record'
+RECORDED = ['/joint_states', '/tool_tip/measured', '/tbnpb/grasping_state', '/tbnpb/estimated_tool_tip',
+            '/tbnpb_gn/grasping_state', '/tbnpb_gn/estimated_tool_tip']
 
 
 def load_samples(path):
@@ -81,18 +87,39 @@ class Replay(unittest.TestCase):
         cls.joint_names = list(rospy.ServiceProxy('/tbnpb/learning/get_model_info', GetModelInfo)().joint_names)
         cls.js_pub = rospy.Publisher('/joint_states', JointState, queue_size=100)
         cls.tip_pub = rospy.Publisher('/tool_tip/measured', PointStamped, queue_size=100)
-        deadline = time.time() + TIMEOUT
-        while time.time() < deadline and (cls.js_pub.get_num_connections() < 2 or
-                                          cls.tip_pub.get_num_connections() < 2 or
-                                          not all(cls.states.values())):
-            time.sleep(0.05)
-        assert cls.js_pub.get_num_connections() >= 2 and cls.tip_pub.get_num_connections() >= 2, \
-            'the two learning nodes do not subscribe to /joint_states and /tool_tip/measured'
-        assert all(cls.states.values()), 'no latched grasping state from %s' % cls.states
-        cls.record_stream()
+        # and `rosbag record`, as on a robot, beside the test's own bag
+        cls.recorded_path = os.path.join(cls.tmp, 'recorded.bag')
+        recorder = subprocess.Popen(['rosbag', 'record', '-O', cls.recorded_path] + RECORDED +
+                                    ['__name:=' + RECORDER], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            deadline = time.time() + TIMEOUT
+            while time.time() < deadline and (cls.js_pub.get_num_connections() < 2 or
+                                              cls.tip_pub.get_num_connections() < 2 or
+                                              not all(cls.states.values()) or not cls.recording()):
+                time.sleep(0.05)
+            assert cls.js_pub.get_num_connections() >= 2 and cls.tip_pub.get_num_connections() >= 2, \
+                'the two learning nodes do not subscribe to /joint_states and /tool_tip/measured'
+            assert all(cls.states.values()), 'no latched grasping state from %s' % cls.states
+            assert cls.recording(), 'rosbag record does not subscribe to %s' % RECORDED
+            time.sleep(0.5)  # (record's connections to the publishers: the master knows of them first)
+            cls.record_stream()
+        finally:
+            recorder.send_signal(signal.SIGINT)
+            try:
+                recorder.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                recorder.kill()
+                recorder.wait()
         with cls.lock:
             cls.bag.close()
             cls.bag = None
+
+    @classmethod
+    def recording(cls):
+        """Whether rosbag record subscribes to every topic it is to record (the master's word)."""
+        _, subscribers, _ = rosgraph.Master('/test_replay').getSystemState()
+        subscribed = {topic for topic, nodes in subscribers if '/' + RECORDER in nodes}
+        return set(RECORDED) <= subscribed
 
     @classmethod
     def tearDownClass(cls):
@@ -193,15 +220,15 @@ class Replay(unittest.TestCase):
                 cls.joint_state(t + rospy.Duration(0.15), [v + 0.01 for v in u])
                 cls.tip(t + rospy.Duration(0.16), x)
 
-    def run_replay(self, args, out):
-        cmd = [self.replay_bin, self.bag_path, '--model', self.model_path, '--params', self.params,
+    def run_replay(self, args, out, bag=None):
+        cmd = [self.replay_bin, bag or self.bag_path, '--model', self.model_path, '--params', self.params,
                '--max_tip_age', str(MAX_TIP_AGE), '--out', out] + args
         return subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True,
                               timeout=120)
 
-    def check_node(self, ns, args):
-        out = os.path.join(self.tmp, ns.strip('/'))
-        r = self.run_replay(args, out)
+    def check_node(self, ns, args, bag=None):
+        out = os.path.join(self.tmp, ns.strip('/') + ('_recorded' if bag else ''))
+        r = self.run_replay(args, out, bag)
         self.assertEqual(r.returncode, 0, 'replay failed:\n%s\n%s' % (r.stdout, r.stderr))
         rospy.loginfo('replay for %s:\n%s', ns, r.stdout)
         self.assertIn('per recorded minute', r.stdout)
@@ -267,6 +294,15 @@ class Replay(unittest.TestCase):
         self.assertNotIn('Traceback', r.stderr)
         self.assertFalse(os.path.exists(out) and os.listdir(out), 'files written: %s' % (
             os.listdir(out) if os.path.exists(out) else None))
+
+    def test_4_a_bag_of_rosbag_record(self):
+        # the same run as `rosbag record` saw it: its receipt times for the nodes' clock, its order (each input
+        # went out only after both nodes had taken the last, so no two came within the transport's delay)
+        self.assertTrue(os.path.exists(self.recorded_path), 'rosbag record left no bag')
+        for ns, args in (('/tbnpb', ['--initial_label', 'l500_phi0']),
+                         ('/tbnpb_gn', ['--mode', 'gauss_newton', '--change_detection', 'true', '--initial-from-bag',
+                                        '--state-topic', '/tbnpb_gn/grasping_state'])):
+            self.check_node(ns, args, bag=self.recorded_path)
 
     def test_3_bad_input_is_refused_with_the_reason(self):
         self.assert_refused([], bag=os.path.join(self.tmp, 'none.bag'), message='cannot read the bag')
