@@ -244,10 +244,12 @@ class Replay(unittest.TestCase):
         self.assertGreaterEqual(len(states), 10, 'the stream collected too few samples')
         self.assertEqual([row['stamp'] for row in collected], [stamp_text(s.header.stamp) for s in states])
         changes = 0
+        largest = {'p': 0.0, 'estimate': 0.0}
         for row, s in zip(collected, states):
             p = [float(row['p%d' % i]) for i in range(dim_p)]
-            self.assertLess(max(abs(a - b) for a, b in zip(p, s.p)), TOLERANCE,
-                            'p at %s: replay %s, node %s' % (row['stamp'], p, list(s.p)))
+            d = max(abs(a - b) for a, b in zip(p, s.p))
+            largest['p'] = max(largest['p'], d)
+            self.assertLess(d, TOLERANCE, 'p at %s: replay %s, node %s' % (row['stamp'], p, list(s.p)))
             self.assertEqual(int(row['update_count']), s.update_count, row['stamp'])
             self.assertEqual(int(row['buffered_samples']), s.buffered_samples, row['stamp'])
             self.assertEqual(int(row['samples_collected']), s.samples_collected, row['stamp'])
@@ -260,7 +262,11 @@ class Replay(unittest.TestCase):
         self.assertEqual([e['stamp'] for e in est], [stamp_text(m.header.stamp) for m in estimates])
         for e, m in zip(est, estimates):
             d = max(abs(float(e['x']) - m.point.x), abs(float(e['y']) - m.point.y), abs(float(e['z']) - m.point.z))
+            largest['estimate'] = max(largest['estimate'], d)
             self.assertLess(d, TOLERANCE, 'estimate at %s: %s against the node\'s %s' % (e['stamp'], e, m.point))
+        rospy.loginfo('replay of %s (%s): %d samples, %d estimates; largest differences from the node: p %.3g, '
+                      'estimate %.3g m', ns, bag or self.bag_path, len(states), len(estimates), largest['p'],
+                      largest['estimate'])
         with open(os.path.join(out, 'summary.json')) as f:
             summary = json.load(f)
         # the refusals the stream was made with, each once
