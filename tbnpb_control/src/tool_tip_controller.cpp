@@ -375,8 +375,10 @@ std::string ToolTipController::inputFaultNow(bool lock_step, bool needs_p, bool 
   InputState in;
   in.motors_halted = motors && motors_halted_;
   InputLimits limits = input_limits_;
-  if (lock_step) {
-    limits.joint_state_timeout = limits.grasping_state_timeout = 0;  // not on the wall clock in lock step
+  // In a lock-step graph (/tbnpb/lock_step) the simulator stands while the nodes work (a goal
+  // stamped or not): a wall-clock age says nothing there.
+  if (lock_step || joint_state_ack_.enabled()) {
+    limits.joint_state_timeout = limits.grasping_state_timeout = 0;
   } else {
     in.joint_state_age = wallAge(last_joint_state_wall_);
     in.grasping_state_age = have_p_ ? wallAge(last_grasping_state_wall_) : -1.0;

@@ -80,8 +80,8 @@ class ToolTipController {
   void onTarget(const geometry_msgs::PointStamped::ConstPtr& msg);
   void onMotorsHalted(const std_msgs::Bool::ConstPtr& msg);
   // Empty when the inputs let the arm move (fresh joint states, and p with needs_p, the motors not
-  // halted with `motors`); else why not. In lock step the wall-clock ages are not checked (the
-  // simulator stands while the nodes work).
+  // halted with `motors`); else why not. In lock step (the goal's, or the graph's: /tbnpb/lock_step)
+  // the wall-clock ages are not checked (the simulator stands while the nodes work).
   std::string inputFaultNow(bool lock_step, bool needs_p, bool motors);
   // Sends the hold: the current posture as a one-point trajectory ending at rest in
   // ~hold_duration (an empty trajectory, a PR2 controller's stop, unless posture_known), so that
