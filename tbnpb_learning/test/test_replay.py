@@ -40,6 +40,8 @@ NODES = {'/tbnpb/learning': '/tbnpb', '/tbnpb_gn/learning': '/tbnpb_gn'}
 MAX_TIP_AGE = 3600.0  # [s] the nodes' and the replay's: the made-up stamps are never stale ...
 STALE_AGE = 7200.0  # [s] ... but for one tip this old
 STEP = 0.25  # [s] between the stream's joint states
+CONTINUOUS = ['r_forearm_roll_joint', 'r_wrist_roll_joint']  # the /tbnpb node's ~continuous_joints (replay.test)
+CONTINUOUS_ARG = ['--continuous_joints', '[%s]' % ', '.join(CONTINUOUS)]
 RECORDER = 'replay_test_record'
 RECORDED = ['/joint_states', '/tool_tip/measured', '/tbnpb/grasping_state', '/tbnpb/estimated_tool_tip',
             '/tbnpb_gn/grasping_state', '/tbnpb_gn/estimated_tool_tip']
@@ -196,8 +198,13 @@ class Replay(unittest.TestCase):
         now = rospy.Time.now()
         base = now - rospy.Duration(1800.0)
         cls.tip(now - rospy.Duration(STALE_AGE), stream[0][2])  # refused: stale
+        turns = [cls.joint_names.index(j) for j in CONTINUOUS]
         for k, (_, u, x) in enumerate(stream):
             t = base + rospy.Duration(k * STEP)
+            if k % 4 == 1:  # a real PR2's continuous joints, whole turns away from the trained range
+                u = list(u)
+                u[turns[0]] += 2 * math.pi
+                u[turns[1]] -= 4 * math.pi
             cls.joint_state(t, u)
             if k % 3 == 0:  # 60 ms later: throttled (10 Hz by the stamps), nearer to no tip
                 cls.joint_state(t + rospy.Duration(0.06), [v + 0.002 for v in u])
@@ -280,7 +287,7 @@ class Replay(unittest.TestCase):
         return summary, states
 
     def test_1_paper_updater(self):
-        summary, states = self.check_node('/tbnpb', ['--initial_label', 'l500_phi0'])
+        summary, states = self.check_node('/tbnpb', ['--initial_label', 'l500_phi0'] + CONTINUOUS_ARG)
         self.assertEqual(states[-1].update_mode, 'p')
 
     def test_2_gauss_newton_with_change_detection(self):
@@ -305,10 +312,23 @@ class Replay(unittest.TestCase):
         # the same run as `rosbag record` saw it: its receipt times for the nodes' clock, its order (each input
         # went out only after both nodes had taken the last, so no two came within the transport's delay)
         self.assertTrue(os.path.exists(self.recorded_path), 'rosbag record left no bag')
-        for ns, args in (('/tbnpb', ['--initial_label', 'l500_phi0']),
+        for ns, args in (('/tbnpb', ['--initial_label', 'l500_phi0'] + CONTINUOUS_ARG),
                          ('/tbnpb_gn', ['--mode', 'gauss_newton', '--change_detection', 'true', '--initial-from-bag',
                                         '--state-topic', '/tbnpb_gn/grasping_state'])):
             self.check_node(ns, args, bag=self.recorded_path)
+
+    def test_5_the_wrap_matters(self):
+        # without the node's continuous joints the replay takes the unwrapped angles: other estimates
+        out = os.path.join(self.tmp, 'unwrapped')
+        r = self.run_replay(['--initial_label', 'l500_phi0'], out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        est = read_csv(os.path.join(out, 'estimates.csv'))
+        with self.lock:
+            node = list(self.estimates['/tbnpb'])
+        self.assertEqual(len(est), len(node))
+        worst = max(max(abs(float(e['x']) - m.point.x), abs(float(e['y']) - m.point.y), abs(float(e['z']) - m.point.z))
+                    for e, m in zip(est, node))
+        self.assertGreater(worst, 1e-3, 'the unwrapped angles gave the node\'s estimates: the stream tests no wrap')
 
     def test_3_bad_input_is_refused_with_the_reason(self):
         self.assert_refused([], bag=os.path.join(self.tmp, 'none.bag'), message='cannot read the bag')
