@@ -389,8 +389,9 @@ class Controller(unittest.TestCase):
         self.assertIn('tip speed', text)
 
     def test_10_plans_within_the_soft_limits(self):
-        # the model's tip at a posture with the elbow beyond its soft limit (-0.15 rad; hard 0): the
-        # plan that reaches it with the hard limits lies beyond the soft one; the plan keeps to it
+        # the optimum at a posture with the elbow beyond its soft limit (-0.15 rad; hard 0): the
+        # model's tip there, and a heavy pull to that posture (near_reference); with the hard limits
+        # the plan goes there, with the soft ones (the default) it stops at the soft limit
         joints = urdf_joints(rospy.get_param('/robot_description'))
         elbow = joints['r_elbow_flex_joint']
         self.assertLess(elbow.soft_upper, elbow.upper - 0.1, 'robot_description has no soft limit on the elbow')
@@ -399,8 +400,9 @@ class Controller(unittest.TestCase):
         offsets = [0.0] * len(u0)
         offsets[i] = -0.03 - u0[i]
         target = self.reachable_target(offsets)
-        state, res, text = self.run_goal(self.goal(target, iterations=30))
-        self.assertIn(state, (actionlib.GoalStatus.SUCCEEDED, actionlib.GoalStatus.ABORTED), text)
+        ref = [a + b for a, b in zip(u0, offsets)]
+        state, res, text = self.run_goal(self.goal(target, constraint='near_reference', reference_command=ref,
+                                                   alpha=2.0, iterations=30))
         self.assertIn(res.error_code, (ReachToolTipResult.SUCCESS, ReachToolTipResult.UNREACHABLE), text)
         self.assertEqual(len(res.command), len(u0))
         for name, q in zip(res.joint_names, res.command):
@@ -410,6 +412,8 @@ class Controller(unittest.TestCase):
                     name, q, (j.soft_lower, j.soft_upper)))
                 self.assertLessEqual(q, j.soft_upper + 1e-9, '%s at %.4f, soft limits %r' % (
                     name, q, (j.soft_lower, j.soft_upper)))
+        # (and the soft limit is what stopped it: the elbow at it, not short of it)
+        self.assertGreater(res.command[i], elbow.soft_upper - 0.02, 'the elbow stopped at %.3f' % res.command[i])
 
     def set_halted(self, halted):
         self.halted_pub.publish(Bool(data=halted))
