@@ -46,6 +46,8 @@
     <arg name="initial_label" value="$(arg initial_label)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="change_detection" value="$(arg change_detection)"/>
+    <!-- the PR2 reports its roll joints unwrapped (the controller wraps them too) -->
+    <arg name="continuous_joints" value="[r_forearm_roll_joint, r_wrist_roll_joint]"/>
     <arg name="output" value="$(arg output)"/>
   </include>
   <include file="$(find tbnpb_control)/launch/tool_tip_controller.launch">

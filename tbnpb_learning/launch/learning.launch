@@ -12,6 +12,8 @@
   <arg name="mode" default="p"
        doc="p: update the grasping state by momentum SGD (the method); W: update the weights (baseline); gauss_newton: fit p"/>
   <arg name="change_detection" default="false" doc="drop the old grasp's samples when a grasp change is detected"/>
+  <arg name="continuous_joints" default="[]"
+       doc="YAML list of u's continuous joints, wrapped to within pi of the model's training mean (a real PR2 reports r_forearm_roll_joint and r_wrist_roll_joint unwrapped)"/>
   <arg name="output" default="log"/>
 
   <node ns="tbnpb" pkg="tbnpb_learning" type="tbnpb_learning_node" name="learning" output="$(arg output)">
@@ -23,6 +25,7 @@
     <param name="mode" value="$(arg mode)"/>
     <rosparam file="$(find tbnpb_learning)/config/updater.yaml" command="load"/>
     <param name="change_detection" value="$(arg change_detection)"/>
+    <rosparam param="continuous_joints" subst_value="true">$(arg continuous_joints)</rosparam>
     <remap from="joint_states" to="$(arg joint_states)"/>
     <remap from="command" to="$(arg command)"/>
     <remap from="tool_tip/measured" to="$(arg measured_tip)"/>
