@@ -1,5 +1,6 @@
 # A physical grasp of the simulated tool (tbnpb_sim). Ground truth, on
-# /tbnpb_sim/ground_truth/grasp_state: for evaluation by tests and experiment scripts only;
+# /tbnpb_sim/ground_truth/grasp_state (/simulator/tbnpb_sim/ground_truth/grasp_state behind the
+# robot interface): for evaluation by tests and experiment scripts only;
 # the method itself never reads it.
 #
 # header.stamp    simulation time of the state.

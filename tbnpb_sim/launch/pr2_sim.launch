@@ -9,7 +9,7 @@
        ground truth and markers go under /simulator/ (e.g. /simulator/pr2_sim/set_grasp_state,
        /simulator/tbnpb_sim/ground_truth/tool_tip), which no node of the stack is told about:
        only the scoring and the test operator use them. -->
-  <arg name="interface" default="sim" doc="sim (the simulator's services under /pr2_sim) or robot (a real PR2's interface only)"/>
+  <arg name="interface" default="simulator" doc="simulator (its services under /pr2_sim) or robot (a real PR2's interface only)"/>
   <arg name="robot" value="$(eval interface == 'robot')"/>
   <arg name="use_sim_time" default="false" doc="publish /clock and run on simulated time (not with interface:=robot)"/>
   <arg name="real_time_factor" default="1.0" doc="0 = as fast as possible (needs use_sim_time)"/>
