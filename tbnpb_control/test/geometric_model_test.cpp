@@ -120,6 +120,30 @@ TEST(GeometricModel, IkReachesTargetsWithinLimits) {
   EXPECT_GE(reached, 18) << reached << " of 20 within 1 mm";
 }
 
+TEST(GeometricModel, IkKeepsToTheLimitsItIsGiven) {
+  // the controller's soft limits: the elbow at most -0.15 rad (its hard limit 0); a target whose
+  // posture has the elbow at -0.03, solved from that very posture: with the URDF's limits the IK
+  // stays there, with the soft ones it keeps within them
+  RigidTool tool;
+  tool.phi_tool = 0.5236;
+  VectorD centre(7);
+  centre << 0.08, 0.114, 0.629, -0.341, -0.757, -1.755, 0.041;
+  GeometricModel m = pr2();
+  VectorD lower = m.lower(), upper = m.upper();
+  upper[3] = -0.15;
+  m.setLimits(lower, upper);
+  EXPECT_EQ(m.upper()[3], -0.15);
+  VectorD ut = centre;
+  ut[3] = -0.03;
+  const IkResult free = pr2().solve(ut, pr2().tip(ut, tool), tool);
+  EXPECT_GT(free.u[3], -0.15) << "with the URDF's limits the IK goes beyond -0.15 (or the case shows nothing)";
+  const IkResult r = m.solve(ut, m.tip(ut, tool), tool);
+  EXPECT_LE(r.u[3], -0.15);
+  EXPECT_TRUE((r.u.array() >= lower.array()).all() && (r.u.array() <= upper.array()).all());
+  EXPECT_THROW(m.setLimits(lower.head(6), upper.head(6)), std::invalid_argument);
+  EXPECT_THROW(m.setLimits(upper, lower), std::invalid_argument);
+}
+
 TEST(GeometricModel, MusashiForwardKinematics) {
   const GeometricModel& m = musashi();
   EXPECT_EQ(m.dimU(), 5);
