@@ -855,7 +855,13 @@ void ToolTipController::onStream(const ros::TimerEvent&) {
     if (!enable_streaming_ || !have_stream_target_ || !have_u_ || !have_p_ || server_->isActive()) return;
     // a target no longer streamed is dropped: it must not pull the arm back after a goal
     if ((ros::Time::now() - stream_target_received_).toSec() > target_timeout_) return;
-    if (failures_.tripped()) return;
+    if (failures_.tripped()) {
+      ROS_WARN_THROTTLE(10.0,
+                        "tool_tip_controller: streamed target not tracked: %d executed goals in a row failed "
+                        "(call ~reset_failures)",
+                        failures_.consecutive());
+      return;
+    }
     target = stream_target_;
     model = model_;
     u_cur = u_cur_;
