@@ -64,6 +64,10 @@
       <arg name="tool_frame" value="l_hand_tool_frame"/>
       <arg name="refine" value="true"/>
       <arg name="iterations" value="30"/>
+      <!-- the MusashiLarm's tip box and head camera (musashi_graph.launch) -->
+      <arg name="workspace_min" value="[0.4, -0.3, -0.7]"/>
+      <arg name="workspace_max" value="[1.4, 0.9, 0.5]"/>
+      <arg name="keep_out_frame" value="head_camera_link"/>
     </include>
   </group>
   <node pkg="launch_scripts" type="collect_data" name="collect_data" required="true" output="screen">

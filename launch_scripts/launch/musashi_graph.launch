@@ -102,6 +102,10 @@
     <!-- the baseline knows u only, as TBNPB does: the springy wrist is taken straight -->
     <arg name="geometric_fixed_joints"
          value="$(eval '{l_wrist_r_joint: 0.0, l_wrist_p_joint: 0.0}' if controller_mode == 'geometric' else '{}')"/>
+    <!-- the MusashiLarm's tip box in base_link and its head camera (the defaults are the PR2's) -->
+    <arg name="workspace_min" value="[0.4, -0.3, -0.7]"/>
+    <arg name="workspace_max" value="[1.4, 0.9, 0.5]"/>
+    <arg name="keep_out_frame" value="head_camera_link"/>
     <arg name="output" value="$(arg output)"/>
   </include>
 </launch>

@@ -92,7 +92,7 @@ class AtRest(unittest.TestCase):
         self.assertIsNone(rest.tip(1.40, (1.0, 0, 0)))  # the window (1.30-1.40) reaches back to 1.28's frame
         steady = rest.tip(1.43, (1.0, 0, 0))  # 1.31 .. 1.43
         self.assertIsNotNone(steady)
-        self.assertAlmostEqual(steady[0], 1.0002, places=5)
+        self.assertAlmostEqual(steady[0], 1.0002, places=5)  # (3 frames are fewer than the window holds)
         # moving again starts over
         self.assertFalse(rest.joint_state(1.5, [0.1] * 7, [0.0] * 7))
         self.assertIsNone(rest.tip(1.51, (1.0, 0, 0)))
@@ -109,6 +109,14 @@ class AtRest(unittest.TestCase):
         few.joint_state(0.0, [0.0] * 7, [0.0] * 7)
         found = [few.tip(k / 30.0, (0.02 * math.cos(2 * math.pi * (k / 30.0) / 0.9), 0, 0)) for k in range(1, 40)]
         self.assertTrue(any(f is not None for f in found), 'a short window takes a turning point for rest')
+
+    def test_a_slow_camera_needs_its_frames_not_only_the_window(self):
+        # at 3 Hz a 0.6 s window holds 2 or 3 frames: 5 frames (1.33 s) must lie within the spread
+        rest = robot_arm.RestTest(ARM, [0.0] * 7, frames=5, window=0.6, spread=0.003)
+        rest.joint_state(0.0, [0.0] * 7, [0.0] * 7)
+        xs = [0.0, 0.02, 0.0, 0.0, 0.0, 0.0, 0.0]  # a swing in the second frame
+        out = [rest.tip(k / 3.0, (x, 0, 0)) for k, x in enumerate(xs, start=1)]
+        self.assertEqual([o is not None for o in out], [False] * 6 + [True])
 
     def test_bad_settings_are_refused(self):
         with self.assertRaises(ValueError):

@@ -93,9 +93,9 @@ class RestTest:
     """When the arm has arrived and rests, and the tool tip has come to rest after it.
 
     arrived: every joint within `tolerance` [rad] of the command (continuous joints the shortest way)
-    and slower than `rest_velocity` [rad/s]. The tip is steady once the perceived tips stamped
-    after the arm came to rest span `window` seconds (at least `frames` of them) and all of that
-    last `window` lie within `spread` [m] of their mean. The window must outlast half a swing of
+    and slower than `rest_velocity` [rad/s]. The tip is steady once the last perceived tips
+    stamped after the arm came to rest, as many as span `window` seconds and at least `frames`
+    of them, all lie within `spread` [m] of their mean. The window must outlast half a swing of
     the cloth (a 0.2 m pendulum swings with a period of 0.9 s), or a swing's turning point, where
     the cloth stands still for a moment, would pass for rest.
     """
@@ -126,8 +126,9 @@ class RestTest:
         if self.rest_since is None or stamp < self.rest_since:
             return None
         self.tips.append((stamp, np.asarray(xyz, dtype=float)))
-        # keep the tips of the last window, and the one just before it (the window is spanned)
-        while len(self.tips) > 1 and self.tips[1][0] <= stamp - self.window:
+        # the shortest tail of tips that spans the window and holds `frames` of them (at a slow
+        # camera the frames decide, at a fast one the window)
+        while len(self.tips) > self.frames and self.tips[1][0] <= stamp - self.window:
             self.tips.pop(0)
         if stamp - self.tips[0][0] < self.window or len(self.tips) < self.frames:
             return None
