@@ -12,12 +12,11 @@
 #include "tbnpb_learning/bag_io.h"
 #include "tbnpb_learning/model_io.h"
 #include "tbnpb_learning/trainer.h"
+#include "tbnpb_learning/updater_reconfigure.h"
 #include "tbnpb_msgs/GraspingState.h"
 
 namespace tbnpb {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 VectorD toVector(const std::vector<double>& v) {
   return Eigen::Map<const VectorD>(v.data(), static_cast<Eigen::Index>(v.size()));
@@ -769,29 +768,7 @@ void LearningNode::train(const tbnpb_msgs::TrainGoalConstPtr& goal) {
 }
 
 UpdaterConfig LearningNode::fromReconfigure(const tbnpb_learning::UpdaterConfig& c) {
-  UpdaterConfig u;
-  u.enabled = c.enabled;
-  u.c_collect = c.c_collect_deg * kDeg;
-  u.n_thre = c.n_thre;
-  u.n_max = c.n_max;
-  u.n_epoch = c.n_epoch;
-  u.lr_p = c.lr_p;
-  u.lr_w = c.lr_w;
-  u.momentum = c.momentum;
-  u.mode = updateModeFromName(c.mode);
-  u.gn_iterations = c.gn_iterations;
-  u.gn_damping = c.gn_damping;
-  u.gn_max_step = c.gn_max_step;
-  u.gn_margin = c.gn_margin;
-  u.gn_min_samples = c.gn_min_samples;
-  u.change_detection = c.change_detection;
-  u.change_floor = c.change_floor;
-  u.change_drift = c.change_drift;
-  u.change_threshold = c.change_threshold;
-  u.change_window = c.change_window;
-  const std::string why = u.validate();
-  if (!why.empty()) throw std::invalid_argument(why);
-  return u;
+  return updaterFromReconfigure(c);
 }
 
 void LearningNode::reconfigure(tbnpb_learning::UpdaterConfig& c, uint32_t) {

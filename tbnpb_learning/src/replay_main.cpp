@@ -28,12 +28,11 @@
 #include "tbnpb_learning/model_io.h"
 #include "tbnpb_learning/replay.h"
 #include "tbnpb_learning/state_file.h"
+#include "tbnpb_learning/updater_reconfigure.h"
 
 namespace {
 
 using tbnpb::VectorD;
-
-constexpr double kDeg = M_PI / 180.0;
 
 const char* kUsage =
     "usage: rosrun tbnpb_learning replay BAG --model FILE [options]\n"
@@ -220,30 +219,11 @@ tbnpb::UpdaterConfig updaterConfig(const std::map<std::string, std::string>& par
     }
   }
   if (!rc.__fromMessage__(msg)) throw std::invalid_argument("the updater's parameters were not all taken");
-  // (the learning node's LearningNode::fromReconfigure)
-  tbnpb::UpdaterConfig u;
-  u.enabled = rc.enabled;
-  u.c_collect = rc.c_collect_deg * kDeg;
-  u.n_thre = rc.n_thre;
-  u.n_max = rc.n_max;
-  u.n_epoch = rc.n_epoch;
-  u.lr_p = rc.lr_p;
-  u.lr_w = rc.lr_w;
-  u.momentum = rc.momentum;
-  u.mode = tbnpb::updateModeFromName(rc.mode);
-  u.gn_iterations = rc.gn_iterations;
-  u.gn_damping = rc.gn_damping;
-  u.gn_max_step = rc.gn_max_step;
-  u.gn_margin = rc.gn_margin;
-  u.gn_min_samples = rc.gn_min_samples;
-  u.change_detection = rc.change_detection;
-  u.change_floor = rc.change_floor;
-  u.change_drift = rc.change_drift;
-  u.change_threshold = rc.change_threshold;
-  u.change_window = rc.change_window;
-  const std::string why = u.validate();
-  if (!why.empty()) throw std::invalid_argument("updater parameters: " + why);
-  return u;
+  try {
+    return tbnpb::updaterFromReconfigure(rc);  // as the learning node takes them
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("updater parameters: ") + e.what());
+  }
 }
 
 // p at the start, as the node chooses it: ~initial_p, ~initial_label, the PB table's centre.
