@@ -11,7 +11,7 @@
        and the wall clock (README "On a real PR2"). On the simulator behind the same interface:
          roslaunch tbnpb_sim pr2_sim.launch interface:=robot
          roslaunch launch_scripts tbnpb_robot.launch model_path:=$PWD/models/stage2.tbnpb duster_task:=true -->
-  <arg name="model_path" doc="the TBNPB model (launch_scripts/train_models writes models/stage{1,2}.tbnpb; stage 2 is fine-tuned on the robot's data)"/>
+  <arg name="model_path" default="" doc="the TBNPB model (required; launch_scripts/train_models writes models/stage{1,2}.tbnpb; stage 2 is fine-tuned on the robot's data)"/>
   <arg name="initial_label" default="" doc="the trained state p starts at (empty: the PB table's centre)"/>
   <arg name="state_path" default="" doc="where p is kept across restarts (empty: not kept)"/>
   <arg name="mode" default="p" doc="updater mode: p (the paper's) or gauss_newton"/>

@@ -32,9 +32,9 @@
 
   <param name="/use_sim_time" value="$(eval use_sim_time and not robot)"/>
   <include file="$(find tbnpb_sim)/launch/robot_model.launch"/>
-  <!-- the node, in /simulator/ behind the robot interface (pr2_sim_node.launch) -->
+  <!-- the node, in /simulator/ behind the robot interface (pr2_sim_node.xml) -->
   <group if="$(arg robot)" ns="simulator">
-    <include file="$(find tbnpb_sim)/launch/pr2_sim_node.launch" pass_all_args="true"/>
+    <include file="$(find tbnpb_sim)/launch/pr2_sim_node.xml" pass_all_args="true"/>
   </group>
-  <include unless="$(arg robot)" file="$(find tbnpb_sim)/launch/pr2_sim_node.launch" pass_all_args="true"/>
+  <include unless="$(arg robot)" file="$(find tbnpb_sim)/launch/pr2_sim_node.xml" pass_all_args="true"/>
 </launch>

@@ -1,6 +1,7 @@
 <launch>
   <!-- The pr2_sim node with its parameters: included by pr2_sim.launch (every argument comes from
-       there, documented there), in the namespace it chooses. -->
+       there, documented there), in the namespace it chooses. A fragment, not a launch file of its
+       own (hence .xml: roslaunch's file check would ask for its arguments). -->
   <arg name="interface"/>
   <arg name="robot"/>
   <arg name="use_sim_time"/>
