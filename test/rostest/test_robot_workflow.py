@@ -7,7 +7,9 @@ who regrasps the tool. The test then does what a PR2 owner does:
 
 1. a short stage-2 collection: `roslaunch launch_scripts collect_data.launch interface:=robot`,
    STATES x SAMPLES postures of the duster motion planned with the small stage-1 test model, each
-   grasp set by the test operator;
+   grasp set by the test operator; after HALT_AFTER samples the motors halt
+   (/pr2_ethercat/motors_halted): the collection must stop and hold the arm (an empty trajectory,
+   counted by the simulator), and the same command, run again, must resume where it stopped;
 2. the fine-tune: `rosrun tbnpb_learning train --fine-tune-from` the stage-1 model, the PB table
    alone (W kept): 40 samples are too few for W (train_models' stage-2 recipe, 100 epochs of the
    PB table then 100 of both at batch 30, fits them to 6 mm and then misses the task's targets by
@@ -43,6 +45,7 @@ import rostest
 import rosgraph
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PointStamped
+from std_msgs.msg import Bool
 
 from launch_scripts import timeseries
 from tbnpb_msgs.srv import GetModelInfo
@@ -55,6 +58,8 @@ CONTROL_BOUND = 0.070  # [m]
 SIMULATOR = '/simulator/pr2_sim'
 GROUND_TRUTH = '/simulator/tbnpb_sim/ground_truth/tool_tip'
 ALLOWED_CALLERS = {'/test_operator'}
+HALT_AFTER = 5  # samples, then the motors halt once
+HALT_TIMEOUT = 10.0  # [s] the collection has to stop in (it checks every 20 ms; roslaunch's shutdown takes seconds)
 COLLECT_TIMEOUT = 600.0  # [s] of wall time for 40 postures at real time (about 3 s each here)
 TRAIN_TIMEOUT = 300.0
 GRAPH_TIMEOUT = 600.0
@@ -68,6 +73,7 @@ class Recorder:
         self.tip_t, self.tip = [], []
         self.targets = []  # (stamp, xyz)
         self.callers = {}
+        self.holds = 0  # the simulator's count of trajectories without points
         rospy.Subscriber(GROUND_TRUTH, PointStamped, self.on_tip, queue_size=100)
         rospy.Subscriber('/duster_task/target', PointStamped, self.on_target, queue_size=10)
         rospy.Subscriber('/diagnostics', DiagnosticArray, self.on_diagnostics, queue_size=50)
@@ -87,6 +93,9 @@ class Recorder:
                 if kv.key.startswith('service calls by '):
                     with self.lock:
                         self.callers[kv.key[len('service calls by '):]] = kv.value
+                elif kv.key == 'holds (empty trajectories)':
+                    with self.lock:
+                        self.holds = int(kv.value)
 
 
 def moved(times, tips, t, window=timeseries.REST_WINDOW):
@@ -96,6 +105,14 @@ def moved(times, tips, t, window=timeseries.REST_WINDOW):
         return float('nan')
     return max((math.dist(tips[k], tips[i]) for k in range(len(times)) if t - window <= times[k] <= t),
                default=float('nan'))
+
+
+def samples_in(csv):
+    """The complete sample lines of a collection CSV so far (0 before it exists)."""
+    if not os.path.exists(csv):
+        return 0
+    with open(csv) as f:
+        return max(0, f.read().count('\n') - 1)
 
 
 def run(cmd, timeout, log):
@@ -142,16 +159,44 @@ class RobotWorkflow(unittest.TestCase):
         self.assert_interface_is_a_robots()
         csv = os.path.join(self.tmp, 'stage2.csv')
         bag = os.path.join(self.tmp, 'stage2.bag')
-        # 1. the stage-2 collection, a person (the test operator) regrasping
+        # 1. the stage-2 collection, a person (the test operator) regrasping; the motors halted
+        # after HALT_AFTER samples (the collection must stop and hold the arm), then released and
+        # the same command run again (it must resume)
         t0 = time.monotonic()
+        cmd = ['roslaunch', '--skip-log-check', 'launch_scripts', 'collect_data.launch', 'interface:=robot',
+               'out_csv:=' + csv, 'out_bag:=' + bag, 'states:=' + ','.join(STATES), 'samples_per_state:=%d' % SAMPLES,
+               'plan_model_path:=' + self.model, 'references:=1', 'seed:=2']
+        halted = rospy.Publisher('/pr2_ethercat/motors_halted', Bool, queue_size=1, latch=True)
+        halted.publish(Bool(False))
+        log = os.path.join(self.tmp, 'collect_halted.log')
+        with open(log, 'w') as out:
+            first = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT)
+            deadline = time.monotonic() + COLLECT_TIMEOUT
+            while time.monotonic() < deadline and first.poll() is None and samples_in(csv) < HALT_AFTER:
+                time.sleep(0.2)
+            self.assertGreaterEqual(samples_in(csv), HALT_AFTER, 'no %d samples in time:\n%s' % (HALT_AFTER, tail(log)))
+            with self.rec.lock:
+                holds_before = self.rec.holds
+            halted.publish(Bool(True))
+            try:
+                first.wait(timeout=HALT_TIMEOUT)
+            except subprocess.TimeoutExpired:
+                first.terminate()
+                first.wait(timeout=30)
+                self.fail('the collection did not stop within %.0f s of the motors halting' % HALT_TIMEOUT)
+        stopped_at = samples_in(csv)
+        self.assertIn('the motors are halted', open(log).read(), tail(log))
+        self.assertLess(stopped_at, len(STATES) * SAMPLES)
+        time.sleep(1.5)  # the simulator's next diagnostics report
+        with self.rec.lock:
+            self.assertGreater(self.rec.holds, holds_before, 'the arm was not told to hold (no empty trajectory)')
+        halted.publish(Bool(False))
         log = os.path.join(self.tmp, 'collect.log')
-        rc = run(['roslaunch', '--skip-log-check', 'launch_scripts', 'collect_data.launch', 'interface:=robot',
-                  'out_csv:=' + csv, 'out_bag:=' + bag, 'states:=' + ','.join(STATES),
-                  'samples_per_state:=%d' % SAMPLES, 'plan_model_path:=' + self.model, 'references:=1', 'seed:=2'],
-                 COLLECT_TIMEOUT, log)
+        rc = run(cmd, COLLECT_TIMEOUT, log)
         collect_s = time.monotonic() - t0
         # (roslaunch ends with 0 when its required collect_data ends, whatever its exit code)
         self.assertTrue(rc == 0 and os.path.exists(bag), 'the collection failed or timed out:\n' + tail(log))
+        self.assertIn('resuming %s with %d of %d samples' % (csv, stopped_at, len(STATES) * SAMPLES), open(log).read())
         with rosbag.Bag(bag) as b:
             samples = [m for _, m, _ in b.read_messages(topics=['/tbnpb/samples'])]
         self.assertEqual(len(samples), len(STATES) * SAMPLES)
