@@ -11,11 +11,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, '..', 'src'))
 
 from launch_scripts import grasps, robot_arm  # noqa: E402
-from launch_scripts.robot_model import ARM_JOINTS  # noqa: E402
+from launch_scripts.robot_model import ARM_JOINTS, urdf_joints  # noqa: E402
 
 ROOT = os.path.join(HERE, '..', '..')
 with open(os.path.join(ROOT, 'tbnpb_sim', 'urdf', 'pr2_arm.urdf')) as _f:
-    JOINTS = robot_arm.urdf_joints(_f.read())
+    JOINTS = urdf_joints(_f.read())
 ARM = [JOINTS[j] for j in ARM_JOINTS]
 with open(os.path.join(ROOT, 'launch_scripts', 'config', 'pr2_working_posture.yaml')) as _f:
     WORKING = robot_arm.working_posture(yaml.safe_load(_f))

@@ -9,8 +9,6 @@ import math
 
 import numpy as np
 
-from launch_scripts.robot_model import Joint, urdf_joints  # noqa: F401 (urdf_joints: for callers)
-
 
 def working_posture(param):
     """The working posture of launch_scripts/config/pr2_working_posture.yaml as a dict {arm: {joint:

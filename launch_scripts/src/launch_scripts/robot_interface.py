@@ -10,6 +10,7 @@ Nothing here knows of a simulator.
 import sys
 import threading
 import time
+from collections import namedtuple
 
 import numpy as np
 import rospy
@@ -21,6 +22,12 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from launch_scripts import grasps
 from tbnpb_msgs.msg import GraspRequest
+
+
+# The last joint state with the arm's joints: when it came (monotonic wall time), its stamp [s],
+# the arm's q and v in u's order, and every joint reported so far (name -> position; the torso
+# and the head may come in messages of their own).
+Reading = namedtuple('Reading', 'received stamp q v everything')
 
 
 class Halt(RuntimeError):
@@ -37,7 +44,7 @@ class RobotArm:
         self.names = [j.name for j in joints]
         self.stale_after = stale_after
         self.cv = threading.Condition()
-        self.positions = None  # the last joint state of self.names: (wall time, stamp, q, v, all names -> q)
+        self.positions = None  # the last Reading
         self.halted = False
         self.rest = None  # the RestTest of the move under way
         self.steady = None  # (stamp, xyz) once the move's tip is steady
@@ -57,16 +64,16 @@ class RobotArm:
         if not all(n in index for n in self.names):
             with self.cv:  # another joint group: keep the other joints (torso, head) for checks
                 if self.positions:
-                    self.positions[4].update(everything)
+                    self.positions.everything.update(everything)
             return
         q = [msg.position[index[n]] for n in self.names]
         v = [msg.velocity[index[n]] for n in self.names] if len(msg.velocity) == len(msg.name) else []
         if not all(np.isfinite(q)):
             return
         with self.cv:
-            merged = dict(self.positions[4]) if self.positions else {}
+            merged = dict(self.positions.everything) if self.positions else {}
             merged.update(everything)
-            self.positions = (time.monotonic(), msg.header.stamp.to_sec(), q, v, merged)
+            self.positions = Reading(time.monotonic(), msg.header.stamp.to_sec(), q, v, merged)
             if self.rest is not None:
                 self.rest.joint_state(msg.header.stamp.to_sec(), q, v)
             self.cv.notify_all()
@@ -101,7 +108,7 @@ class RobotArm:
     def current(self):
         """(the arm's posture in u's order, every joint reported -> position)."""
         with self.cv:
-            return list(self.positions[2]), dict(self.positions[4])
+            return list(self.positions.q), dict(self.positions.everything)
 
     def check(self):
         """Raises Halt when the arm must stop (call it while the arm may move)."""
@@ -111,7 +118,7 @@ class RobotArm:
     def _check_locked(self):
         if self.halted:
             raise Halt('the motors are halted (/pr2_ethercat/motors_halted): reset them, then resume')
-        if self.positions is None or time.monotonic() - self.positions[0] > self.stale_after:
+        if self.positions is None or time.monotonic() - self.positions.received > self.stale_after:
             raise Halt('the joint states are stale (none for %.1f s)' % self.stale_after)
 
     # ---- commands ----
