@@ -31,6 +31,9 @@
   <arg name="duster_task" default="false" doc="also run the duster task (its reference posture from working_posture)"/>
   <arg name="cycles" default="0" doc="the duster task's cycles (0: until stopped)"/>
   <arg name="working_posture" default="$(find launch_scripts)/config/pr2_working_posture.yaml"/>
+  <arg name="record" default="false" doc="also run demo_recorder, scored on the perceived tip; say when you push the tool by hand (Enter in its terminal is not available under roslaunch: rostopic pub -1 /demo_recorder/pushed std_msgs/Empty)"/>
+  <arg name="record_duration" default="0" doc="[s] of recording (0: until the launch is stopped, then it writes)"/>
+  <arg name="results_dir" default="$(optenv TBNPB_RESULTS /tmp/tbnpb_results)/robot" doc="where demo_recorder writes"/>
   <arg name="output" default="log"/>
 
   <include file="$(find tbnpb_perception)/launch/tool_tip_perception.launch">
@@ -61,5 +64,14 @@
     <rosparam file="$(find launch_scripts)/config/duster_task.yaml" command="load"/>
     <rosparam ns="working_posture" file="$(arg working_posture)" command="load"/>
     <param name="cycles" value="$(arg cycles)"/>
+  </node>
+  <!-- the figures on the perceived tip (a robot has no ground truth), the push by hand logged
+       when it is said; not required: the graph goes on once a timed recording is written -->
+  <node if="$(arg record)" pkg="launch_scripts" type="demo_recorder" name="demo_recorder" output="screen">
+    <param name="robot" value="the PR2"/>
+    <param name="score_on" value="perceived"/>
+    <param name="push" value="manual"/>
+    <param name="duration" value="$(arg record_duration)"/>
+    <param name="results_dir" value="$(arg results_dir)"/>
   </node>
 </launch>

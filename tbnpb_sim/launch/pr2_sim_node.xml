@@ -38,10 +38,14 @@
     <param name="lock_step_timeout" value="$(arg lock_step_timeout)"/>
     <param name="soft_limits" value="$(arg robot)"/>
     <param name="camera_thread" value="$(arg robot)"/>
+    <param name="motors" value="$(arg robot)"/>
     <!-- behind the robot interface: what a real PR2 offers keeps its global name -->
     <remap if="$(arg robot)" from="joint_states" to="/joint_states"/>
     <remap if="$(arg robot)" from="r_arm_controller/command" to="/r_arm_controller/command"/>
     <remap if="$(arg robot)" from="kinect_head/depth_registered/points" to="/kinect_head/depth_registered/points"/>
     <remap if="$(arg robot)" from="robot_description" to="/robot_description"/>
+    <remap if="$(arg robot)" from="pr2_ethercat/motors_halted" to="/pr2_ethercat/motors_halted"/>
+    <remap if="$(arg robot)" from="pr2_ethercat/halt_motors" to="/pr2_ethercat/halt_motors"/>
+    <remap if="$(arg robot)" from="pr2_ethercat/reset_motors" to="/pr2_ethercat/reset_motors"/>
   </node>
 </launch>

@@ -28,6 +28,8 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/Bool.h>
+#include <std_srvs/Empty.h>
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
 #include <tbnpb_msgs/ApplyDisturbance.h>
@@ -142,6 +144,17 @@ class Pr2SimNode {
     serve("pause", &Pr2SimNode::pause);
     serve("step", &Pr2SimNode::step);
     serve("move_and_settle", &Pr2SimNode::moveAndSettle);
+    pnh_.param("motors", motors_, false);
+    if (motors_) {
+      // what a PR2's pr2_ethercat offers (the run-stop and its reset): the robot's, not the
+      // simulator's, so uncounted; behind the robot interface remapped to /pr2_ethercat/
+      halted_pub_ = nh_.advertise<std_msgs::Bool>("pr2_ethercat/motors_halted", 1, true);
+      motor_srvs_.push_back(nh_.advertiseService("pr2_ethercat/halt_motors", &Pr2SimNode::haltMotors, this));
+      motor_srvs_.push_back(nh_.advertiseService("pr2_ethercat/reset_motors", &Pr2SimNode::resetMotors, this));
+      publishHalted();
+      halted_timer_ =
+          nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { publishHalted(); });
+    }
     pnh_.param("step_duration", step_duration_, 0.1);
     // it takes the commands and the pushes passed on to it
     gate_ = LockStepLink::fromParams(nh_, pnh_, sim_time_, {"command", "push"});
@@ -467,7 +480,42 @@ class Pr2SimNode {
     tip_pub_.publish(last_tip_);
   }
 
+  // ---- the motors (~motors): halted, the arm stops where it is and takes no command until reset ----
+
+  void publishHalted() {
+    std_msgs::Bool b;
+    b.data = halted_;
+    halted_pub_.publish(b);
+  }
+
+  bool haltMotors(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
+    if (!halted_.exchange(true)) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        sim_->hold();
+      }
+      ROS_WARN(
+          "pr2_sim: the motors are halted: the arm holds where it is and takes no command until "
+          "pr2_ethercat/reset_motors");
+    }
+    publishHalted();
+    return true;
+  }
+
+  bool resetMotors(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
+    if (halted_.exchange(false)) ROS_INFO("pr2_sim: the motors are reset");
+    publishHalted();
+    return true;
+  }
+
   void onTrajectory(const trajectory_msgs::JointTrajectory::ConstPtr& msg) {
+    if (halted_ && !msg->points.empty()) {
+      commands_.received();
+      commands_.refused("motors halted", "the motors are halted");
+      ROS_WARN_THROTTLE(2.0, "pr2_sim: ignoring a trajectory: the motors are halted");
+      if (gate_) gate_->ack("command", msg->header.stamp);
+      return;
+    }
     if (msg->points.empty()) {
       // a PR2 trajectory controller's stop: the arm holds where it is
       commands_.received();
@@ -739,6 +787,11 @@ class Pr2SimNode {
   ros::Publisher js_pub_, cloud_pub_, tip_pub_, grasp_pub_, clock_pub_, marker_pub_;
   ros::Subscriber traj_sub_, target_sub_;
   std::vector<ros::ServiceServer> srvs_;
+  bool motors_ = false;  // ~motors: pr2_ethercat's run-stop (halt_motors, reset_motors, motors_halted)
+  std::atomic<bool> halted_{false};
+  ros::Publisher halted_pub_;
+  std::vector<ros::ServiceServer> motor_srvs_;
+  ros::WallTimer halted_timer_;
   std::unique_ptr<LockStepLink> gate_;  // lock step (null: simulated time waits for nobody)
   bool was_pushing_ = false;            // the tool was pushed in the last step (run loop only)
   // lock step: the last messages, for republish()

@@ -7,29 +7,37 @@ who regrasps the tool. The test then does what a PR2 owner does:
 
 1. a short stage-2 collection: `roslaunch launch_scripts collect_data.launch interface:=robot`,
    STATES x SAMPLES postures of the duster motion planned with the small stage-1 test model, each
-   grasp set by the test operator; after HALT_AFTER samples the motors halt
-   (/pr2_ethercat/motors_halted): the collection must stop and hold the arm (an empty trajectory,
-   counted by the simulator), and the same command, run again, must resume where it stopped;
+   grasp set by the test operator; after HALT_AFTER samples the motors halt (the run-stop,
+   /pr2_ethercat/halt_motors, which the simulator offers as a PR2's pr2_ethercat does; its
+   /pr2_ethercat/motors_halted turns true): the collection must stop and hold the arm (an empty
+   trajectory, counted by the simulator), and after /pr2_ethercat/reset_motors the same command,
+   run again, must resume where it stopped;
 2. the fine-tune: `rosrun tbnpb_learning train --fine-tune-from` the stage-1 model, the PB table
    alone (W kept): 40 samples are too few for W (train_models' stage-2 recipe, 100 epochs of the
    PB table then 100 of both at batch 30, fits them to 6 mm and then misses the task's targets by
    about 100 mm on the true tip; the PB table alone, 1000 epochs at lr 1e-2, fits them to 10 mm);
 3. the method on the robot: `roslaunch launch_scripts tbnpb_robot.launch duster_task:=true` with
    the fine-tuned model, p starting at the other collected state than the grasp held, the paper's
-   updater, for TARGETS targets.
+   updater, for TARGETS targets, and `record:=true`: demo_recorder scored on the perceived tip,
+   told of a push by hand (/demo_recorder/pushed) after PUSH_AFTER targets, written when the
+   launch is stopped.
 
 It asserts that no node but the test operator called a simulator service (the simulator counts its
 callers; no /pr2_sim service exists), that no /clock was published, that every recorded posture was
 at rest (the simulator's true tip had moved less than 3 mm over the 0.3 s before the sample's stamp:
 the stack's one rest rule, launch_scripts.timeseries), that the fine-tuned model loads in the
 learning node, and that the control error on the true tip at rest, over the last LAST targets, is
-within CONTROL_BOUND.
+within CONTROL_BOUND. Of the recorder: that it logged the push when it was told (within
+PUSH_DELAY), scored at least half the targets at rest, and that each target's error on the perceived
+tip lies within PERCEPTION_BOUND of the true tip's at the time it scored it.
 
 CONTROL_BOUND, 70 mm: the whole-graph test's bound for the same small model (its adapted estimation
 error, about 40 mm, plus the controller's goal tolerance, 30 mm); here the model is fine-tuned on
 2 x 20 perceived samples, where stage 2 learns perception's offset of 8-11 mm against the true tip
 (README), within that margin.
 """
+import csv as csv_module
+import json
 import math
 import os
 import shutil
@@ -46,6 +54,8 @@ import rosgraph
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PointStamped
 from std_msgs.msg import Bool
+from std_msgs.msg import Empty as EmptyMsg
+from std_srvs.srv import Empty
 
 from launch_scripts import timeseries
 from tbnpb_msgs.srv import GetModelInfo
@@ -54,6 +64,12 @@ STATES = ['l300_phi30', 'l500_phi60']  # collected; the graph then holds the las
 SAMPLES = 20  # per state
 TARGETS = 30  # of the duster task with the fine-tuned model and the updater
 LAST = 10  # scored: the targets after the updater had its samples
+PUSH_AFTER = 10  # targets, then the test says the tool was pushed (on /demo_recorder/pushed)
+PUSH_DELAY = 0.5  # [s] from the message sent to the push logged (a message on the loopback: milliseconds)
+# [m] |error on the perceived tip - error on the true tip| of a target, for the same tip: at most
+# perception's error against the true tip, 8-11 mm on average at rest (README) with frames up to
+# about twice that off; 25 mm leaves that room
+PERCEPTION_BOUND = 0.025
 CONTROL_BOUND = 0.070  # [m]
 SIMULATOR = '/simulator/pr2_sim'
 GROUND_TRUTH = '/simulator/tbnpb_sim/ground_truth/tool_tip'
@@ -166,8 +182,11 @@ class RobotWorkflow(unittest.TestCase):
         cmd = ['roslaunch', '--skip-log-check', 'launch_scripts', 'collect_data.launch', 'interface:=robot',
                'out_csv:=' + csv, 'out_bag:=' + bag, 'states:=' + ','.join(STATES), 'samples_per_state:=%d' % SAMPLES,
                'plan_model_path:=' + self.model, 'references:=1', 'seed:=2']
-        halted = rospy.Publisher('/pr2_ethercat/motors_halted', Bool, queue_size=1, latch=True)
-        halted.publish(Bool(False))
+        # the robot's run-stop (pr2_ethercat's services, which the simulator offers behind the interface)
+        rospy.wait_for_service('/pr2_ethercat/halt_motors', timeout=10.0)
+        halt = rospy.ServiceProxy('/pr2_ethercat/halt_motors', Empty)
+        reset = rospy.ServiceProxy('/pr2_ethercat/reset_motors', Empty)
+        self.assertFalse(rospy.wait_for_message('/pr2_ethercat/motors_halted', Bool, timeout=5.0).data)
         log = os.path.join(self.tmp, 'collect_halted.log')
         with open(log, 'w') as out:
             first = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT)
@@ -177,7 +196,7 @@ class RobotWorkflow(unittest.TestCase):
             self.assertGreaterEqual(samples_in(csv), HALT_AFTER, 'no %d samples in time:\n%s' % (HALT_AFTER, tail(log)))
             with self.rec.lock:
                 holds_before = self.rec.holds
-            halted.publish(Bool(True))
+            halt()
             try:
                 first.wait(timeout=HALT_TIMEOUT)
             except subprocess.TimeoutExpired:
@@ -190,7 +209,9 @@ class RobotWorkflow(unittest.TestCase):
         time.sleep(1.5)  # the simulator's next diagnostics report
         with self.rec.lock:
             self.assertGreater(self.rec.holds, holds_before, 'the arm was not told to hold (no empty trajectory)')
-        halted.publish(Bool(False))
+        self.assertTrue(rospy.wait_for_message('/pr2_ethercat/motors_halted', Bool, timeout=5.0).data)
+        reset()
+        self.assertFalse(rospy.wait_for_message('/pr2_ethercat/motors_halted', Bool, timeout=5.0).data)
         log = os.path.join(self.tmp, 'collect.log')
         rc = run(cmd, COLLECT_TIMEOUT, log)
         collect_s = time.monotonic() - t0
@@ -224,9 +245,13 @@ class RobotWorkflow(unittest.TestCase):
         with self.rec.lock:
             self.rec.targets = []
         log = os.path.join(self.tmp, 'graph.log')
+        results = os.path.join(self.tmp, 'recorder')
         graph = subprocess.Popen(['roslaunch', '--skip-log-check', 'launch_scripts', 'tbnpb_robot.launch',
-                                  'model_path:=' + tuned, 'initial_label:=' + STATES[0], 'duster_task:=true'],
+                                  'model_path:=' + tuned, 'initial_label:=' + STATES[0], 'duster_task:=true',
+                                  'record:=true', 'results_dir:=' + results],
                                  stdout=open(log, 'w'), stderr=subprocess.STDOUT)
+        pushed = rospy.Publisher('/demo_recorder/pushed', EmptyMsg, queue_size=1)
+        push_sent = None
         try:
             rospy.wait_for_service('/tbnpb/learning/get_model_info', timeout=60.0)
             info = rospy.ServiceProxy('/tbnpb/learning/get_model_info', GetModelInfo)()
@@ -237,14 +262,19 @@ class RobotWorkflow(unittest.TestCase):
                 with self.rec.lock:
                     if len(self.rec.targets) > TARGETS:
                         break
+                    if push_sent is None and len(self.rec.targets) > PUSH_AFTER and pushed.get_num_connections():
+                        # the person says they pushed (no push here: the recorder only logs it)
+                        pushed.publish(EmptyMsg())
+                        push_sent = rospy.get_time()
                 time.sleep(0.5)
             self.assertIsNone(graph.poll(), 'the graph ended early:\n' + tail(log))
             with self.rec.lock:
                 targets, times, tips = list(self.rec.targets), list(self.rec.tip_t), list(self.rec.tip)
             self.assertGreater(len(targets), TARGETS, 'only %d targets in %.0f s:\n%s' % (
                 len(targets), GRAPH_TIMEOUT, tail(log)))
+            self.assertIsNotNone(push_sent, 'the recorder never subscribed to /demo_recorder/pushed')
         finally:
-            graph.terminate()
+            graph.terminate()  # as Ctrl-C: the recorder writes what it recorded
             graph.wait(timeout=60)
         # each target scored at its last rest before the next one was sent (after the dwell)
         errors = []
@@ -257,6 +287,32 @@ class RobotWorkflow(unittest.TestCase):
         mean = sum(last) / len(last)
         self.assertLess(mean, CONTROL_BOUND, 'control error at rest over the last %d targets: %.1f mm' % (
             LAST, 1000 * mean))
+
+        # the recorder's figures, on the perceived tip: the push logged when it was said, and each
+        # target's error within PERCEPTION_BOUND of the true tip's
+        summary_json = os.path.join(results, 'summary.json')
+        self.assertTrue(os.path.exists(summary_json), 'demo_recorder wrote no summary:\n' + tail(log))
+        with open(summary_json) as f:
+            summary = json.load(f)
+        self.assertEqual(summary['scored_on'], 'perceived tip')
+        self.assertEqual(len(summary['pushes_by_hand_s']), 1, summary['pushes_by_hand_s'])
+        with open(os.path.join(results, 'control.csv')) as f:
+            scored = [r for r in csv_module.DictReader(f) if r['at_rest'] == '1']
+        self.assertGreaterEqual(len(scored), TARGETS // 2, 'only %d targets scored at rest' % len(scored))
+        first_tip = summary['start_stamp_s']  # the recorder's clock starts at its first perceived tip
+        self.assertAlmostEqual(summary['pushes_by_hand_s'][0], push_sent - first_tip, delta=PUSH_DELAY,
+                               msg='the push was logged at the wrong time')
+        differences = []
+        for r in scored:
+            target = (float(r['target_x']), float(r['target_y']), float(r['target_z']))
+            t = float(r['t_scored']) + first_tip
+            i = timeseries.nearest(times, t, 0.05)
+            if i is not None:
+                differences.append(abs(float(r['error_m']) - math.dist(tips[i], target)))
+        self.assertGreaterEqual(len(differences), len(scored) // 2, 'the recorder\'s times match no true tip')
+        worst = max(differences)
+        self.assertLess(worst, PERCEPTION_BOUND, 'the recorder\'s error on the perceived tip is %.1f mm off the '
+                        'true tip\'s' % (1000 * worst))
 
         # nobody but the test operator used the simulator
         self.assert_interface_is_a_robots()
