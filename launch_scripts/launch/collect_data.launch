@@ -52,8 +52,12 @@
     <arg name="tf_timeout" value="$(eval 0.1 if robot else 0.5)"/>
   </include>
   <group if="$(eval postures == 'task')">
+    <!-- the planner's p is the label's (collect_data sets it for each state) and stays there: an
+         updater fed by the perceived tips would move it by how they come (their rate and stamps
+         differ between the simulator and a robot), and the postures with it -->
     <include file="$(find tbnpb_learning)/launch/learning.launch">
       <arg name="model_path" value="$(arg plan_model_path)"/>
+      <arg name="update" value="false"/>
     </include>
     <include file="$(find tbnpb_control)/launch/tool_tip_controller.launch">
       <arg name="model_path" value="$(arg plan_model_path)"/>
