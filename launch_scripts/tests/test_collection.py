@@ -137,6 +137,28 @@ class CsvLog(unittest.TestCase):
         log.close()
 
 
+class PairedDifference(unittest.TestCase):
+
+    def test_pairs_by_state_and_index(self):
+        a = [('s1', [0.0, 0.0], (0.0, 0.0, 0.0)), ('s2', [1.0, 1.0], (1.0, 0.0, 0.0)),
+             ('s1', [0.1, 0.0], (0.0, 0.0, 0.0)), ('s3', [0.0, 0.0], (0.0, 0.0, 0.0))]
+        # s2 comes first here; s1 has a third sample that pairs with nothing; s3 is only in a
+        b = [('s2', [1.0, 1.02], (1.0, 0.0, 0.004)), ('s1', [0.0, 0.01], (0.003, 0.0, 0.0)),
+             ('s1', [0.1, 0.03], (0.0, 0.0, 0.0)), ('s1', [5.0, 5.0], (9.0, 9.0, 9.0))]
+        d = collection.paired_difference(a, b)
+        self.assertEqual(d['pairs'], 3)
+        self.assertEqual(d['per_state'], {'s1': 2, 's2': 1})
+        self.assertAlmostEqual(d['du_max_rad_median'], 0.02)  # of 0.01, 0.03, 0.02
+        self.assertAlmostEqual(d['tip_m_median'], 0.003)  # of 0.003, 0, 0.004
+        np.testing.assert_allclose(d['tip_mean_m'], [-0.001, 0.0, -0.004 / 3])
+
+    def test_nothing_in_common_or_other_sizes(self):
+        with self.assertRaises(ValueError):
+            collection.paired_difference([('s1', [0.0], (0, 0, 0))], [('s2', [0.0], (0, 0, 0))])
+        with self.assertRaises(ValueError):
+            collection.paired_difference([('s1', [0.0], (0, 0, 0))], [('s1', [0.0, 1.0], (0, 0, 0))])
+
+
 class Grasps(unittest.TestCase):
 
     def test_labels(self):

@@ -170,3 +170,34 @@ def write_rows(path, dim_u, rows):
             w.writerow(_fields(*r))
 
     files.write_atomically(path, write)
+
+
+def paired_difference(rows_a, rows_b):
+    """Two collections of the same recipe compared sample by sample: the k-th sample of a state in
+    `rows_a` against the k-th of the same state in `rows_b` (read_rows' tuples). The postures of a
+    planned collection depend only on its recipe, so two ways of collecting it (the simulator's
+    services, a robot's interface) should pair up. A dict: pairs, per_state (pairs of each state),
+    du_max_rad_median (the median over pairs of the largest joint difference), tip_m_median and
+    tip_m_p95 (|tip_a - tip_b|), tip_mean_m (the mean of tip_a - tip_b, x y z); ValueError when no
+    state has samples in both or the postures have different sizes."""
+    def by_state(rows):
+        out = {}
+        for label, u, tip in rows:
+            out.setdefault(label, []).append((u, tip))
+        return out
+    a, b = by_state(rows_a), by_state(rows_b)
+    du, dtip, per_state = [], [], {}
+    for label in sorted(set(a) & set(b)):
+        n = min(len(a[label]), len(b[label]))
+        per_state[label] = n
+        for (ua, ta), (ub, tb) in zip(a[label][:n], b[label][:n]):
+            if len(ua) != len(ub):
+                raise ValueError('%s: postures of %d and %d joints' % (label, len(ua), len(ub)))
+            du.append(max(abs(x - y) for x, y in zip(ua, ub)))
+            dtip.append(np.subtract(ta, tb))
+    if not du:
+        raise ValueError('no grasping state has samples in both collections')
+    dist = np.sort(np.linalg.norm(dtip, axis=1))
+    return {'pairs': len(du), 'per_state': per_state, 'du_max_rad_median': float(np.median(du)),
+            'tip_m_median': float(np.median(dist)), 'tip_m_p95': float(dist[int(0.95 * (len(dist) - 1))]),
+            'tip_mean_m': [float(v) for v in np.mean(dtip, axis=0)]}
