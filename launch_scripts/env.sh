@@ -1,7 +1,7 @@
 # Environment for building, running and testing tbnpb on Debian 12. Sourced by setup, demo,
 # test and bench; source it yourself to run nodes by hand:  . launch_scripts/env.sh
 #
-# Fixes what bites on these machines (see the README): a pyenv python3 first on PATH, ROS
+# Fixes what bites on these machines (docs/USAGE.md): a pyenv python3 first on PATH, ROS
 # state written into $HOME, and (for the project's own single-host scripts) ROS listening
 # beyond this host.
 

@@ -11,7 +11,7 @@
   <arg name="camera_width" default="640"/>
   <arg name="camera_height" default="480"/>
   <arg name="initial_label" default="l500_phi30" doc="trained state p starts at (empty: the centre of the PB table)"/>
-  <!-- the precise modes by default (the README's "Defaults"); the paper's: mode:=p
+  <!-- the precise modes by default (docs/RESULTS.md, "Defaults"); the paper's: mode:=p
        change_detection:=false controller_direction:=gradient -->
   <arg name="mode" default="gauss_newton" doc="updater: gauss_newton (p fitted), p (the paper's) or W"/>
   <arg name="change_detection" default="true" doc="the updater drops the old grasp's samples on a detected change"/>

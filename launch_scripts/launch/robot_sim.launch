@@ -2,8 +2,8 @@
   <!-- The simulated PR2 as a robot, and the person at it: tbnpb_sim's pr2_sim.launch
        interface:=robot (only what a real PR2 offers; the simulator's own services and ground
        truth under /simulator/) and test_operator, which re-seats the tool when a collection on
-       the robot interface asks for a grasp. Then run the method as on a real PR2 (README "On a
-       real PR2"): collect_data.launch interface:=robot, tbnpb_robot.launch. -->
+       the robot interface asks for a grasp. Then run the method as on a real PR2 (docs/REAL_ROBOT.md,
+       "Trying it without a robot"): collect_data.launch interface:=robot, tbnpb_robot.launch. -->
   <arg name="profile" default="real" doc="sim, or real: a real PR2's errors (tbnpb_sim/config/real_profile.yaml), as stage 2's data"/>
   <arg name="seed" default="2"/>
   <arg name="l_tool" default="0.5"/>

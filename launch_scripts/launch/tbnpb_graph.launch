@@ -17,7 +17,7 @@
   <arg name="iterations" default="30"/>
   <arg name="state_path" default=""/>
   <arg name="initial_label" default="" doc="the trained state p starts at (empty: the PB table's centre)"/>
-  <arg name="mode" default="p" doc="updater mode: p (the paper's), W (the baseline) or gauss_newton (p fitted; the demo's default, README &quot;Defaults&quot;)"/>
+  <arg name="mode" default="p" doc="updater mode: p (the paper's), W (the baseline) or gauss_newton (p fitted; the demo's default, docs/RESULTS.md, &quot;Defaults&quot;)"/>
   <arg name="change_detection" default="false" doc="the updater drops the old grasp's samples on a detected change"/>
   <arg name="controller_direction" default="gradient" doc="the controller's: gradient (the paper's) or gauss_newton (the demo's default)"/>
   <arg name="profile" default="sim" doc="simulator profile: sim or real"/>

@@ -8,7 +8,7 @@
          /tf, /tf_static                               the robot's robot_state_publisher
          /robot_description                            the robot's URDF (its soft limits too)
          /pr2_ethercat/motors_halted                   std_msgs/Bool (the controller stops on it)
-       and the wall clock (README "On a real PR2"). On the simulator behind the same interface:
+       and the wall clock (docs/REAL_ROBOT.md). On the simulator behind the same interface:
          roslaunch tbnpb_sim pr2_sim.launch interface:=robot
          roslaunch launch_scripts tbnpb_robot.launch model_path:=$PWD/models/stage2.tbnpb duster_task:=true -->
   <arg name="model_path" default="" doc="the TBNPB model (required; launch_scripts/train_models writes models/stage{1,2}.tbnpb; stage 2 is fine-tuned on the robot's data)"/>

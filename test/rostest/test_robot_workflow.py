@@ -34,7 +34,7 @@ tip lies within PERCEPTION_BOUND of the true tip's at the time it scored it.
 CONTROL_BOUND, 70 mm: the whole-graph test's bound for the same small model (its adapted estimation
 error, about 40 mm, plus the controller's goal tolerance, 30 mm); here the model is fine-tuned on
 2 x 20 perceived samples, where stage 2 learns perception's offset of 8-11 mm against the true tip
-(README), within that margin.
+(docs/RESULTS.md), within that margin.
 """
 import csv as csv_module
 import json
@@ -67,7 +67,7 @@ LAST = 10  # scored: the targets after the updater had its samples
 PUSH_AFTER = 10  # targets, then the test says the tool was pushed (on /demo_recorder/pushed)
 PUSH_DELAY = 0.5  # [s] from the message sent to the push logged (a message on the loopback: milliseconds)
 # [m] |error on the perceived tip - error on the true tip| of a target, for the same tip: at most
-# perception's error against the true tip, 8-11 mm on average at rest (README) with frames up to
+# perception's error against the true tip, 8-11 mm on average at rest (docs/RESULTS.md) with frames up to
 # about twice that off; 25 mm leaves that room
 PERCEPTION_BOUND = 0.025
 CONTROL_BOUND = 0.070  # [m]
