@@ -19,6 +19,7 @@
   <arg name="controller_direction" default="gradient" doc="gradient (the paper's) or gauss_newton"/>
   <arg name="refine" default="true"/>
   <arg name="iterations" default="30"/>
+  <arg name="pair_at_rest_window" default="0.1" doc="[s] the learning node pairs only tips seen with the arm at rest over this long (0: every tip)"/>
   <!-- perception: the robot's cloud, best in one nodelet manager with the camera driver (a 640 x
        480 XYZRGB cloud is about 10 MB a frame at 30 Hz): manager:=/kinect_head/kinect_head_nodelet_manager
        launch_manager:=false on the robot's own machine -->
@@ -51,6 +52,9 @@
     <arg name="change_detection" value="$(arg change_detection)"/>
     <!-- the PR2 reports its roll joints unwrapped (the controller wraps them too) -->
     <arg name="continuous_joints" value="[r_forearm_roll_joint, r_wrist_roll_joint]"/>
+    <!-- a Kinect's driver stamps a frame on arrival, tens of milliseconds after its exposure:
+         a tip pairs only when the arm stood still (within 8 mrad) over the 0.1 s before -->
+    <arg name="pair_at_rest_window" value="$(arg pair_at_rest_window)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
   <include file="$(find tbnpb_control)/launch/tool_tip_controller.launch">

@@ -14,6 +14,7 @@
   <arg name="change_detection" default="false" doc="drop the old grasp's samples when a grasp change is detected"/>
   <arg name="continuous_joints" default="[]"
        doc="YAML list of u's continuous joints, wrapped to within pi of the model's training mean (a real PR2 reports r_forearm_roll_joint and r_wrist_roll_joint unwrapped)"/>
+  <arg name="pair_at_rest_window" default="0.0" doc="[s] pair only tips seen with the arm at rest over this long before their stamp (a camera that stamps on arrival); 0: off"/>
   <arg name="update" default="true" doc="update the grasping state online (false: p stays where it is set, e.g. a planner's)"/>
   <arg name="output" default="log"/>
 
@@ -26,6 +27,7 @@
     <param name="mode" value="$(arg mode)"/>
     <rosparam file="$(find tbnpb_learning)/config/updater.yaml" command="load"/>
     <param unless="$(arg update)" name="enabled" value="false"/>
+    <param name="pair_at_rest_window" value="$(arg pair_at_rest_window)"/>
     <param name="change_detection" value="$(arg change_detection)"/>
     <rosparam param="continuous_joints" subst_value="true">$(arg continuous_joints)</rosparam>
     <remap from="joint_states" to="$(arg joint_states)"/>

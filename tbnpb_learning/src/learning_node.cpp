@@ -46,6 +46,9 @@ LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   pnh_.param<std::string>("command_source", command_source, "joint_states");
   pnh_.param("pairing_tolerance", pairing_tolerance, 0.1);
   pnh_.param("max_tip_age", max_tip_age, 1.0);
+  // a camera that stamps on arrival: pair only tips seen with the arm at rest (tip_pairing.h)
+  pnh_.param("pair_at_rest_window", rest_window_, 0.0);
+  pnh_.param("pair_at_rest_tolerance", rest_tolerance_, 0.008);
   double estimate_rate = 10.0, diagnostic_period = 1.0;
   pnh_.param("estimate_rate", estimate_rate, 10.0);
   pnh_.param("diagnostic_period", diagnostic_period, 1.0);
@@ -59,6 +62,11 @@ LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh)
         "'~pairing_tolerance', '~max_tip_age', '~estimate_rate' and '~diagnostic_period' must be > 0");
   }
   pairing_ = std::make_unique<TipPairing>(command_source_, pairing_tolerance, max_tip_age);
+  try {
+    pairing_->setRestWindow(rest_window_, rest_tolerance_);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("'~pair_at_rest_window' / '~pair_at_rest_tolerance': ") + e.what());
+  }
   estimate_period_ = 1.0 / estimate_rate;
 
   // The updater's values: the ~parameters of the dynamic_reconfigure config (cfg/Updater.cfg
@@ -200,6 +208,7 @@ void LearningNode::installModel(std::shared_ptr<const TbnpbModel> model, const V
   }
   // (the wrap's centres: the new model's training mean of u)
   wrap_ = JointWrap::fromNames(model->joint_names, continuous_joints_, model->normalization().input_mean);
+  pairing_->setRestWindow(rest_window_, rest_tolerance_, wrap_);
   model_ = std::move(model);
   updater_ = std::move(next);
   publishState();
@@ -371,6 +380,8 @@ void LearningNode::onTip(const geometry_msgs::PointStamped::ConstPtr& msg) {
         return refuseTip(tips_stale_, paired.why);
       case TipPairing::Refusal::kUnpaired:
         return refuseTip(tips_unpaired_, paired.why);
+      case TipPairing::Refusal::kMoving:
+        return refuseTip(tips_moving_, paired.why);
     }
     if (!toModelFrame(*msg, x, why)) {
       return refuseTip(tips_tf_, why);
@@ -827,6 +838,7 @@ void LearningNode::diagnoseTips(diagnostic_updater::DiagnosticStatusWrapper& sta
   stat.add("refused: not newer than the last", tips_not_newer_);
   stat.add("refused: stale", tips_stale_);
   stat.add("refused: unpaired", tips_unpaired_);
+  stat.add("refused: arm moving", tips_moving_);
   stat.add("refused: NaN or Inf", tips_non_finite_);
   stat.add("refused: tf", tips_tf_);
   stat.add("last refusal", tips_.last_refusal);

@@ -90,6 +90,9 @@ std::string ReplayOptions::validate() const {
   if (!(std::isfinite(pairing_tolerance) && pairing_tolerance > 0)) return "pairing_tolerance must be > 0";
   if (!(std::isfinite(max_tip_age) && max_tip_age > 0)) return "max_tip_age must be > 0";
   if (!(std::isfinite(estimate_rate) && estimate_rate > 0)) return "estimate_rate must be > 0";
+  if (!(std::isfinite(pair_at_rest_window) && pair_at_rest_window >= 0)) return "pair_at_rest_window must be >= 0";
+  if (!(std::isfinite(pair_at_rest_tolerance) && pair_at_rest_tolerance > 0))
+    return "pair_at_rest_tolerance must be > 0";
   return "";
 }
 
@@ -121,6 +124,7 @@ Replay::Replay(const TbnpbModel& model, const VectorD& p0, const UpdaterConfig& 
   if (!options_.continuous_joints.empty()) {
     wrap_ = JointWrap::fromNames(model_.joint_names, options_.continuous_joints, model_.normalization().input_mean);
   }
+  pairing_.setRestWindow(options_.pair_at_rest_window, options_.pair_at_rest_tolerance, wrap_);
   // the node: the updater made with the configuration, then the configuration set again by the
   // dynamic_reconfigure server's first callback
   updater_.setConfig(config);
@@ -229,6 +233,8 @@ void Replay::tip(int64_t stamp, int64_t received, double x, double y, double z, 
       return refuse("stale", paired.why);
     case TipPairing::Refusal::kUnpaired:
       return refuse("unpaired", paired.why);
+    case TipPairing::Refusal::kMoving:
+      return refuse("moving", paired.why);
   }
   VectorD m(3);
   m << x, y, z;

@@ -46,6 +46,7 @@ const char* kUsage =
     "  --NAME VALUE           one of the node's parameters, over the file's: the updater's (mode,\n"
     "                         change_detection, n_thre, n_max, c_collect_deg, lr_p, gn_*, change_*, ...),\n"
     "                         command_source, pairing_tolerance, max_tip_age, estimate_rate,\n"
+    "                         pair_at_rest_window, pair_at_rest_tolerance,\n"
     "                         initial_label, initial_p ([a, b]), joint_names ([j1, j2, ...]),\n"
     "                         continuous_joints ([j1, ...]: joint-state angles wrapped, as the node's)\n"
     "  --state FILE           p at the start from the node's state file (its ~state_path)\n"
@@ -75,8 +76,9 @@ struct UsageError : std::runtime_error {
 };
 
 // The node's parameters that are not the updater's.
-const std::set<std::string> kNodeParams = {"command_source", "pairing_tolerance", "max_tip_age", "estimate_rate",
-                                           "initial_label",  "initial_p",         "joint_names", "continuous_joints"};
+const std::set<std::string> kNodeParams = {
+    "command_source",         "pairing_tolerance", "max_tip_age", "estimate_rate", "pair_at_rest_window",
+    "pair_at_rest_tolerance", "initial_label",     "initial_p",   "joint_names",   "continuous_joints"};
 // Node parameters that mean nothing offline.
 const std::set<std::string> kIgnoredParams = {"model_path", "state_path", "adapted_model_path", "diagnostic_period"};
 
@@ -301,6 +303,10 @@ int run(const Args& args) {
   if (params.count("pairing_tolerance"))
     options.pairing_tolerance = toDouble(params.at("pairing_tolerance"), "'pairing_tolerance'");
   if (params.count("max_tip_age")) options.max_tip_age = toDouble(params.at("max_tip_age"), "'max_tip_age'");
+  if (params.count("pair_at_rest_window"))
+    options.pair_at_rest_window = toDouble(params.at("pair_at_rest_window"), "'pair_at_rest_window'");
+  if (params.count("pair_at_rest_tolerance"))
+    options.pair_at_rest_tolerance = toDouble(params.at("pair_at_rest_tolerance"), "'pair_at_rest_tolerance'");
   if (params.count("estimate_rate")) options.estimate_rate = toDouble(params.at("estimate_rate"), "'estimate_rate'");
   options.lock_step = args.lock_step;
   if (params.count("continuous_joints")) {

@@ -1,5 +1,6 @@
 #include "tbnpb_learning/tip_pairing.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -100,6 +101,35 @@ TipPairing::TipPairing(CommandSource source, double tolerance, double max_tip_ag
   }
 }
 
+void TipPairing::setRestWindow(double window, double tolerance, const JointWrap& wrap) {
+  if (!(std::isfinite(window) && window >= 0)) throw std::invalid_argument("the rest window must be >= 0 s");
+  if (!(std::isfinite(tolerance) && tolerance > 0)) throw std::invalid_argument("the rest tolerance must be > 0 rad");
+  rest_window_ = window;
+  rest_tolerance_ = tolerance;
+  rest_wrap_ = wrap;
+}
+
+double TipPairing::motionOver(double stamp, const VectorD& u) const {
+  const double start = stamp - rest_window_;
+  const Timed* before = nullptr;  // the newest command at or before the window's start
+  double largest = 0;
+  for (const Timed& c : commands_) {
+    if (c.stamp > stamp) continue;
+    if (c.u.size() != u.size()) return -1;
+    if (c.stamp <= start) {
+      if (!before || c.stamp >= before->stamp) before = &c;
+      continue;
+    }
+    largest = std::max(largest, jointDifference(c.u, u));
+  }
+  return before ? std::max(largest, jointDifference(before->u, u)) : -1;
+}
+
+double TipPairing::jointDifference(const VectorD& a, const VectorD& b) const {
+  const bool wrapped = !rest_wrap_.empty() && rest_wrap_.size() == a.size();
+  return (wrapped ? rest_wrap_.difference(a, b) : VectorD(a - b)).cwiseAbs().maxCoeff();
+}
+
 void TipPairing::addCommand(double stamp, const VectorD& u) {
   commands_.push_back({stamp, u});
   while (commands_.size() > 2 && stamp - commands_.front().stamp > kKeepFor) commands_.pop_front();
@@ -151,6 +181,17 @@ TipPairing::Result TipPairing::pair(double stamp, double now) const {
       r.why = format("no command within %.3f s of its stamp %.3f", tolerance_, stamp);
     }
     return r;
+  }
+  if (rest_window_ > 0) {
+    const double moved = motionOver(stamp, best->u);
+    if (moved < 0 || moved > rest_tolerance_) {
+      r.refusal = Refusal::kMoving;
+      r.why =
+          moved < 0
+              ? format("not known to be at rest: no command %.3f s before its stamp %.3f", rest_window_, stamp)
+              : format("seen with the arm moving: %.4f rad within the rest window before its stamp %.3f", moved, stamp);
+      return r;
+    }
   }
   r.u = best->u;
   r.dt = stamp - best->stamp;

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -146,6 +147,95 @@ TEST(TipPairing, BadConfigurationIsRefused) {
   EXPECT_EQ(commandSourceFromName("joint_states"), CommandSource::kJointStates);
   EXPECT_EQ(commandSourceFromName("command"), CommandSource::kCommand);
   EXPECT_THROW(commandSourceFromName("tf"), std::invalid_argument);
+}
+
+// ---- pairing at rest (a camera that stamps on arrival) ----
+
+// The arm moves at 0.2 rad/s until 100.5 s, then stands (joint states at 100 Hz); the window is
+// 0.1 s and the tolerance 8 mrad, as tbnpb_robot.launch sets them.
+TipPairing movingThenAtRest() {
+  TipPairing p(CommandSource::kJointStates, kTol, kAge);
+  p.setRestWindow(0.1, 0.008);
+  for (int k = 0; k <= 100; ++k) {
+    const double t = 100.0 + 0.01 * k;
+    p.addCommand(t, u(0.2 * std::min(t - 100.0, 0.5)));
+  }
+  return p;
+}
+
+TEST(TipPairing, AtRestATipSeenWhileTheArmMovesIsRefused) {
+  const TipPairing p = movingThenAtRest();
+  const TipPairing::Result r = p.pair(100.3, 101.0);  // 0.02 rad over the window before it
+  EXPECT_EQ(r.refusal, TipPairing::Refusal::kMoving);
+  EXPECT_NE(r.why.find("moving"), std::string::npos) << r.why;
+  // just after the arm stopped the window still holds the motion
+  EXPECT_EQ(p.pair(100.55, 101.0).refusal, TipPairing::Refusal::kMoving);
+  // a window's length after it stopped, the tip pairs
+  const TipPairing::Result rest = p.pair(100.62, 101.0);
+  ASSERT_TRUE(rest.ok()) << rest.why;
+  EXPECT_EQ(rest.u, u(0.1));
+}
+
+TEST(TipPairing, AtRestOffPairsTipsInMotion) {
+  TipPairing p = movingThenAtRest();
+  p.setRestWindow(0.0, 0.008);  // the default: off
+  EXPECT_TRUE(p.pair(100.3, 101.0).ok());
+}
+
+TEST(TipPairing, AtRestNoiseWithinTheToleranceStillPairs) {
+  TipPairing p(CommandSource::kJointStates, kTol, kAge);
+  p.setRestWindow(0.1, 0.008);
+  for (int k = 0; k < 30; ++k) p.addCommand(100.0 + 0.01 * k, u((k % 2 ? 1 : -1) * 0.003));  // +-3 mrad
+  EXPECT_TRUE(p.pair(100.25, 100.3).ok());
+}
+
+TEST(TipPairing, AtRestATipWithoutTheWholeWindowBehindItIsRefused) {
+  TipPairing p(CommandSource::kJointStates, kTol, kAge);
+  p.setRestWindow(0.1, 0.008);
+  for (int k = 0; k < 5; ++k) p.addCommand(100.0 + 0.01 * k, u(0.0));  // 40 ms of joint states
+  const TipPairing::Result r = p.pair(100.04, 100.1);
+  EXPECT_EQ(r.refusal, TipPairing::Refusal::kMoving);
+  EXPECT_NE(r.why.find("not known to be at rest"), std::string::npos) << r.why;
+}
+
+TEST(TipPairing, AtRestContinuousJointsCompareTheShortestAngle) {
+  // joint 0 continuous, centred on 0: readings on either side of the wrap (pi - 1 mrad and
+  // -pi + 1 mrad, after wrapping) are 2 mrad apart, not 2 pi
+  std::vector<bool> continuous(7, false);
+  continuous[0] = true;
+  const JointWrap wrap(continuous, VectorD::Zero(7));
+  TipPairing p(CommandSource::kJointStates, kTol, kAge);
+  p.setRestWindow(0.1, 0.008, wrap);
+  for (int k = 0; k < 30; ++k) {
+    VectorD q = VectorD::Zero(7);
+    q[0] = wrap.wrap(VectorD::Constant(7, k % 2 ? M_PI - 0.001 : M_PI + 0.001))[0];
+    p.addCommand(100.0 + 0.01 * k, q);
+  }
+  EXPECT_TRUE(p.pair(100.25, 100.3).ok());
+  TipPairing unwrapped(CommandSource::kJointStates, kTol, kAge);  // the same without the wrap
+  unwrapped.setRestWindow(0.1, 0.008);
+  for (int k = 0; k < 30; ++k) {
+    VectorD q = VectorD::Zero(7);
+    q[0] = wrap.wrap(VectorD::Constant(7, k % 2 ? M_PI - 0.001 : M_PI + 0.001))[0];
+    unwrapped.addCommand(100.0 + 0.01 * k, q);
+  }
+  EXPECT_EQ(unwrapped.pair(100.25, 100.3).refusal, TipPairing::Refusal::kMoving);
+}
+
+TEST(TipPairing, AtRestCommandsCountTheOneInEffectAtTheWindowsStart) {
+  TipPairing p(CommandSource::kCommand, kTol, kAge);
+  p.setRestWindow(0.1, 0.008);
+  p.addCommand(10.0, u(0.0));
+  p.addCommand(12.0, u(0.3));                                            // due at 12 s
+  EXPECT_EQ(p.pair(12.05, 12.1).refusal, TipPairing::Refusal::kMoving);  // the command changed within the window
+  EXPECT_TRUE(p.pair(12.2, 12.3).ok());
+}
+
+TEST(TipPairing, AtRestBadConfigurationIsRefused) {
+  TipPairing p(CommandSource::kJointStates, kTol, kAge);
+  EXPECT_THROW(p.setRestWindow(-0.1, 0.008), std::invalid_argument);
+  EXPECT_THROW(p.setRestWindow(0.1, 0.0), std::invalid_argument);
+  EXPECT_THROW(p.setRestWindow(std::nan(""), 0.008), std::invalid_argument);
 }
 
 // ---- the state file ----

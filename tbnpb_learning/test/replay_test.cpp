@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -109,6 +110,23 @@ TEST(Replay, WrapsTheContinuousJointsOfJointStates) {
   EXPECT_NEAR(r.tips().back().u[2], 1.25, 1e-12);
   o.continuous_joints = {"r_forearm_roll_joint"};
   EXPECT_THROW(Replay(m, VectorD::Zero(2), UpdaterConfig(), o), std::invalid_argument);
+}
+
+TEST(Replay, PairsAtRestOnlyWithARestWindow) {
+  ReplayOptions o;
+  o.pair_at_rest_window = 0.1;  // as tbnpb_robot.launch
+  Replay r(tinyModel(), VectorD::Zero(2), UpdaterConfig(), o);
+  // the arm moves at 1 rad/s for 0.2 s, then stands; joint states at 100 Hz
+  for (int k = 0; k <= 50; ++k)
+    r.jointState(kT0 + k * kS / 100, kT0 + k * kS / 100, kNames, pos(std::min(k, 20) * 0.01));
+  r.tip(kT0 + kS / 10, kT0 + kS / 2, 0.1, 0.2, 0.3, nullptr);        // at 0.1 s, moving
+  r.tip(kT0 + 35 * kS / 100, kT0 + kS / 2, 0.1, 0.2, 0.3, nullptr);  // at 0.35 s, 0.15 s after it stopped
+  ASSERT_EQ(r.tips().size(), 2u);
+  EXPECT_EQ(r.tips()[0].refusal, "moving");
+  EXPECT_TRUE(r.tips()[1].paired()) << r.tips()[1].why;
+  EXPECT_EQ(r.figures(0).refused.at("moving"), 1);
+  o.pair_at_rest_window = -1.0;
+  EXPECT_THROW(Replay(tinyModel(), VectorD::Zero(2), UpdaterConfig(), o), std::invalid_argument);
 }
 
 TEST(Replay, EstimatesAreThrottledByTheJointStatesStamps) {

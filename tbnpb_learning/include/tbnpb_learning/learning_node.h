@@ -135,7 +135,9 @@ class LearningNode {
 
   // diagnostics (mutex_)
   InputCounts tips_, commands_;
-  uint64_t tips_not_newer_ = 0, tips_stale_ = 0, tips_unpaired_ = 0, tips_non_finite_ = 0, tips_tf_ = 0;
+  uint64_t tips_not_newer_ = 0, tips_stale_ = 0, tips_unpaired_ = 0, tips_non_finite_ = 0, tips_tf_ = 0,
+           tips_moving_ = 0;
+  double rest_window_ = 0, rest_tolerance_ = 0.008;  // ~pair_at_rest_window [s], ~pair_at_rest_tolerance [rad]
   uint64_t commands_size_ = 0, commands_missing_joint_ = 0, commands_non_finite_ = 0, commands_empty_ = 0;
   uint64_t joint_states_foreign_ = 0;  // naming none of the model's joints (grippers, head): ignored, not refused
   uint64_t refused_calls_ = 0, reported_refused_calls_ = 0;

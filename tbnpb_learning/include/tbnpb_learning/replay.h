@@ -34,9 +34,11 @@ double rosSeconds(int64_t ns);
 // The node's parameters besides the updater's (its ~names).
 struct ReplayOptions {
   CommandSource source = CommandSource::kJointStates;
-  double pairing_tolerance = 0.1;  // [s]
-  double max_tip_age = 1.0;        // [s]
-  double estimate_rate = 10.0;     // [Hz]
+  double pairing_tolerance = 0.1;         // [s]
+  double max_tip_age = 1.0;               // [s]
+  double pair_at_rest_window = 0.0;       // [s] (TipPairing::setRestWindow; 0: off)
+  double pair_at_rest_tolerance = 0.008;  // [rad]
+  double estimate_rate = 10.0;            // [Hz]
   // ~command_source command in lock step: the node throttles its estimates by the commands'
   // stamps instead of its clock (it cannot tell from the bag).
   bool lock_step = false;
@@ -50,7 +52,7 @@ struct ReplayOptions {
 struct ReplayTip {
   int64_t stamp = 0;     // [ns] the tip's stamp (the receipt time when it had none)
   int64_t received = 0;  // [ns] the bag's receipt time
-  std::string refusal;   // empty when paired: "nan", "not_newer", "stale", "unpaired" or "tf"
+  std::string refusal;   // empty when paired: "nan", "not_newer", "stale", "unpaired", "moving" or "tf"
   std::string why;       // the refusal's sentence
   bool collected = false, updated = false, change_detected = false;
   VectorD u;         // the paired command

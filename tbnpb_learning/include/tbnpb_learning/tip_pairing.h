@@ -9,6 +9,13 @@
 //    effect until the next one, however old it is.
 // Before pairing, a tip must be newer than the last one paired and at most `max_tip_age` old.
 // Times are seconds on one clock (ROS time: simulated with /use_sim_time).
+//
+// At rest only (setRestWindow, off by default): a camera's driver that stamps a frame on arrival
+// (a Kinect's) stamps it some tens of milliseconds after its exposure, so a tip seen while the
+// arm moves pairs with a later posture than the one it was seen at. With a rest window w > 0 a
+// tip pairs only when every command over [stamp - w, stamp] lies within the rest tolerance of the
+// paired one (each joint, the shortest angle on continuous joints where a JointWrap is given):
+// the arm stood still over the window, so any latency within it pairs the right posture.
 #pragma once
 
 #include <cstdint>
@@ -68,7 +75,7 @@ const char* commandSourceName(CommandSource source);
 class TipPairing {
  public:
   // Why a tip was refused (kNone: paired).
-  enum class Refusal { kNone, kNotNewer, kStale, kUnpaired };
+  enum class Refusal { kNone, kNotNewer, kStale, kUnpaired, kMoving };
 
   struct Result {
     Refusal refusal = Refusal::kNone;
@@ -80,6 +87,12 @@ class TipPairing {
 
   // Throws std::invalid_argument unless tolerance > 0 and max_tip_age > 0 (both finite).
   TipPairing(CommandSource source, double tolerance, double max_tip_age);
+
+  // Pairs only tips seen with the arm at rest (see above): window [s] >= 0 (0: off), tolerance
+  // [rad] > 0, both finite, else std::invalid_argument. `wrap` gives the continuous joints.
+  void setRestWindow(double window, double tolerance, const JointWrap& wrap = JointWrap());
+  double restWindow() const { return rest_window_; }
+  double restTolerance() const { return rest_tolerance_; }
 
   // A command in effect from `stamp` (a joint state measured then, or a command due then).
   // Commands are kept for 10 s after the newest (at least the last two) and at most 2000.
@@ -113,8 +126,16 @@ class TipPairing {
     VectorD u;
   };
 
+  // The largest joint difference [rad] of any command over [stamp - window, stamp] from u, or a
+  // negative value when the commands kept do not reach back over the whole window.
+  double motionOver(double stamp, const VectorD& u) const;
+  // The largest per-joint difference |a - b| [rad] (the shortest angle on continuous joints).
+  double jointDifference(const VectorD& a, const VectorD& b) const;
+
   CommandSource source_;
   double tolerance_, max_tip_age_;
+  double rest_window_ = 0, rest_tolerance_ = 0;
+  JointWrap rest_wrap_;
   std::deque<Timed> commands_;
   VectorD last_u_;
   double last_command_stamp_ = 0;
