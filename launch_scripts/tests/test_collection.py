@@ -139,18 +139,29 @@ class CsvLog(unittest.TestCase):
 
 class PairedDifference(unittest.TestCase):
 
-    def test_pairs_by_state_and_index(self):
+    def test_pairs_by_state_and_nearest_posture(self):
         a = [('s1', [0.0, 0.0], (0.0, 0.0, 0.0)), ('s2', [1.0, 1.0], (1.0, 0.0, 0.0)),
-             ('s1', [0.1, 0.0], (0.0, 0.0, 0.0)), ('s3', [0.0, 0.0], (0.0, 0.0, 0.0))]
-        # s2 comes first here; s1 has a third sample that pairs with nothing; s3 is only in a
-        b = [('s2', [1.0, 1.02], (1.0, 0.0, 0.004)), ('s1', [0.0, 0.01], (0.003, 0.0, 0.0)),
-             ('s1', [0.1, 0.03], (0.0, 0.0, 0.0)), ('s1', [5.0, 5.0], (9.0, 9.0, 9.0))]
+             ('s1', [0.1, 0.0], (0.0, 0.0, 0.0)), ('s3', [0.0, 0.0], (0.0, 0.0, 0.0)),
+             ('s1', [3.0, 3.0], (0.0, 0.0, 0.0))]
+        # b skipped nothing but lists s1's postures in another order and has one a lacks; s3 is
+        # only in a; a's s1 [3, 3] has no posture within 0.05 rad in b
+        b = [('s2', [1.0, 1.02], (1.0, 0.0, 0.004)), ('s1', [0.1, 0.03], (0.0, 0.0, 0.0)),
+             ('s1', [5.0, 5.0], (9.0, 9.0, 9.0)), ('s1', [0.0, 0.01], (0.003, 0.0, 0.0))]
         d = collection.paired_difference(a, b)
         self.assertEqual(d['pairs'], 3)
+        self.assertEqual(d['unmatched'], 2)  # s1 [3, 3] and s3
         self.assertEqual(d['per_state'], {'s1': 2, 's2': 1})
         self.assertAlmostEqual(d['du_max_rad_median'], 0.02)  # of 0.01, 0.03, 0.02
         self.assertAlmostEqual(d['tip_m_median'], 0.003)  # of 0.003, 0, 0.004
         np.testing.assert_allclose(d['tip_mean_m'], [-0.001, 0.0, -0.004 / 3])
+
+    def test_a_skipped_posture_shifts_nothing(self):
+        walk = [[0.01 * k, -0.02 * k] for k in range(20)]
+        b = [('s', u, (u[0], u[1], 0.0)) for u in walk]
+        a = [r for k, r in enumerate(b) if k != 3]  # a skipped the fourth posture
+        d = collection.paired_difference(a, b)
+        self.assertEqual((d['pairs'], d['unmatched']), (19, 0))
+        self.assertEqual(d['tip_m_p95'], 0.0)
 
     def test_nothing_in_common_or_other_sizes(self):
         with self.assertRaises(ValueError):

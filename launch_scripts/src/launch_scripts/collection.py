@@ -172,32 +172,45 @@ def write_rows(path, dim_u, rows):
     files.write_atomically(path, write)
 
 
-def paired_difference(rows_a, rows_b):
-    """Two collections of the same recipe compared sample by sample: the k-th sample of a state in
-    `rows_a` against the k-th of the same state in `rows_b` (read_rows' tuples). The postures of a
-    planned collection depend only on its recipe, so two ways of collecting it (the simulator's
-    services, a robot's interface) should pair up. A dict: pairs, per_state (pairs of each state),
-    du_max_rad_median (the median over pairs of the largest joint difference), tip_m_median and
-    tip_m_p95 (|tip_a - tip_b|), tip_mean_m (the mean of tip_a - tip_b, x y z); ValueError when no
-    state has samples in both or the postures have different sizes."""
+def paired_difference(rows_a, rows_b, match=0.05):
+    """Two collections of the same recipe compared sample by sample (read_rows' tuples). The
+    postures of a planned collection depend only on its recipe, so two ways of collecting it (the
+    simulator's services, a robot's interface) should record the same ones; but a posture one of
+    them skipped (a tip not seen or not steady) shifts the rest of that state, and each state's
+    first posture is planned from wherever the arm stood. So each sample of `rows_a` is paired
+    with the sample of the same state in `rows_b` whose posture is nearest (the largest joint
+    difference), when that is within `match` [rad]; the others are counted as unmatched.
+
+    A dict: pairs, unmatched, per_state (pairs of each state), du_max_rad_median (the median over
+    pairs of the largest joint difference), tip_m_median and tip_m_p95 (|tip_a - tip_b|),
+    tip_mean_m (the mean of tip_a - tip_b, x y z); ValueError when no sample pairs or the
+    postures have different sizes."""
     def by_state(rows):
         out = {}
         for label, u, tip in rows:
-            out.setdefault(label, []).append((u, tip))
-        return out
+            out.setdefault(label, ([], []))
+            out[label][0].append(u)
+            out[label][1].append(tip)
+        return {k: (np.array(u, dtype=float), np.array(t, dtype=float)) for k, (u, t) in out.items()}
     a, b = by_state(rows_a), by_state(rows_b)
-    du, dtip, per_state = [], [], {}
+    du, dtip, per_state, unmatched = [], [], {}, 0
     for label in sorted(set(a) & set(b)):
-        n = min(len(a[label]), len(b[label]))
-        per_state[label] = n
-        for (ua, ta), (ub, tb) in zip(a[label][:n], b[label][:n]):
-            if len(ua) != len(ub):
-                raise ValueError('%s: postures of %d and %d joints' % (label, len(ua), len(ub)))
-            du.append(max(abs(x - y) for x, y in zip(ua, ub)))
-            dtip.append(np.subtract(ta, tb))
+        (ua, ta), (ub, tb) = a[label], b[label]
+        if ua.shape[1] != ub.shape[1]:
+            raise ValueError('%s: postures of %d and %d joints' % (label, ua.shape[1], ub.shape[1]))
+        # the largest joint difference of every pair of postures, and each a's nearest b
+        d = np.abs(ua[:, None, :] - ub[None, :, :]).max(axis=2)
+        nearest = d.argmin(axis=1)
+        ok = d[np.arange(len(ua)), nearest] <= match
+        unmatched += int((~ok).sum())
+        per_state[label] = int(ok.sum())
+        du.extend(d[np.arange(len(ua)), nearest][ok])
+        dtip.extend(ta[ok] - tb[nearest[ok]])
+    unmatched += sum(len(a[k][0]) for k in set(a) - set(b))
     if not du:
-        raise ValueError('no grasping state has samples in both collections')
+        raise ValueError('no sample of one collection has a posture of the other within %g rad' % match)
     dist = np.sort(np.linalg.norm(dtip, axis=1))
-    return {'pairs': len(du), 'per_state': per_state, 'du_max_rad_median': float(np.median(du)),
-            'tip_m_median': float(np.median(dist)), 'tip_m_p95': float(dist[int(0.95 * (len(dist) - 1))]),
+    return {'pairs': len(du), 'unmatched': unmatched, 'per_state': per_state,
+            'du_max_rad_median': float(np.median(du)), 'tip_m_median': float(np.median(dist)),
+            'tip_m_p95': float(dist[int(0.95 * (len(dist) - 1))]),
             'tip_mean_m': [float(v) for v in np.mean(dtip, axis=0)]}
