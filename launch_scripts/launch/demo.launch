@@ -16,6 +16,13 @@
   <arg name="mode" default="gauss_newton" doc="updater: gauss_newton (p fitted), p (the paper's) or W"/>
   <arg name="change_detection" default="true" doc="the updater drops the old grasp's samples on a detected change"/>
   <arg name="controller_direction" default="gauss_newton" doc="the controller's: gauss_newton or gradient (the paper's)"/>
+  <!-- the simulated PR2 here has no safety controller (pr2_sim's ~soft_limits is on only behind
+       the robot interface): the controller plans to the limits it has, the hard ones, as the
+       paper's simulator did; within the soft ones the duster task's targets at y -0.25 to -0.35 m
+       were out of reach (the plans stopped 33-107 mm short of them, no descent) and the demo
+       missed them by about 100 mm (control at rest, the 10 s before the push: 79.5 mm soft,
+       12.0 mm hard) -->
+  <arg name="joint_limits" default="hard" doc="the controller plans within the URDF's hard limits (hard) or its safety controllers' soft ones (soft: a real PR2, tbnpb_robot.launch)"/>
   <arg name="lock_step" default="false"
        doc="on simulated time, at most real time, that waits for the nodes to process each joint state and frame (the demo's rostest: its counts then do not depend on the machine's load)"/>
 
@@ -26,6 +33,7 @@
     <arg name="mode" value="$(arg mode)"/>
     <arg name="change_detection" value="$(arg change_detection)"/>
     <arg name="controller_direction" value="$(arg controller_direction)"/>
+    <arg name="joint_limits" value="$(arg joint_limits)"/>
     <arg name="camera_width" value="$(arg camera_width)"/>
     <arg name="camera_height" value="$(arg camera_height)"/>
     <arg name="use_sim_time" value="$(arg lock_step)"/>

@@ -20,6 +20,13 @@
   <arg name="mode" default="p" doc="updater mode: p (the paper's), W (the baseline) or gauss_newton (p fitted; the demo's default, docs/RESULTS.md, &quot;Defaults&quot;)"/>
   <arg name="change_detection" default="false" doc="the updater drops the old grasp's samples on a detected change"/>
   <arg name="controller_direction" default="gradient" doc="the controller's: gradient (the paper's) or gauss_newton (the demo's default)"/>
+  <!-- the simulated PR2 here has no safety controller (pr2_sim's ~soft_limits is on only behind
+       the robot interface): the controller plans to the limits it has, the hard ones, as the
+       paper's simulator did; within the soft ones the duster task's targets at y -0.25 to -0.35 m
+       were out of reach (the plans stopped 33-107 mm short of them, no descent) and the demo
+       missed them by about 100 mm (control at rest, the 10 s before the push: 79.5 mm soft,
+       12.0 mm hard) -->
+  <arg name="joint_limits" default="hard" doc="the controller plans within the URDF's hard limits (hard) or its safety controllers' soft ones (soft: a real PR2, tbnpb_robot.launch)"/>
   <arg name="profile" default="sim" doc="simulator profile: sim or real"/>
   <arg name="real_profile" default="$(find tbnpb_sim)/config/real_profile.yaml" doc="the real profile's file"/>
   <arg name="tool_type" default="normal"/>
@@ -75,6 +82,7 @@
     <arg name="refine" value="$(arg refine)"/>
     <arg name="iterations" value="$(arg iterations)"/>
     <arg name="direction" value="$(arg controller_direction)"/>
+    <arg name="joint_limits" value="$(arg joint_limits)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
 </launch>
