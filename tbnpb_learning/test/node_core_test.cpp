@@ -204,22 +204,18 @@ TEST(TipPairing, AtRestContinuousJointsCompareTheShortestAngle) {
   std::vector<bool> continuous(7, false);
   continuous[0] = true;
   const JointWrap wrap(continuous, VectorD::Zero(7));
-  TipPairing p(CommandSource::kJointStates, kTol, kAge);
-  p.setRestWindow(0.1, 0.008, wrap);
-  for (int k = 0; k < 30; ++k) {
-    VectorD q = VectorD::Zero(7);
-    q[0] = wrap.wrap(VectorD::Constant(7, k % 2 ? M_PI - 0.001 : M_PI + 0.001))[0];
-    p.addCommand(100.0 + 0.01 * k, q);
-  }
-  EXPECT_TRUE(p.pair(100.25, 100.3).ok());
-  TipPairing unwrapped(CommandSource::kJointStates, kTol, kAge);  // the same without the wrap
-  unwrapped.setRestWindow(0.1, 0.008);
-  for (int k = 0; k < 30; ++k) {
-    VectorD q = VectorD::Zero(7);
-    q[0] = wrap.wrap(VectorD::Constant(7, k % 2 ? M_PI - 0.001 : M_PI + 0.001))[0];
-    unwrapped.addCommand(100.0 + 0.01 * k, q);
-  }
-  EXPECT_EQ(unwrapped.pair(100.25, 100.3).refusal, TipPairing::Refusal::kMoving);
+  auto acrossTheWrap = [&wrap](const JointWrap& rest_wrap) {
+    TipPairing p(CommandSource::kJointStates, kTol, kAge);
+    p.setRestWindow(0.1, 0.008, rest_wrap);
+    for (int k = 0; k < 30; ++k) {
+      VectorD q = VectorD::Zero(7);
+      q[0] = wrap.wrap(VectorD::Constant(7, k % 2 ? M_PI - 0.001 : M_PI + 0.001))[0];
+      p.addCommand(100.0 + 0.01 * k, q);
+    }
+    return p.pair(100.25, 100.3);
+  };
+  EXPECT_TRUE(acrossTheWrap(wrap).ok());
+  EXPECT_EQ(acrossTheWrap(JointWrap()).refusal, TipPairing::Refusal::kMoving);  // the same without the wrap
 }
 
 TEST(TipPairing, AtRestCommandsCountTheOneInEffectAtTheWindowsStart) {

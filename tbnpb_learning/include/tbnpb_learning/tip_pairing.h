@@ -91,8 +91,6 @@ class TipPairing {
   // Pairs only tips seen with the arm at rest (see above): window [s] >= 0 (0: off), tolerance
   // [rad] > 0, both finite, else std::invalid_argument. `wrap` gives the continuous joints.
   void setRestWindow(double window, double tolerance, const JointWrap& wrap = JointWrap());
-  double restWindow() const { return rest_window_; }
-  double restTolerance() const { return rest_tolerance_; }
 
   // A command in effect from `stamp` (a joint state measured then, or a command due then).
   // Commands are kept for 10 s after the newest (at least the last two) and at most 2000.
