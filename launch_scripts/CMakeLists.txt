@@ -20,7 +20,7 @@ if(CATKIN_ENABLE_TESTING)
 
   # Python unit tests (pytest, JUnit results counted by catkin_test_results).
   foreach(t test_package_list test_robot_model test_junit test_collection test_timeseries test_recipe test_pb_map test_files
-            test_state_display test_perception_offset test_real_sources test_lock_step test_p_vs_w_reasons
+            test_state_display test_perception_offset test_real_sources test_p_vs_w_reasons
             test_robot_arm)
     catkin_run_tests_target("pytest" ${t} "pytest-${t}.xml"
       COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/${t}.py \

@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 set(ROS_DEPS roscpp actionlib tf2_ros tf2_geometry_msgs geometry_msgs sensor_msgs trajectory_msgs std_msgs std_srvs
-             diagnostic_updater tbnpb_learning tbnpb_msgs)
+             diagnostic_updater tbnpb_core tbnpb_msgs tbnpb_common)
 find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED urdfdom)
@@ -19,32 +19,19 @@ catkin_package(
   LIBRARIES tbnpb_control_core tbnpb_control_ros
   CATKIN_DEPENDS ${ROS_DEPS})
 
-# The learning core alone (libtbnpb_core: Eigen, no ROS) out of tbnpb_learning's libraries, which
-# also hold its ROS library: a target name in this workspace, a file path when installed.
-set(TBNPB_LEARNING_CORE ${tbnpb_learning_LIBRARIES})
-list(FILTER TBNPB_LEARNING_CORE INCLUDE REGEX "(^|/)(lib)?tbnpb_core(\\.[a-z]+)?$")
-if(NOT TBNPB_LEARNING_CORE)
-  message(FATAL_ERROR "tbnpb_control: no tbnpb_core among tbnpb_learning's libraries (${tbnpb_learning_LIBRARIES})")
-endif()
-
 # libtbnpb_control_core: the tool-tip optimiser over a TBNPB model (libtbnpb_core) and the
-# geometric baseline (tbnpb_kinematics); no ROS: it links the learning core, tbnpb_kinematics and OpenMP only.
+# geometric baseline (tbnpb_kinematics); no ROS: it links libtbnpb_core (tbnpb_core), tbnpb_kinematics and OpenMP only.
 add_library(tbnpb_control_core src/optimizer.cpp src/geometric_model.cpp src/safety.cpp)
 target_include_directories(tbnpb_control_core PUBLIC include)
 target_include_directories(tbnpb_control_core SYSTEM PUBLIC ${tbnpb_kinematics_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
-if(NOT TARGET tbnpb_core)
-  target_include_directories(tbnpb_control_core SYSTEM PUBLIC ${tbnpb_learning_INCLUDE_DIRS})
-endif()
-target_link_libraries(tbnpb_control_core PUBLIC ${TBNPB_LEARNING_CORE} ${tbnpb_kinematics_LIBRARIES} OpenMP::OpenMP_CXX)
+target_include_directories(tbnpb_control_core SYSTEM PUBLIC ${tbnpb_core_INCLUDE_DIRS})
+target_link_libraries(tbnpb_control_core PUBLIC ${tbnpb_core_LIBRARIES} ${tbnpb_kinematics_LIBRARIES} OpenMP::OpenMP_CXX)
 target_compile_options(tbnpb_control_core PRIVATE -Wall -Wextra)
 
 # libtbnpb_control_ros: the ReachToolTip action server (ToolTipController), and its 18-line main.
-# ROS's libraries, not the learning node's (the model file is read by the learning core).
-set(CONTROL_ROS_LIBRARIES ${catkin_LIBRARIES})
-list(FILTER CONTROL_ROS_LIBRARIES EXCLUDE REGEX "(^|/)(lib)?tbnpb_learning_ros(\\.[a-z]+)?$")
 add_library(tbnpb_control_ros src/tool_tip_controller.cpp)
 target_include_directories(tbnpb_control_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS})
-target_link_libraries(tbnpb_control_ros PUBLIC tbnpb_control_core ${CONTROL_ROS_LIBRARIES} ${URDFDOM_LIBRARIES})
+target_link_libraries(tbnpb_control_ros PUBLIC tbnpb_control_core ${catkin_LIBRARIES} ${URDFDOM_LIBRARIES})
 target_compile_options(tbnpb_control_ros PRIVATE -Wall -Wextra)
 add_dependencies(tbnpb_control_ros ${catkin_EXPORTED_TARGETS})
 
@@ -54,8 +41,8 @@ target_compile_options(tool_tip_controller PRIVATE -Wall -Wextra)
 
 add_executable(bench_control bench/bench_control.cpp)
 target_link_libraries(bench_control tbnpb_control_core)
-# the analytic PR2 as the dataset's arm (tbnpb_learning's and tbnpb_kinematics' test support, header only)
-target_include_directories(bench_control SYSTEM PRIVATE ${tbnpb_learning_SOURCE_PREFIX}/test/include
+# the analytic PR2 as the dataset's arm (tbnpb_core's and tbnpb_kinematics' test support, header only)
+target_include_directories(bench_control SYSTEM PRIVATE ${tbnpb_core_SOURCE_PREFIX}/test/include
                            ${tbnpb_kinematics_SOURCE_PREFIX}/test/include)
 target_compile_options(bench_control PRIVATE -Wall -Wextra)
 
@@ -76,17 +63,17 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(tbnpb_control_safety_test tbnpb_control_core)
   target_compile_options(tbnpb_control_safety_test PRIVATE -Wall -Wextra)
   # The geometric model's test checks the PR2 against the analytic arm (tbnpb_kinematics' test
-  # support, header only) and the MusashiLarm against the KDL tree kinematics, on tbnpb_sim's
-  # URDFs (tbnpb_sim is a test dependency).
-  find_package(tbnpb_sim REQUIRED)
+  # support, header only) and the MusashiLarm against the KDL tree kinematics, on the robots'
+  # URDFs (tbnpb_description is a test dependency).
+  find_package(tbnpb_description REQUIRED)
   catkin_add_gtest(tbnpb_control_geometric_test test/geometric_model_test.cpp)
   target_include_directories(tbnpb_control_geometric_test SYSTEM PRIVATE
                              ${tbnpb_kinematics_SOURCE_PREFIX}/test/include)
   target_link_libraries(tbnpb_control_geometric_test tbnpb_control_core)
   target_compile_options(tbnpb_control_geometric_test PRIVATE -Wall -Wextra)
   target_compile_definitions(tbnpb_control_geometric_test PRIVATE
-                             TBNPB_TEST_URDF="${tbnpb_sim_SOURCE_PREFIX}/urdf/pr2_arm.urdf"
-                             TBNPB_MUSASHI_URDF="${tbnpb_sim_SOURCE_PREFIX}/urdf/musashi_larm.urdf")
+                             TBNPB_TEST_URDF="${tbnpb_description_SOURCE_PREFIX}/urdf/pr2_arm.urdf"
+                             TBNPB_MUSASHI_URDF="${tbnpb_description_SOURCE_PREFIX}/urdf/musashi_larm.urdf")
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch)
 
@@ -97,29 +84,28 @@ if(CATKIN_ENABLE_TESTING)
   add_custom_command(
     OUTPUT ${TD}/controller_test.tbnpb
     COMMAND ${CMAKE_COMMAND} -E make_directory ${TD}
-    COMMAND ${LEARN}/make_kinematic_dataset --urdf ${tbnpb_sim_SOURCE_PREFIX}/urdf/pr2_arm.urdf
+    COMMAND ${LEARN}/make_kinematic_dataset --urdf ${tbnpb_description_SOURCE_PREFIX}/urdf/pr2_arm.urdf
             --out ${TD}/controller_test.bag --l 0.5 --phi 30 --per-state 3000
             --centre 0.08,0.114,0.629,-0.341,-0.757,-1.755,0.041 --spread 0.35 --seed 4
     COMMAND ${LEARN}/train --data ${TD}/controller_test.bag --out ${TD}/controller_test.tbnpb --epochs 300
             --hidden-units 64 --hidden-layers 3 --lr 3e-3 --batch 100 --quiet
-    DEPENDS make_kinematic_dataset train ${tbnpb_sim_SOURCE_PREFIX}/urdf/pr2_arm.urdf)
+    DEPENDS make_kinematic_dataset train ${tbnpb_description_SOURCE_PREFIX}/urdf/pr2_arm.urdf)
   # A model of the MusashiLarm with the duster (l 0.5 m, phi 0 and 30 deg, psi 0) on its geometric
   # model (wrist at 0) within +-0.35 rad of the working posture, for tbnpb_test's
   # musashi_perception.test: the learning node and the controller need a model file even where
   # the test runs the geometric baseline.
   add_executable(make_geometric_data test/make_geometric_data.cpp)
   target_link_libraries(make_geometric_data tbnpb_control_core)
-  target_include_directories(make_geometric_data SYSTEM PRIVATE ${tbnpb_msgs_INCLUDE_DIRS})  # grasp_label.h
   target_compile_options(make_geometric_data PRIVATE -Wall -Wextra)
   set(MUSASHI_JOINTS l_shoulder_p_joint,l_shoulder_r_joint,l_shoulder_y_joint,l_elbow_p_joint,l_elbow_y_joint)
   add_custom_command(
     OUTPUT ${TD}/musashi_test.tbnpb
     COMMAND ${CMAKE_COMMAND} -E make_directory ${TD}
-    COMMAND make_geometric_data --urdf ${tbnpb_sim_SOURCE_PREFIX}/urdf/musashi_larm.urdf --joints ${MUSASHI_JOINTS}
+    COMMAND make_geometric_data --urdf ${tbnpb_description_SOURCE_PREFIX}/urdf/musashi_larm.urdf --joints ${MUSASHI_JOINTS}
             --centre -0.6,0.15,0,-0.9,0 --spread 0.35 --phi 0,30 --per-state 1500 --seed 4 --out ${TD}/musashi_test.csv
     COMMAND ${LEARN}/train --data ${TD}/musashi_test.csv --joint-names ${MUSASHI_JOINTS} --frame base_link
             --out ${TD}/musashi_test.tbnpb --epochs 300 --hidden-units 64 --hidden-layers 3 --lr 3e-3 --batch 100 --quiet
-    DEPENDS make_geometric_data train ${tbnpb_sim_SOURCE_PREFIX}/urdf/musashi_larm.urdf)
+    DEPENDS make_geometric_data train ${tbnpb_description_SOURCE_PREFIX}/urdf/musashi_larm.urdf)
   add_custom_target(tbnpb_control_test_data DEPENDS ${TD}/controller_test.tbnpb ${TD}/musashi_test.tbnpb)
   add_dependencies(tests tbnpb_control_test_data)
   find_package(rostest REQUIRED)

@@ -8,7 +8,8 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>tbnpb_msgs</depend>
-  <depend>tbnpb_learning</depend>
+  <depend>tbnpb_common</depend>
+  <depend>tbnpb_core</depend>
   <depend>roscpp</depend>
   <depend>actionlib</depend>
   <depend>tf2_ros</depend>
@@ -24,7 +25,9 @@
   <depend>eigen</depend>
   <exec_depend>rospy</exec_depend>
   <test_depend>rostest</test_depend>
-  <test_depend>tbnpb_sim</test_depend>
+  <test_depend>tbnpb_sim</test_depend>  <!-- controller.test runs on the simulated PR2 -->
+  <test_depend>tbnpb_description</test_depend>
+  <test_depend>tbnpb_learning</test_depend>  <!-- make_kinematic_dataset and train make the test models -->
   <test_depend>actionlib</test_depend>
   <test_depend>diagnostic_msgs</test_depend>
 </package>

@@ -32,9 +32,9 @@ add_library(tbnpb_kinematics_pr2_oracle INTERFACE)
 target_include_directories(tbnpb_kinematics_pr2_oracle INTERFACE test/include)
 target_include_directories(tbnpb_kinematics_pr2_oracle SYSTEM INTERFACE ${EIGEN3_INCLUDE_DIRS})
 
-# The robots' URDFs live in tbnpb_sim (which depends on this package, so it cannot be found
-# here): the benchmark and the tests read them from the source tree.
-set(TBNPB_URDF_DIR ${PROJECT_SOURCE_DIR}/../tbnpb_sim/urdf)
+# The robots' URDFs (tbnpb_description, a test dependency): the benchmark and the tests read them.
+find_package(tbnpb_description REQUIRED)
+set(TBNPB_URDF_DIR ${tbnpb_description_SOURCE_PREFIX}/urdf)
 
 add_executable(bench_kinematics bench/bench_kinematics.cpp)
 target_link_libraries(bench_kinematics tbnpb_kinematics tbnpb_kinematics_pr2_oracle)

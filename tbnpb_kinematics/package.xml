@@ -11,4 +11,5 @@
   <depend>liborocos-kdl-dev</depend>
   <depend>liburdfdom-dev</depend>
   <depend>eigen</depend>
+  <test_depend>tbnpb_description</test_depend>  <!-- the robots' URDFs for the tests and the benchmark -->
 </package>

@@ -2,12 +2,14 @@
 <package format="3">
   <name>tbnpb_learning</name>
   <version>0.1.0</version>
-  <description>The TBNPB core: an Eigen MLP x_tool = h(u, p) with parametric bias, its trainer and the online grasping-state updater (libtbnpb_core, no ROS), with the learning node and the train CLI on top.</description>
+  <description>The learning side of TBNPB over ROS: the learning node (estimate/update services, the online grasping-state update on perceived tips), bag I/O, the train, inspect and replay tools, and the benchmark. The method itself is libtbnpb_core (tbnpb_core).</description>
   <maintainer email="maintainers@users.noreply.tbnpb.example">tbnpb maintainers</maintainer>
   <license>BSD</license>
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>tbnpb_msgs</depend>
+  <depend>tbnpb_common</depend>
+  <depend>tbnpb_core</depend>
   <depend>roscpp</depend>
   <depend>rosbag</depend>
   <depend>actionlib</depend>
@@ -26,9 +28,8 @@
   <depend>libopencv-dev</depend>
   <depend>tbnpb_kinematics</depend>
   <depend>roslib</depend>
-  <exec_depend>tbnpb_sim</exec_depend>  <!-- make_kinematic_dataset's default URDF -->
+  <exec_depend>tbnpb_description</exec_depend>  <!-- make_kinematic_dataset's default URDF -->
   <test_depend>rostest</test_depend>
-  <test_depend>tbnpb_sim</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>python3-numpy</test_depend>
 </package>

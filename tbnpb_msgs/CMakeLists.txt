@@ -6,7 +6,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCM REQUIRED lcm)
 find_program(LCM_GEN lcm-gen REQUIRED)
 
-# src/tbnpb_msgs: goal_client, next to the generated msg and srv modules.
+# src/tbnpb_msgs: the grasp label (grasp_label.py), next to the generated msg and srv modules.
 catkin_python_setup()
 
 add_message_files(FILES GraspingState.msg GraspRequest.msg GraspState.msg LockStepAck.msg MuscleStates.msg ToolTipSample.msg)
@@ -38,9 +38,9 @@ add_custom_target(${PROJECT_NAME}_lcm ALL DEPENDS ${LCM_OUTPUTS})
 # Dependents that use ${catkin_EXPORTED_TARGETS} wait for the LCM headers too.
 list(APPEND ${PROJECT_NAME}_EXPORTED_TARGETS ${PROJECT_NAME}_lcm)
 
-# include/tbnpb_msgs/lock_step.h: the acknowledgement helper of lock-step simulation (roscpp);
-# include/tbnpb_msgs/grasp_label.h: the grasp label (l500_phi30), STL only (src/tbnpb_msgs/grasp_label.py in Python).
-catkin_package(INCLUDE_DIRS include CATKIN_DEPENDS message_runtime std_msgs geometry_msgs actionlib_msgs roscpp)
+# include/tbnpb_msgs/grasp_label.h: the format of the messages' grasp labels (l500_phi30), STL
+# only (src/tbnpb_msgs/grasp_label.py in Python).
+catkin_package(INCLUDE_DIRS include CATKIN_DEPENDS message_runtime std_msgs geometry_msgs actionlib_msgs)
 
 install(DIRECTORY ${LCM_CPP_DIR}/tbnpb_lcm DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY ${LCM_PY_DIR}/tbnpb_lcm DESTINATION ${CATKIN_GLOBAL_PYTHON_DESTINATION})

@@ -4,7 +4,8 @@
   <version>0.1.0</version>
   <description>
     Messages, services and actions shared by the tbnpb stack (tool-tip learning with
-    parametric bias), and the LCM types of the MusashiLarm low level.
+    parametric bias), the LCM types of the MusashiLarm low level, and the format of the grasp
+    labels they carry (grasp_label.h, grasp_label.py). Interfaces only.
   </description>
   <maintainer email="maintainers@users.noreply.tbnpb.example">tbnpb maintainers</maintainer>
   <license>BSD</license>
@@ -14,13 +15,6 @@
   <build_depend>lcm</build_depend>
   <build_export_depend>message_runtime</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
-  <!-- include/tbnpb_msgs/lock_step.h -->
-  <build_export_depend>roscpp</build_export_depend>
-  <exec_depend>roscpp</exec_depend>
-  <!-- goal_client, diagnostics_reader (Python) -->
-  <exec_depend>rospy</exec_depend>
-  <exec_depend>actionlib</exec_depend>
-  <exec_depend>diagnostic_msgs</exec_depend>
 
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
@@ -28,4 +22,8 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>roscpp</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>actionlib</test_depend>
+  <!-- test_roundtrip.py also uses tbnpb_common.goal_client from the workspace (tbnpb_common depends on
+       this package, so it cannot be declared here) -->
 </package>

@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 set(ROS_DEPS roscpp roslib nodelet nodelet_topic_tools pluginlib dynamic_reconfigure diagnostic_updater sensor_msgs
-             geometry_msgs std_msgs visualization_msgs tf2 tf2_ros tf2_geometry_msgs pcl_conversions tbnpb_msgs)
+             geometry_msgs std_msgs visualization_msgs tf2 tf2_ros tf2_geometry_msgs pcl_conversions tbnpb_msgs tbnpb_common)
 find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
 find_package(PCL REQUIRED COMPONENTS common filters segmentation search kdtree)
 find_package(Eigen3 REQUIRED)

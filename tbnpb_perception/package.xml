@@ -8,6 +8,7 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>tbnpb_msgs</depend>
+  <depend>tbnpb_common</depend>
   <depend>roscpp</depend>
   <depend>roslib</depend>  <!-- calibrate_color: the package's own parameter file -->
   <depend>nodelet</depend>

@@ -8,6 +8,8 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>tbnpb_msgs</depend>
+  <depend>tbnpb_common</depend>
+  <depend>tbnpb_musashi</depend>  <!-- the muscle mapping; the bridge and conversion its MusashiLarm runs behind -->
   <depend>roscpp</depend>
   <depend>rosgraph_msgs</depend>
   <depend>sensor_msgs</depend>
@@ -22,7 +24,7 @@
   <depend>tbnpb_kinematics</depend>
   <depend>lcm</depend>
   <depend>diagnostic_updater</depend>
-  <exec_depend>robot_state_publisher</exec_depend>
+  <depend>tbnpb_description</depend>  <!-- the URDFs and their launch files -->
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>tf2_ros</test_depend>

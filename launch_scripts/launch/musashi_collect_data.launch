@@ -21,13 +21,13 @@
   <arg name="reference_spread" default="0.1" doc="[m] musculoskeletal: the other reference points lie within this of the task's"/>
   <arg name="settle" default="1.5" doc="[s] musculoskeletal: simulated time after each move (the muscles' motors pace it)"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
-  <arg name="urdf" default="$(find tbnpb_sim)/urdf/musashi_larm.urdf" doc="the arm's URDF (its kinematics, its camera)"/>
+  <arg name="urdf" default="$(find tbnpb_description)/urdf/musashi_larm.urdf" doc="the arm's URDF (its kinematics, its camera)"/>
   <arg name="task" default="$(find launch_scripts)/config/musashi_duster_task.yaml"
        doc="musculoskeletal: the duster task's geometry (train_models passes it, so its recipe notices a change)"/>
   <arg name="geometric" value="$(eval simulator == 'geometric')"/>
 
   <group if="$(arg geometric)">
-    <include file="$(find tbnpb_sim)/launch/musashi_model.launch">
+    <include file="$(find tbnpb_description)/launch/musashi_model.launch">
       <arg name="urdf" value="$(arg urdf)"/>
     </include>
     <node pkg="tbnpb_sim" type="musashi_geometric_sim" name="musashi_geometric_sim" required="true">

@@ -30,7 +30,7 @@
   <arg name="use_sim_time" default="false"/>
   <arg name="real_time_factor" default="1.0"/>
   <arg name="lock_step" default="false"
-       doc="with use_sim_time: simulated time waits for the nodes to process each muscle state, joint state and frame (tbnpb_sim/lock_step_ros.h)"/>
+       doc="with use_sim_time: simulated time waits for the nodes to process each muscle state, joint state and frame (tbnpb_common/lock_step_link.h)"/>
   <arg name="lock_step_start_paused" default="false"
        doc="in lock step: the simulator waits paused, republishing its first state, until someone starts it (~pause false; an experiment that takes part)"/>
   <arg name="lock_step_timeout" default="2.0" doc="[s] of wall time the simulator waits for a node in lock step"/>

@@ -37,7 +37,7 @@
   <arg name="use_sim_time" default="false"/>
   <arg name="real_time_factor" default="1.0"/>
   <arg name="lock_step" default="false"
-       doc="with use_sim_time: simulated time waits for the nodes to process each joint state and frame (tbnpb_sim/lock_step.h)"/>
+       doc="with use_sim_time: simulated time waits for the nodes to process each joint state and frame (tbnpb_common/lock_step_gate.h)"/>
   <arg name="seed" default="1"/>
   <arg name="perception" default="true" doc="false: the learning node sees the simulator's ground truth instead"/>
   <arg name="output" default="log"/>

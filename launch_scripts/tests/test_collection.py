@@ -14,7 +14,7 @@ from launch_scripts import collection, grasps  # noqa: E402
 from launch_scripts.robot_model import ARM_JOINTS, joint_limits  # noqa: E402
 
 # the arm's limits from the URDF the stack ships (the walk's own callers read them the same way)
-with open(os.path.join(HERE, '..', '..', 'tbnpb_sim', 'urdf', 'pr2_arm.urdf')) as _f:
+with open(os.path.join(HERE, '..', '..', 'tbnpb_description', 'urdf', 'pr2_arm.urdf')) as _f:
     _LIMITS = joint_limits(_f.read())
 LIMITS = [_LIMITS[j] for j in ARM_JOINTS]
 CENTRE = [0.08, 0.114, 0.629, -0.341, -0.757, -1.755, 0.041]

@@ -14,7 +14,7 @@ from launch_scripts import grasps, robot_arm  # noqa: E402
 from launch_scripts.robot_model import ARM_JOINTS, urdf_joints  # noqa: E402
 
 ROOT = os.path.join(HERE, '..', '..')
-with open(os.path.join(ROOT, 'tbnpb_sim', 'urdf', 'pr2_arm.urdf')) as _f:
+with open(os.path.join(ROOT, 'tbnpb_description', 'urdf', 'pr2_arm.urdf')) as _f:
     JOINTS = urdf_joints(_f.read())
 ARM = [JOINTS[j] for j in ARM_JOINTS]
 with open(os.path.join(ROOT, 'launch_scripts', 'config', 'pr2_working_posture.yaml')) as _f:

@@ -8,7 +8,7 @@ sys.path.insert(0, os.path.join(HERE, '..', 'src'))
 
 from launch_scripts.robot_model import ARM_JOINTS, CONTINUOUS_RANGE, joint_limits  # noqa: E402
 
-URDF = os.path.join(HERE, '..', '..', 'tbnpb_sim', 'urdf', 'pr2_arm.urdf')
+URDF = os.path.join(HERE, '..', '..', 'tbnpb_description', 'urdf', 'pr2_arm.urdf')
 
 
 class RobotModel(unittest.TestCase):
@@ -28,7 +28,7 @@ class RobotModel(unittest.TestCase):
             self.assertLess(limits[name][0], limits[name][1], name)
 
     def test_musashi_limits(self):
-        with open(os.path.join(HERE, '..', '..', 'tbnpb_sim', 'urdf', 'musashi_larm.urdf')) as f:
+        with open(os.path.join(HERE, '..', '..', 'tbnpb_description', 'urdf', 'musashi_larm.urdf')) as f:
             xml = f.read()
         joints = ['l_shoulder_p_joint', 'l_shoulder_r_joint', 'l_shoulder_y_joint', 'l_elbow_p_joint',
                   'l_elbow_y_joint']

@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "tbnpb_control/optimizer.h"
-#include "tbnpb_learning/kinematic_duster.h"
-#include "tbnpb_learning/model_io.h"
-#include "tbnpb_learning/trainer.h"
-#include "tbnpb_learning_test/pr2_duster_arm.h"
+#include "tbnpb_core/kinematic_duster.h"
+#include "tbnpb_core/model_io.h"
+#include "tbnpb_core/trainer.h"
+#include "tbnpb_core_test/pr2_duster_arm.h"
 
 using namespace tbnpb_control;
 using Clock = std::chrono::steady_clock;
@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--solves")) solves = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--save")) save = argv[i + 1];  // the model, for the action round trip
   }
-  const tbnpb::Dataset data = tbnpb::kinematicDusterDataset(tbnpb_learning_test::analyticPr2DusterArm(),
+  const tbnpb::Dataset data = tbnpb::kinematicDusterDataset(tbnpb_core_test::analyticPr2DusterArm(),
                                                             {0.3, 0.5, 0.7}, {0.0, M_PI / 6, M_PI / 3}, 100, 1);
   tbnpb::TrainerConfig cfg;
   cfg.epochs = 5;  // the timing does not depend on how well it is trained

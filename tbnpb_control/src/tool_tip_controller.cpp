@@ -10,7 +10,7 @@
 #include <cstdio>
 
 #include "tbnpb_kinematics/tree_kinematics.h"
-#include "tbnpb_learning/model_io.h"
+#include "tbnpb_core/model_io.h"
 
 namespace tbnpb_control {
 namespace {
@@ -139,9 +139,9 @@ ToolTipController::ToolTipController(ros::NodeHandle nh, ros::NodeHandle pnh)
   }
 
   command_pub_ = nh_.advertise<trajectory_msgs::JointTrajectory>("command", 1);
-  joint_state_ack_ = tbnpb_msgs::LockStepAcker(nh_, "joint_states");
-  grasping_state_ack_ = tbnpb_msgs::LockStepAcker(nh_, "grasping_state");
-  goal_ack_ = tbnpb_msgs::LockStepAcker(nh_, pnh_.resolveName("reach") + "/goal");
+  joint_state_ack_ = tbnpb_common::LockStepAcker(nh_, "joint_states");
+  grasping_state_ack_ = tbnpb_common::LockStepAcker(nh_, "grasping_state");
+  goal_ack_ = tbnpb_common::LockStepAcker(nh_, pnh_.resolveName("reach") + "/goal");
   result_input_ = pnh_.resolveName("reach") + "/result";
   // no Nagle delay: in lock step the simulator waits for each joint state to be processed
   js_sub_ =
@@ -302,7 +302,7 @@ bool ToolTipController::reloadModel(std::string& error) {
 
 void ToolTipController::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
   // acknowledged on return; in lock step, while a goal waits for the arm, by its arrival test
-  tbnpb_msgs::LockStepAcker::Scope processed(joint_state_ack_, msg->header.stamp);
+  tbnpb_common::LockStepAcker::Scope processed(joint_state_ack_, msg->header.stamp);
   std::lock_guard<std::mutex> lock(mutex_);
   const auto& names = model_->joint_names;
   VectorD u(static_cast<Eigen::Index>(names.size()));
@@ -347,7 +347,7 @@ void ToolTipController::onJointState(const sensor_msgs::JointState::ConstPtr& ms
 }
 
 void ToolTipController::onGraspingState(const tbnpb_msgs::GraspingState::ConstPtr& msg) {
-  tbnpb_msgs::LockStepAcker::Scope processed(grasping_state_ack_, msg->header.stamp);
+  tbnpb_common::LockStepAcker::Scope processed(grasping_state_ack_, msg->header.stamp);
   std::lock_guard<std::mutex> lock(mutex_);
   VectorD p = Eigen::Map<const VectorD>(msg->p.data(), static_cast<Eigen::Index>(msg->p.size()));
   if (p.size() != model_->dimP() || !p.allFinite()) {
@@ -446,7 +446,7 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
   // out (passed on to the simulator), or with its result when it ends without moving the arm.
   const ros::Time sent = goal->target.header.stamp;
   const bool lock_step = goal_ack_.enabled() && !sent.isZero();
-  tbnpb_msgs::LockStepAcker::Scope goal_ack(goal_ack_, sent);
+  tbnpb_common::LockStepAcker::Scope goal_ack(goal_ack_, sent);
   goal_ack.passOn(result_input_);  // a goal that ends without moving the arm: with its result
   if (!lock_step) goal_ack.handOver();
   // (the joint states up to its time are in: the simulator sent them, and waited for them to be

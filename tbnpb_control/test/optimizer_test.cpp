@@ -8,7 +8,7 @@
 #include <random>
 
 #include "tbnpb_control/optimizer.h"
-#include "tbnpb_learning/trainer.h"
+#include "tbnpb_core/trainer.h"
 
 using namespace tbnpb_control;
 

@@ -18,7 +18,7 @@ from std_srvs.srv import SetBool, Trigger
 from trajectory_msgs.msg import JointTrajectory
 
 from launch_scripts.robot_model import CONTINUOUS_RANGE, joint_limits, urdf_joints
-from tbnpb_msgs.goal_client import GoalClient
+from tbnpb_common.goal_client import GoalClient
 from tbnpb_msgs.msg import ReachToolTipAction, ReachToolTipGoal, ReachToolTipResult
 from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, SetParametricBias
 

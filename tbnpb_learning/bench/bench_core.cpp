@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "tbnpb_learning/kinematic_duster.h"
-#include "tbnpb_learning/model_io.h"
-#include "tbnpb_learning/trainer.h"
-#include "tbnpb_learning/updater.h"
-#include "tbnpb_learning_test/pr2_duster_arm.h"
+#include "tbnpb_core/kinematic_duster.h"
+#include "tbnpb_core/model_io.h"
+#include "tbnpb_core/trainer.h"
+#include "tbnpb_core/updater.h"
+#include "tbnpb_core_test/pr2_duster_arm.h"
 
 using namespace tbnpb;
 using Clock = std::chrono::steady_clock;
@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--estimates")) estimates = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--save")) save = argv[i + 1];
   }
-  const Dataset data = kinematicDusterDataset(tbnpb_learning_test::analyticPr2DusterArm(), {0.3, 0.5, 0.7},
+  const Dataset data = kinematicDusterDataset(tbnpb_core_test::analyticPr2DusterArm(), {0.3, 0.5, 0.7},
                                               {0.0, M_PI / 6, M_PI / 3}, 1000, 1);
 
   // Training: seconds per epoch, median over the epochs after the first.

@@ -14,10 +14,10 @@
 #include <sstream>
 #include <string>
 
-#include "tbnpb_learning/kinematic_duster.h"
-#include "tbnpb_learning/trainer.h"
-#include "tbnpb_learning/updater.h"
-#include "tbnpb_learning_test/pr2_duster_arm.h"
+#include "tbnpb_core/kinematic_duster.h"
+#include "tbnpb_core/trainer.h"
+#include "tbnpb_core/updater.h"
+#include "tbnpb_core_test/pr2_duster_arm.h"
 
 using namespace tbnpb;
 
@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(argv[i + 1], nullptr, 10);
     if (!std::strcmp(argv[i], "--configs")) configs = argv[i + 1];
   }
-  const DusterArm arm = tbnpb_learning_test::analyticPr2DusterArm();
+  const DusterArm arm = tbnpb_core_test::analyticPr2DusterArm();
   const std::vector<double> ls{0.3, 0.5, 0.7}, phis{0.0, M_PI / 6, M_PI / 3};
   const Dataset data = kinematicDusterDataset(arm, ls, phis, 1000, seed);
   const Dataset test = kinematicDusterDataset(arm, ls, phis, 100, seed + 1000);

@@ -2,8 +2,8 @@
 #include <cstdio>
 #include <string>
 
-#include "tbnpb_learning/model_io.h"
-#include "tbnpb_learning/pca.h"
+#include "tbnpb_core/model_io.h"
+#include "tbnpb_core/pca.h"
 
 using namespace tbnpb;
 

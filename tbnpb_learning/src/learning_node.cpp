@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "tbnpb_learning/bag_io.h"
-#include "tbnpb_learning/model_io.h"
-#include "tbnpb_learning/trainer.h"
+#include "tbnpb_core/model_io.h"
+#include "tbnpb_core/trainer.h"
 #include "tbnpb_learning/updater_reconfigure.h"
 #include "tbnpb_msgs/GraspingState.h"
 
@@ -141,14 +141,14 @@ LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   }
   reconfigure_server_->setCallback([this](tbnpb_learning::UpdaterConfig& c, uint32_t l) { reconfigure(c, l); });
 
-  joint_state_ack_ = tbnpb_msgs::LockStepAcker(nh_, "joint_states");
-  tip_ack_ = tbnpb_msgs::LockStepAcker(nh_, "tip");
+  joint_state_ack_ = tbnpb_common::LockStepAcker(nh_, "joint_states");
+  tip_ack_ = tbnpb_common::LockStepAcker(nh_, "tip");
   if (command_source_ == CommandSource::kJointStates) {
     // no Nagle delay: in lock step the simulator waits for each joint state and tip to be processed
     command_sub_ =
         nh_.subscribe("joint_states", 10, &LearningNode::onJointState, this, ros::TransportHints().tcpNoDelay());
   } else {
-    command_ack_ = tbnpb_msgs::LockStepAcker(nh_, "command");
+    command_ack_ = tbnpb_common::LockStepAcker(nh_, "command");
     command_sub_ = nh_.subscribe("command", 10, &LearningNode::onCommand, this, ros::TransportHints().tcpNoDelay());
   }
   tip_sub_ = nh_.subscribe("tool_tip/measured", 10, &LearningNode::onTip, this, ros::TransportHints().tcpNoDelay());
@@ -261,7 +261,7 @@ void LearningNode::refuseCall(const char* service, const std::string& why) {
 }
 
 void LearningNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
-  tbnpb_msgs::LockStepAcker::Scope processed(joint_state_ack_, msg->header.stamp);
+  tbnpb_common::LockStepAcker::Scope processed(joint_state_ack_, msg->header.stamp);
   std::lock_guard<std::mutex> lock(mutex_);
   VectorD u;
   std::string why;
@@ -291,7 +291,7 @@ void LearningNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
 
 void LearningNode::onCommand(const trajectory_msgs::JointTrajectory::ConstPtr& msg) {
   // lock step: a command passed on by the controller is paired before simulated time goes on
-  tbnpb_msgs::LockStepAcker::Scope processed(command_ack_, msg->header.stamp);
+  tbnpb_common::LockStepAcker::Scope processed(command_ack_, msg->header.stamp);
   std::lock_guard<std::mutex> lock(mutex_);
   ++commands_.received;
   commands_.last = Clock::now();
@@ -359,7 +359,7 @@ bool LearningNode::toModelFrame(const geometry_msgs::PointStamped& in, VectorD& 
 
 void LearningNode::onTip(const geometry_msgs::PointStamped::ConstPtr& msg) {
   // acknowledged once the sample is in the buffer and p updated, or the tip refused
-  tbnpb_msgs::LockStepAcker::Scope processed(tip_ack_, msg->header.stamp);
+  tbnpb_common::LockStepAcker::Scope processed(tip_ack_, msg->header.stamp);
   VectorD x;
   std::string why;
   {

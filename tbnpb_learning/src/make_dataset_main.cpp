@@ -11,7 +11,7 @@
 
 #include "tbnpb_kinematics/tree_kinematics.h"
 #include "tbnpb_learning/bag_io.h"
-#include "tbnpb_learning/kinematic_duster.h"
+#include "tbnpb_core/kinematic_duster.h"
 #include "tbnpb_learning/urdf_duster_arm.h"
 
 using namespace tbnpb;
@@ -25,7 +25,7 @@ tip of a rigid duster (stick of l_tool at phi_tool in the gripper, cloth 0.1 m b
 for every grasp of the grid. Labels are l<mm>_phi<deg>.
 
   --out PATH          .csv or .bag (repeat --out to write both)
-  --urdf PATH         the PR2's URDF (default: tbnpb_sim's urdf/pr2_arm.urdf, found by rospack)
+  --urdf PATH         the PR2's URDF (default: tbnpb_description's urdf/pr2_arm.urdf, found by rospack)
   --per-state N       samples per grasping state (default 1000: the paper's 9000 for 9 states)
   --l LIST            stick lengths [m], comma separated (default 0.3,0.5,0.7)
   --phi LIST          holding angles [deg] (default 0,30,60)
@@ -104,12 +104,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (urdf_path.empty()) {
-    const std::string sim = ros::package::getPath("tbnpb_sim");
-    if (sim.empty()) {
-      std::fprintf(stderr, "make_kinematic_dataset: rospack does not find tbnpb_sim: give --urdf (--help)\n");
+    const std::string description = ros::package::getPath("tbnpb_description");
+    if (description.empty()) {
+      std::fprintf(stderr, "make_kinematic_dataset: rospack does not find tbnpb_description: give --urdf (--help)\n");
       return 2;
     }
-    urdf_path = sim + "/urdf/pr2_arm.urdf";
+    urdf_path = description + "/urdf/pr2_arm.urdf";
   }
   try {
     const DusterArm arm = pr2DusterArm(tbnpb_kinematics::readFile(urdf_path), torso_lift);

@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "tbnpb_learning/pca.h"
+#include "tbnpb_core/pca.h"
 
 namespace tbnpb {
 namespace {

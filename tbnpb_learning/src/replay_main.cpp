@@ -25,9 +25,9 @@
 #include <string>
 #include <vector>
 
-#include "tbnpb_learning/model_io.h"
+#include "tbnpb_core/model_io.h"
 #include "tbnpb_learning/replay.h"
-#include "tbnpb_learning/state_file.h"
+#include "tbnpb_core/state_file.h"
 #include "tbnpb_learning/updater_reconfigure.h"
 
 namespace {

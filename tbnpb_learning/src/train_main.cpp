@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "tbnpb_learning/bag_io.h"
-#include "tbnpb_learning/model_io.h"
+#include "tbnpb_core/model_io.h"
 #include "tbnpb_learning/plot.h"
-#include "tbnpb_learning/trainer.h"
+#include "tbnpb_core/trainer.h"
 
 using namespace tbnpb;
 

@@ -8,8 +8,8 @@
 #include <cstdio>
 
 #include "tbnpb_learning/bag_io.h"
-#include "tbnpb_learning/kinematic_duster.h"
-#include "tbnpb_learning_test/pr2_duster_arm.h"
+#include "tbnpb_core/kinematic_duster.h"
+#include "tbnpb_core_test/pr2_duster_arm.h"
 
 using namespace tbnpb;
 
@@ -18,7 +18,7 @@ std::string tmp(const std::string& name) { return "/tmp/" + name + "_" + std::to
 }  // namespace
 
 TEST(BagIo, RoundTrip) {
-  const Dataset d = kinematicDusterDataset(tbnpb_learning_test::analyticPr2DusterArm(), {0.3, 0.5}, {0.0}, 5, 2);
+  const Dataset d = kinematicDusterDataset(tbnpb_core_test::analyticPr2DusterArm(), {0.3, 0.5}, {0.0}, 5, 2);
   const std::string path = tmp("roundtrip");
   writeBag(d, path);
   const Dataset r = readDataset(path);

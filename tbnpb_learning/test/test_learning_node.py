@@ -17,7 +17,7 @@ from geometry_msgs.msg import PointStamped
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from tbnpb_msgs.goal_client import GoalClient
+from tbnpb_common.goal_client import GoalClient
 from tbnpb_msgs.msg import GraspingState, ToolTipSample, TrainAction, TrainGoal
 from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, SetParametricBias, UpdateGraspingState
 from visualization_msgs.msg import Marker, MarkerArray
@@ -25,7 +25,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 TIMEOUT = 10.0  # [s] per wait: every answer comes in milliseconds
 NS = '/tbnpb/learning/'
 INITIAL_LABEL = 'l500_phi0'  # learning_node.test's initial_label: each test starts from its p
-# The node's network runs in float32 (tbnpb_learning/types.h), the test's below in float64 from
+# The node's network runs in float32 (tbnpb_core/types.h), the test's below in float64 from
 # the same float32 weights: they differ by rounding alone, measured at most 5.4e-7 m on the tip
 # and 6e-7 m/rad on dx/du over 675 (u, p) of the test data; the bounds are ten times that
 # (another model, another p or a wrong input differ by centimetres).
@@ -42,7 +42,7 @@ def load_samples(path):
 
 
 def read_model(path):
-    """A model file read independently of the node (the layout of tbnpb_learning/src/model_io.cpp,
+    """A model file read independently of the node (the layout of tbnpb_core/src/model_io.cpp,
     little-endian): sizes, normalisation, float32 weights (column-major, out x in), the PB table
     and the metadata; the CRC-32 checked."""
     with open(path, 'rb') as f:

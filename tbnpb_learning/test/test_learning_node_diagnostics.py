@@ -30,7 +30,7 @@ from geometry_msgs.msg import PointStamped
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from tbnpb_msgs.diagnostics_reader import OK, WARN, DiagnosticsReader
+from tbnpb_common.diagnostics_reader import OK, WARN, DiagnosticsReader
 from tbnpb_msgs.msg import GraspingState
 from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, SetParametricBias, UpdateGraspingState
 

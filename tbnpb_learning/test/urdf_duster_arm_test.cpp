@@ -5,7 +5,7 @@
 
 #include "tbnpb_kinematics/tree_kinematics.h"
 #include "tbnpb_learning/urdf_duster_arm.h"
-#include "tbnpb_learning_test/pr2_duster_arm.h"
+#include "tbnpb_core_test/pr2_duster_arm.h"
 
 using namespace tbnpb;
 
@@ -21,7 +21,7 @@ const std::string& pr2Urdf() {
 TEST(UrdfDusterArm, IsTheAnalyticPr2) {
   for (double torso : {0.0, 0.3}) {
     const DusterArm urdf = pr2DusterArm(pr2Urdf(), torso);
-    const DusterArm analytic = tbnpb_learning_test::analyticPr2DusterArm(torso);
+    const DusterArm analytic = tbnpb_core_test::analyticPr2DusterArm(torso);
     EXPECT_EQ(urdf.joint_names, analytic.joint_names);
     EXPECT_EQ(urdf.lower, analytic.lower) << "the URDF's limits, continuous joints -pi .. pi";
     EXPECT_EQ(urdf.upper, analytic.upper);

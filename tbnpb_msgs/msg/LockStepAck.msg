@@ -1,6 +1,6 @@
 # A node's word, in lock-step simulation, that it has processed an input the simulator gave the
 # graph. Published on /lock_step/ack only while the parameter /tbnpb/lock_step is true
-# (tbnpb_msgs/lock_step.h). The simulator publishes the next message of an input only when every
+# (tbnpb_common/lock_step.h). The simulator publishes the next message of an input only when every
 # node that acknowledges it has processed the last one, and waits at most its
 # ~lock_step_timeout (wall time) for a node before it goes on without it.
 

@@ -8,7 +8,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import Point, PointStamped, Vector3
 
-from tbnpb_msgs.goal_client import GoalClient
+from tbnpb_common.goal_client import GoalClient
 from tbnpb_msgs.msg import (GraspingState, GraspRequest, GraspState, ReachToolTipAction, ReachToolTipGoal,
                             ReachToolTipResult, ToolTipSample, TrainAction, TrainGoal)
 from tbnpb_msgs.srv import (ApplyDisturbance, EstimateToolTip, GetModelInfo, JointToMuscle,
@@ -204,7 +204,7 @@ class RoundTrip(unittest.TestCase):
 
     def test_goals_answered_at_once_are_never_lost(self):
         # the echo server answers on arrival: the case where SimpleActionClient can drop a
-        # result that arrives before its send_goal returns (tbnpb_msgs.goal_client)
+        # result that arrives before its send_goal returns (tbnpb_common.goal_client)
         client = GoalClient('echo/reach', ReachToolTipAction)
         self.assertTrue(client.wait_for_server(TIMEOUT), 'no echo/reach server')
         for k in range(100):

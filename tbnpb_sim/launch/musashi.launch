@@ -1,6 +1,7 @@
 <launch>
   <!-- The MusashiLarm on its simulator: the model and tf (musashi_model.launch), musashi_sim (its
-       muscles on LCM), the joint-muscle conversion service and the bridge between LCM and ROS.
+       muscles on LCM), and the robot's own low level on top (tbnpb_musashi's musashi_low_level.launch:
+       the joint-muscle conversion service and the bridge between LCM and ROS).
        Command the arm with a trajectory_msgs/JointTrajectory on /musashi/command; read
        /musashi/joint_states, /musashi/muscle_states and the bridge's /diagnostics.
        (launch_scripts/launch/musashi_sim.launch adds rviz.) -->
@@ -19,9 +20,9 @@
   <arg name="lock_step_start_paused" default="false"
        doc="in lock step (/tbnpb/lock_step): the simulator starts paused, republishing its first state until ~pause false"/>
   <arg name="tf_rate" default="50.0" doc="[Hz] of robot_state_publisher at most (400: tf for every joint state)"/>
-  <arg name="urdf" default="$(find tbnpb_sim)/urdf/musashi_larm.urdf" doc="the arm's URDF (on /robot_description)"/>
+  <arg name="urdf" default="$(find tbnpb_description)/urdf/musashi_larm.urdf" doc="the arm's URDF (on /robot_description)"/>
 
-  <include file="$(find tbnpb_sim)/launch/musashi_model.launch">
+  <include file="$(find tbnpb_description)/launch/musashi_model.launch">
     <arg name="urdf" value="$(arg urdf)"/>
     <arg name="tf_rate" value="$(arg tf_rate)"/>
   </include>
@@ -40,9 +41,8 @@
     <arg name="lock_step_timeout" value="$(arg lock_step_timeout)"/>
     <arg name="lock_step_start_paused" value="$(arg lock_step_start_paused)"/>
   </include>
-  <node pkg="tbnpb_sim" type="musashi_muscle_conversion" name="musashi_muscle_conversion" output="$(arg output)"
-        required="true"/>
-  <node pkg="tbnpb_sim" type="musashi_bridge" name="musashi_bridge" output="$(arg output)" required="true">
-    <param name="lcm_url" value="$(arg lcm_url)"/>
-  </node>
+  <include file="$(find tbnpb_musashi)/launch/musashi_low_level.launch">
+    <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
 </launch>

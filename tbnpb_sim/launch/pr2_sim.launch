@@ -31,7 +31,7 @@
   <arg name="output" default="log"/>
 
   <param name="/use_sim_time" value="$(eval use_sim_time and not robot)"/>
-  <include file="$(find tbnpb_sim)/launch/robot_model.launch"/>
+  <include file="$(find tbnpb_description)/launch/pr2_model.launch"/>
   <!-- the node, in /simulator/ behind the robot interface (pr2_sim_node.xml) -->
   <group if="$(arg robot)" ns="simulator">
     <include file="$(find tbnpb_sim)/launch/pr2_sim_node.xml" pass_all_args="true"/>

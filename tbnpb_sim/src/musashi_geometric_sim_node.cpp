@@ -29,7 +29,7 @@
 #include <memory>
 #include <mutex>
 
-#include "tbnpb_sim/input_stats.h"
+#include "tbnpb_common/input_stats.h"
 #include "tbnpb_sim/kinematic_tool.h"
 #include "tbnpb_sim/sim_diagnostics.h"
 #include "tbnpb_sim/sim_ros.h"
@@ -80,7 +80,7 @@ class GeometricSimNode {
       publish();
     });
     diag_.add("simulator", this, &GeometricSimNode::diagnose);
-    diag_timer_ = reportOnWallClock(nh_, pnh_, diag_);
+    diag_timer_ = tbnpb_common::reportOnWallClock(nh_, pnh_, diag_);
     std::lock_guard<std::mutex> lock(mutex_);
     publish();
     ROS_INFO("musashi_geometric_sim: %zu joints, a rigid stick in %s, grasp %s", kin_->joints().size(),
@@ -212,7 +212,7 @@ class GeometricSimNode {
 
   // ---- diagnostics (a spinner thread, on a wall timer) ----
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
-    const InputStats::Window w = calls_.window();
+    const tbnpb_common::InputStats::Window w = calls_.window();
     using diagnostic_msgs::DiagnosticStatus;
     if (!calls_.summarizeRefusals(stat, w)) {
       stat.summaryf(DiagnosticStatus::OK, "%llu moves", static_cast<unsigned long long>(moves_.load()));
@@ -229,7 +229,7 @@ class GeometricSimNode {
   ros::NodeHandle nh_, pnh_;
   diagnostic_updater::Updater diag_;
   ros::WallTimer diag_timer_;
-  InputStats calls_{"service call", {"set_grasp_state", "move_and_settle"}};
+  tbnpb_common::InputStats calls_{"service call", {"set_grasp_state", "move_and_settle"}};
   std::atomic<uint64_t> moves_{0}, joint_states_sent_{0};
   std::unique_ptr<tbnpb_kinematics::TreeKinematics> kin_;
   std::unique_ptr<KinematicTool> tool_;

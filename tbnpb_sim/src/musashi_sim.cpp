@@ -108,8 +108,8 @@ MusashiSim::MusashiSim(const std::string& urdf_xml, const MusashiParams& params,
   ensureOde();
   if (!(params_.dt > 0 && params_.dt <= 0.002)) throw std::invalid_argument("dt must be within (0, 0.002] s");
   kin_ = std::make_unique<tbnpb_kinematics::TreeKinematics>(urdf_xml);
-  geometry_ = std::make_unique<MuscleGeometry>(*kin_, musashiMuscleRoutes());
-  mapping_ = std::make_unique<JointMuscleMapping>(*geometry_, params_.muscle.margin);
+  geometry_ = std::make_unique<tbnpb_musashi::MuscleGeometry>(*kin_, tbnpb_musashi::musashiMuscleRoutes());
+  mapping_ = std::make_unique<tbnpb_musashi::JointMuscleMapping>(*geometry_, params_.muscle.margin);
   visuals_ = std::make_unique<RobotModel>(urdf_xml);
   for (const auto& name : params_.commanded_joints)
     if (kin_->jointIndex(name) < 0) throw std::invalid_argument("the robot model has no movable joint " + name);
@@ -396,7 +396,7 @@ bool MusashiSim::push(const Eigen::Vector3d& f, double duration, std::string& wh
 
 void MusashiSim::step() {
   const double dt = params_.dt;
-  const MuscleParams& mp = params_.muscle;
+  const tbnpb_musashi::MuscleParams& mp = params_.muscle;
   // Muscles: tension from the stretch of the elastic element, pulling every route point
   // towards its neighbours along the path.
   std::vector<Eigen::Vector3d> x, v;

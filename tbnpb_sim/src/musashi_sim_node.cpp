@@ -10,7 +10,7 @@
 //   /clock (with use_sim_time), head_camera/depth_registered/points (organised XYZRGB, lazily),
 //   tbnpb_sim/ground_truth/tool_tip (PointStamped, base_link), tbnpb_sim/ground_truth/grasp_state,
 //   tbnpb_sim/tool_markers, tbnpb_sim/muscle_markers (lines from yellow to red with tension)
-// Lock step   with /use_sim_time and /tbnpb/lock_step true (tbnpb_sim/lock_step_ros.h), each step's
+// Lock step   with /use_sim_time and /tbnpb/lock_step true (tbnpb_common/lock_step_link.h), each step's
 //   muscle state, frame and ground truth go out only when the graph has processed the last ones:
 //   the bridge acknowledges a muscle state once its joint state is out and the step's muscle
 //   command sent (stamped with the state's time, which the simulator acknowledges on receipt).
@@ -42,9 +42,9 @@
 #include <mutex>
 #include <thread>
 
-#include "tbnpb_sim/input_stats.h"
-#include "tbnpb_sim/lock_step_ros.h"
-#include "tbnpb_sim/musashi_lcm.h"
+#include "tbnpb_common/input_stats.h"
+#include "tbnpb_common/lock_step_link.h"
+#include "tbnpb_musashi/lcm_codec.h"
 #include "tbnpb_sim/musashi_sim.h"
 #include "tbnpb_sim/settle.h"
 #include "tbnpb_sim/sim_diagnostics.h"
@@ -144,7 +144,7 @@ class MusashiSimNode {
     srvs_.push_back(pnh_.advertiseService("move_and_settle", &MusashiSimNode::moveAndSettle, this));
     pnh_.param("step_duration", step_duration_, 0.1);
     // it takes the muscle commands the bridge sends for a step, and the pushes passed on to it
-    gate_ = LockStepLink::fromParams(nh_, pnh_, sim_time_, {"muscle_command", "push"});
+    gate_ = tbnpb_common::LockStepLink::fromParams(nh_, pnh_, sim_time_, {"muscle_command", "push"});
     if (gate_) {
       // the graph's nodes make themselves known by acknowledging the first state while it waits
       paused_ = gate_->startPaused();
@@ -153,7 +153,7 @@ class MusashiSimNode {
     diag_.add("muscle commands", this, &MusashiSimNode::diagnoseCommands);
     diag_.add("simulation", this, &MusashiSimNode::diagnoseSimulation);
     sim_stats_.start();
-    diag_timer_ = reportOnWallClock(nh_, pnh_, diag_);
+    diag_timer_ = tbnpb_common::reportOnWallClock(nh_, pnh_, diag_);
     ROS_INFO(
         "musashi_sim: %zu muscles over LCM %s (command %s, state %s at %.0f Hz), grasp %s, camera %dx%d at %.0f Hz, %s",
         sim_->muscles().size(), url.c_str(), command_channel_.c_str(), state_channel_.c_str(), state_rate,
@@ -222,7 +222,7 @@ class MusashiSimNode {
     tbnpb_lcm::muscle_command_t cmd;
     std::string why;
     commands_.received();
-    if (!decodeMuscleCommand(rbuf->data, rbuf->data_size, cmd, why)) {
+    if (!tbnpb_musashi::decodeMuscleCommand(rbuf->data, rbuf->data_size, cmd, why)) {
       ++dropped_commands_;
       commands_.refused("undecodable", why);
       ROS_WARN_THROTTLE(2.0, "musashi_sim: dropped an undecodable message on %s (%d bytes: %s; %lu dropped so far)",
@@ -623,7 +623,7 @@ class MusashiSimNode {
   double next_cam_ = 0, next_gt_ = 0, next_marker_ = 0;
   ros::Publisher cloud_pub_, tip_pub_, grasp_pub_, clock_pub_, marker_pub_, muscle_pub_;
   std::vector<ros::ServiceServer> srvs_;
-  std::unique_ptr<LockStepLink> gate_;  // lock step (null: simulated time waits for nobody)
+  std::unique_ptr<tbnpb_common::LockStepLink> gate_;  // lock step (null: simulated time waits for nobody)
   bool was_pushing_ = false;            // the tool was pushed in the last step (run loop only)
   // lock step: the last messages, for republish()
   tbnpb_lcm::muscle_state_t last_state_{};
@@ -634,7 +634,7 @@ class MusashiSimNode {
   // ---- diagnostics (a spinner thread, on a wall timer; never under mutex_) ----
 
   void diagnoseCommands(diagnostic_updater::DiagnosticStatusWrapper& stat) {
-    const InputStats::Window w = commands_.window();
+    const tbnpb_common::InputStats::Window w = commands_.window();
     using diagnostic_msgs::DiagnosticStatus;
     if (commands_.summarizeRefusals(stat, w, "dropped")) {
       // the refusals are the summary
@@ -652,12 +652,12 @@ class MusashiSimNode {
     using Status = diagnostic_updater::DiagnosticStatusWrapper;
     const uint64_t states = states_sent_.load();
     sim_stats_.report(
-        stat, rtf_, [&](Status& s) { return lockStepWarning(gate_.get(), diag_lock_step_timeouts_, s); },
+        stat, rtf_, [&](Status& s) { return tbnpb_common::lockStepWarning(gate_.get(), diag_lock_step_timeouts_, s); },
         [&](Status& s, double wall) {
           s.add("state channel", state_channel_);
           s.add("muscle state rate [Hz]", static_cast<double>(states - diag_states_) / wall);
           s.add("muscle states published", states);
-          addLockStepValues(gate_.get(), s);
+          tbnpb_common::addLockStepValues(gate_.get(), s);
         });
     diag_states_ = states;
   }
@@ -665,7 +665,7 @@ class MusashiSimNode {
   // diagnostics: counted without mutex_ (a synchronous move holds it for seconds)
   diagnostic_updater::Updater diag_;
   ros::WallTimer diag_timer_;
-  InputStats commands_{"muscle command", {"undecodable", "counts disagree", "invalid"}};
+  tbnpb_common::InputStats commands_{"muscle command", {"undecodable", "counts disagree", "invalid"}};
   SimulationStats sim_stats_;
   std::atomic<uint64_t> states_sent_{0};
   uint64_t diag_states_ = 0, diag_lock_step_timeouts_ = 0;  // at the last report (the diagnostics' thread only)

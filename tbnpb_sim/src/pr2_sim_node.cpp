@@ -21,7 +21,7 @@
 //             waits timed out, lock-step time-outs, the service calls by caller)
 // Lock step   with /use_sim_time and /tbnpb/lock_step true, joint_states and the cloud go out only
 //             when the nodes acknowledging them on /lock_step/ack have processed the last ones
-//             (tbnpb_sim/lock_step.h; ~lock_step_timeout [s, wall] bounds the wait for one node)
+//             (tbnpb_common/lock_step_gate.h; ~lock_step_timeout [s, wall] bounds the wait for one node)
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PointStamped.h>
 #include <ros/ros.h>
@@ -46,8 +46,8 @@
 #include <mutex>
 #include <thread>
 
-#include "tbnpb_sim/input_stats.h"
-#include "tbnpb_sim/lock_step_ros.h"
+#include "tbnpb_common/input_stats.h"
+#include "tbnpb_common/lock_step_link.h"
 #include "tbnpb_sim/pr2_sim.h"
 #include "tbnpb_sim/settle.h"
 #include "tbnpb_sim/sim_diagnostics.h"
@@ -157,7 +157,7 @@ class Pr2SimNode {
     }
     pnh_.param("step_duration", step_duration_, 0.1);
     // it takes the commands and the pushes passed on to it
-    gate_ = LockStepLink::fromParams(nh_, pnh_, sim_time_, {"command", "push"});
+    gate_ = tbnpb_common::LockStepLink::fromParams(nh_, pnh_, sim_time_, {"command", "push"});
     if (gate_) {
       // the graph's nodes make themselves known by acknowledging the first state while it waits
       paused_ = gate_->startPaused();
@@ -166,7 +166,7 @@ class Pr2SimNode {
     diag_.add("arm commands", this, &Pr2SimNode::diagnoseCommands);
     diag_.add("simulation", this, &Pr2SimNode::diagnoseSimulation);
     sim_stats_.start();
-    diag_timer_ = reportOnWallClock(nh_, pnh_, diag_);
+    diag_timer_ = tbnpb_common::reportOnWallClock(nh_, pnh_, diag_);
     if (camera_thread_) render_thread_ = std::thread([this] { renderLoop(); });  // last: nothing throws after it
     ROS_INFO("pr2_sim: %s control, %s duster (l %.2f m, phi %.0f deg), camera %dx%d at %.0f Hz, %s",
              sp.control_mode.c_str(), g.tool_type.c_str(), g.l_tool, g.phi_tool * 180 / M_PI, w, h, cam_rate,
@@ -571,7 +571,7 @@ class Pr2SimNode {
   // ---- diagnostics (a spinner thread, on a wall timer; never under mutex_) ----
 
   void diagnoseCommands(diagnostic_updater::DiagnosticStatusWrapper& stat) {
-    const InputStats::Window w = commands_.window();
+    const tbnpb_common::InputStats::Window w = commands_.window();
     using diagnostic_msgs::DiagnosticStatus;
     if (commands_.summarizeRefusals(stat, w)) {
       // the refusals are the summary
@@ -590,7 +590,7 @@ class Pr2SimNode {
     using Status = diagnostic_updater::DiagnosticStatusWrapper;
     const uint64_t js = joint_states_sent_.load();
     sim_stats_.report(
-        stat, rtf_, [&](Status& s) { return lockStepWarning(gate_.get(), diag_lock_step_timeouts_, s); },
+        stat, rtf_, [&](Status& s) { return tbnpb_common::lockStepWarning(gate_.get(), diag_lock_step_timeouts_, s); },
         [&](Status& s, double wall) {
           s.add("joint state rate [Hz]", static_cast<double>(js - diag_joint_states_) / wall);
           s.add("joint states published", js);
@@ -600,7 +600,7 @@ class Pr2SimNode {
             s.add("camera frames dropped (rendering behind)", frames_dropped_.load());
             diag_frames_ = sent;
           }
-          addLockStepValues(gate_.get(), s);
+          tbnpb_common::addLockStepValues(gate_.get(), s);
         });
     diag_joint_states_ = js;
   }
@@ -792,7 +792,7 @@ class Pr2SimNode {
   ros::Publisher halted_pub_;
   std::vector<ros::ServiceServer> motor_srvs_;
   ros::WallTimer halted_timer_;
-  std::unique_ptr<LockStepLink> gate_;  // lock step (null: simulated time waits for nobody)
+  std::unique_ptr<tbnpb_common::LockStepLink> gate_;  // lock step (null: simulated time waits for nobody)
   bool was_pushing_ = false;            // the tool was pushed in the last step (run loop only)
   // lock step: the last messages, for republish()
   sensor_msgs::JointState last_js_;
@@ -803,7 +803,7 @@ class Pr2SimNode {
   // diagnostics: counted without mutex_ (a synchronous move holds it for seconds)
   diagnostic_updater::Updater diag_;
   ros::WallTimer diag_timer_;
-  InputStats commands_{"arm command", {"unknown joint", "NaN or Inf", "sizes", "times"}};
+  tbnpb_common::InputStats commands_{"arm command", {"unknown joint", "NaN or Inf", "sizes", "times"}};
   SimulationStats sim_stats_;
   std::atomic<uint64_t> clamped_{0}, holds_{0}, joint_states_sent_{0};
   // at the last report (the diagnostics' thread only)

@@ -148,7 +148,7 @@ TEST(MusashiKinematics, GeometricSimulatorTip) {
 
 TEST(MusashiMuscles, MomentArmsAreTheFiniteDifferenceOfPathLengths) {
   tbnpb_kinematics::TreeKinematics kin(urdf());
-  MuscleGeometry g(kin, musashiMuscleRoutes());
+  tbnpb_musashi::MuscleGeometry g(kin, tbnpb_musashi::musashiMuscleRoutes());
   ASSERT_GE(g.size(), 10u);
   const double h = 1e-6;  // central differences: error O(h^2 * L''') << the 1e-7 m tolerance
   for (const Eigen::VectorXd& q : randomPostures(kin, 20, 7)) {
@@ -168,7 +168,7 @@ TEST(MusashiMuscles, MomentArmsAreTheFiniteDifferenceOfPathLengths) {
 
 TEST(MusashiMuscles, EveryCommandedJointIsPulledBothWays) {
   tbnpb_kinematics::TreeKinematics kin(urdf());
-  MuscleGeometry g(kin, musashiMuscleRoutes());
+  tbnpb_musashi::MuscleGeometry g(kin, tbnpb_musashi::musashiMuscleRoutes());
   const MusashiParams p;
   // At least one muscle spans shoulder and elbow.
   const Eigen::MatrixXd r0 = g.momentArms(Eigen::VectorXd::Zero(7));
@@ -194,7 +194,7 @@ TEST(MusashiMuscles, EveryCommandedJointIsPulledBothWays) {
 }
 
 TEST(MusashiMuscles, TensionNeverNegative) {
-  const MuscleParams p;
+  const tbnpb_musashi::MuscleParams p;
   for (double s = -0.01; s <= 0.01; s += 1e-4) {
     for (double rate : {-10.0, -1.0, -0.01, 0.0, 0.01, 1.0, 10.0}) {
       const double f = p.tension(s, rate);
@@ -210,8 +210,8 @@ TEST(MusashiMuscles, TensionNeverNegative) {
 
 TEST(MusashiMuscles, ConversionRefusesBadInput) {
   tbnpb_kinematics::TreeKinematics kin(urdf());
-  MuscleGeometry g(kin, musashiMuscleRoutes());
-  JointMuscleMapping map(g, 0.001);
+  tbnpb_musashi::MuscleGeometry g(kin, tbnpb_musashi::musashiMuscleRoutes());
+  tbnpb_musashi::JointMuscleMapping map(g, 0.001);
   Eigen::VectorXd l = Eigen::VectorXd::Constant(3, 42.0), ok;
   std::string why;
   const std::vector<std::string> j = {"l_shoulder_p_joint", "l_elbow_p_joint"};

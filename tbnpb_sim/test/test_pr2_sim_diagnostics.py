@@ -11,7 +11,7 @@ import rostest
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from tbnpb_msgs.diagnostics_reader import OK, WARN, DiagnosticsReader
+from tbnpb_common.diagnostics_reader import OK, WARN, DiagnosticsReader
 from tbnpb_msgs.srv import MoveAndSettle, SetGraspState
 
 WAIT = 15.0  # [s] wall per wait: reports every ~diagnostic_period (0.25 s)

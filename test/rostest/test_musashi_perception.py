@@ -11,7 +11,7 @@ Bounds, from what was measured here (7 grasps x 3 postures, each the mean of ~10
   cases (median 7-8 mm), 24-27 mm in two (l500_phi60_psi30 at the lifted and the other posture:
   the cloth hangs low and near, its lowest part below the image's bottom edge, so the centroid
   of what is seen sits above the true one). Each case below PERCEPTION_BOUND (45 mm: the camera
-  looks at the duster task's height, tbnpb_sim/urdf/musashi_larm.urdf; at the working posture
+  looks at the duster task's height, tbnpb_description/urdf/musashi_larm.urdf; at the working posture
   itself l500_phi60_psi30 hangs mostly out of view, 87 mm, and is not a case), the median below
   PERCEPTION_MEDIAN_BOUND (15 mm). At the duster task's corners 4-5 mm. The PR2's perception
   alone: a few mm to ~2 cm.
@@ -34,7 +34,7 @@ from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from launch_scripts import duster_motion
-from tbnpb_msgs.goal_client import GoalClient
+from tbnpb_common.goal_client import GoalClient
 from tbnpb_msgs.grasp_label import grasp_label
 from tbnpb_msgs.msg import GraspingState, ReachToolTipAction, ReachToolTipGoal, ReachToolTipResult
 from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, MoveAndSettle, SetGraspState

@@ -131,7 +131,7 @@ class WholeGraph(unittest.TestCase):
 
     def test_4b_plans_in_quick_succession_are_all_answered(self):
         # goals the server finishes at once (no execution), back to back, as collect_data sends
-        # them: every one answered (tbnpb_msgs.goal_client; SimpleActionClient could lose them)
+        # them: every one answered (tbnpb_common.goal_client; SimpleActionClient could lose them)
         for k in range(60):
             goal = ReachToolTipGoal(target=PointStamped(), execute=False, iterations=2)
             goal.target.header.frame_id = 'base_link'

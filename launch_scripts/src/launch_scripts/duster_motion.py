@@ -10,7 +10,7 @@ from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Point, PointStamped
 
 from launch_scripts.robot_model import ARM_JOINTS
-from tbnpb_msgs.goal_client import GoalClient
+from tbnpb_common.goal_client import GoalClient
 from tbnpb_msgs.msg import ReachToolTipAction, ReachToolTipGoal
 
 

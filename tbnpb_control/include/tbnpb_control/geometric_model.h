@@ -11,7 +11,7 @@
 
 #include "tbnpb_kinematics/chain_kinematics.h"
 #include "tbnpb_kinematics/rigid_tool.h"
-#include "tbnpb_learning/types.h"
+#include "tbnpb_core/types.h"
 
 namespace tbnpb_control {
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "tbnpb_learning/model.h"
+#include "tbnpb_core/model.h"
 
 namespace tbnpb_control {
 

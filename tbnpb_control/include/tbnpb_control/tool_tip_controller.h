@@ -33,7 +33,7 @@
 #include <std_srvs/Trigger.h>
 #include <tbnpb_msgs/GraspingState.h>
 #include <tbnpb_msgs/ReachToolTipAction.h>
-#include <tbnpb_msgs/lock_step.h>
+#include <tbnpb_common/lock_step.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -49,8 +49,8 @@
 #include "tbnpb_control/geometric_model.h"
 #include "tbnpb_control/optimizer.h"
 #include "tbnpb_control/safety.h"
-#include "tbnpb_learning/model.h"
-#include "tbnpb_learning/tip_pairing.h"
+#include "tbnpb_core/model.h"
+#include "tbnpb_core/tip_pairing.h"
 
 namespace tbnpb_control {
 
@@ -166,7 +166,7 @@ class ToolTipController {
   ros::ServiceServer streaming_srv_, reset_srv_;
   // Lock-step simulation (/tbnpb/lock_step): the joint states, the grasping state, and the goals
   // an experiment passes on (input "<action>/goal"; the result is passed on as "<action>/result").
-  tbnpb_msgs::LockStepAcker joint_state_ack_, grasping_state_ack_, goal_ack_;
+  tbnpb_common::LockStepAcker joint_state_ack_, grasping_state_ack_, goal_ack_;
   std::string result_input_;
   std::condition_variable joint_state_cv_;
   ros::Time joint_state_stamp_;          // of the last joint state of the model's joints

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "tbnpb_learning/dataset.h"
+#include "tbnpb_core/dataset.h"
 
 namespace tbnpb {
 

@@ -17,7 +17,7 @@
 #include <tbnpb_msgs/SetParametricBias.h>
 #include <tbnpb_msgs/TrainAction.h>
 #include <tbnpb_msgs/UpdateGraspingState.h>
-#include <tbnpb_msgs/lock_step.h>
+#include <tbnpb_common/lock_step.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <trajectory_msgs/JointTrajectory.h>
@@ -29,10 +29,10 @@
 #include <mutex>
 #include <string>
 
-#include "tbnpb_learning/model.h"
-#include "tbnpb_learning/state_file.h"
-#include "tbnpb_learning/tip_pairing.h"
-#include "tbnpb_learning/updater.h"
+#include "tbnpb_core/model.h"
+#include "tbnpb_core/state_file.h"
+#include "tbnpb_core/tip_pairing.h"
+#include "tbnpb_core/updater.h"
 
 namespace tbnpb {
 
@@ -151,7 +151,7 @@ class LearningNode {
   ros::Subscriber command_sub_, tip_sub_;
   ros::WallTimer diag_timer_;
   // lock-step simulation (/tbnpb/lock_step); command_ack_ with ~command_source command only
-  tbnpb_msgs::LockStepAcker joint_state_ack_, tip_ack_, command_ack_;
+  tbnpb_common::LockStepAcker joint_state_ack_, tip_ack_, command_ack_;
   ros::Publisher state_pub_, estimate_pub_, marker_pub_;
   ros::ServiceServer estimate_srv_, update_srv_, set_pb_srv_, info_srv_, save_srv_;
   std::unique_ptr<actionlib::SimpleActionServer<tbnpb_msgs::TrainAction>> train_server_;

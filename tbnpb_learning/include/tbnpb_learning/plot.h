@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "tbnpb_learning/model.h"
-#include "tbnpb_learning/trainer.h"
+#include "tbnpb_core/model.h"
+#include "tbnpb_core/trainer.h"
 
 namespace tbnpb {
 

@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "tbnpb_learning/model.h"
-#include "tbnpb_learning/tip_pairing.h"
-#include "tbnpb_learning/updater.h"
+#include "tbnpb_core/model.h"
+#include "tbnpb_core/tip_pairing.h"
+#include "tbnpb_core/updater.h"
 
 namespace tbnpb {
 

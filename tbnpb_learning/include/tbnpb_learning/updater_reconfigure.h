@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "tbnpb_learning/updater.h"
+#include "tbnpb_core/updater.h"
 
 namespace tbnpb {
 

@@ -9,7 +9,7 @@
 #include <map>
 #include <string>
 
-#include "tbnpb_learning/kinematic_duster.h"
+#include "tbnpb_core/kinematic_duster.h"
 
 namespace tbnpb {
 

@@ -13,7 +13,7 @@
 #include <geometry_msgs/PointStamped.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/Int32.h>
-#include <tbnpb_msgs/lock_step.h>
+#include <tbnpb_common/lock_step.h>
 #include <visualization_msgs/Marker.h>
 #include <pluginlib/class_list_macros.hpp>
 
@@ -35,7 +35,7 @@ class ToolTipDetectorNodelet : public LazyNodelet {
     pub_ = advertise<geometry_msgs::PointStamped>(*pnh_, "output", 1);
     marker_pub_ = advertise<visualization_msgs::Marker>(*pnh_, "marker", 1);
     num_pub_ = advertise<std_msgs::Int32>(*pnh_, "cluster_num", 1);
-    cloud_ack_ = tbnpb_msgs::LockStepAcker(*nh_, "cloud", getName());
+    cloud_ack_ = tbnpb_common::LockStepAcker(*nh_, "cloud", getName());
     server_ = std::make_shared<dynamic_reconfigure::Server<ToolTipDetectorConfig>>(*pnh_);
     server_->setCallback([this](ToolTipDetectorConfig& c, std::uint32_t) { configure(c); });
     onInitPostProcess();
@@ -67,7 +67,7 @@ class ToolTipDetectorNodelet : public LazyNodelet {
 
   void callback(const sensor_msgs::PointCloud2::ConstPtr& msg) {
     // lock step: the frame is acknowledged on every way out, with the tip when one went out
-    tbnpb_msgs::LockStepAcker::Scope processed(cloud_ack_, msg->header.stamp);
+    tbnpb_common::LockStepAcker::Scope processed(cloud_ack_, msg->header.stamp);
     diag_->received();
     TipResult result;
     {
@@ -133,7 +133,7 @@ class ToolTipDetectorNodelet : public LazyNodelet {
   std::unique_ptr<TipOutput> output_;
   ros::Publisher pub_, marker_pub_, num_pub_;
   ros::Subscriber sub_;
-  tbnpb_msgs::LockStepAcker cloud_ack_;  // lock-step simulation (/tbnpb/lock_step)
+  tbnpb_common::LockStepAcker cloud_ack_;  // lock-step simulation (/tbnpb/lock_step)
   std::shared_ptr<dynamic_reconfigure::Server<ToolTipDetectorConfig>> server_;
 };
 

@@ -18,7 +18,7 @@
 #include "tbnpb_kinematics/tree_kinematics.h"
 #include "tbnpb_sim/camera.h"
 #include "tbnpb_sim/duster.h"
-#include "tbnpb_sim/musashi_muscles.h"
+#include "tbnpb_musashi/muscles.h"
 #include "tbnpb_sim/robot_model.h"
 
 namespace tbnpb_sim {
@@ -34,7 +34,7 @@ struct MusashiParams {
   // Initial commanded posture (joints not named at 0); the arm starts there, muscles at the
   // mapping's lengths.
   std::map<std::string, double> initial;
-  MuscleParams muscle;
+  tbnpb_musashi::MuscleParams muscle;
   std::string tool_frame = "l_hand_tool_frame";
   std::string camera_frame = "head_camera_depth_optical_frame";
   std::string model_frame = "base_link";
@@ -74,8 +74,8 @@ class MusashiSim {
   MusashiSim& operator=(const MusashiSim&) = delete;
 
   const tbnpb_kinematics::TreeKinematics& kinematics() const { return *kin_; }
-  const MuscleGeometry& muscles() const { return *geometry_; }
-  const JointMuscleMapping& mapping() const { return *mapping_; }
+  const tbnpb_musashi::MuscleGeometry& muscles() const { return *geometry_; }
+  const tbnpb_musashi::JointMuscleMapping& mapping() const { return *mapping_; }
   const MusashiParams& params() const { return params_; }
 
   // The low level: target wire lengths [m] by muscle name (a subset is fine). false and why for
@@ -127,8 +127,8 @@ class MusashiSim {
   double grasp_k_phi_ = 0, grasp_k_psi_ = 0;  // a free grasp's stiffness (0: the duster params')
   std::string urdf_;
   std::unique_ptr<tbnpb_kinematics::TreeKinematics> kin_;
-  std::unique_ptr<MuscleGeometry> geometry_;
-  std::unique_ptr<JointMuscleMapping> mapping_;
+  std::unique_ptr<tbnpb_musashi::MuscleGeometry> geometry_;
+  std::unique_ptr<tbnpb_musashi::JointMuscleMapping> mapping_;
   std::unique_ptr<RobotModel> visuals_;
 
   // ODE

@@ -1,6 +1,5 @@
-// What the simulator nodes' /diagnostics share: the updater's schedule on the wall clock, and the
-// "simulation" status of the physical simulators (pr2_sim, musashi_sim), each of which states
-// only its own warning and values.
+// What the simulator nodes' /diagnostics share: the "simulation" status of the physical
+// simulators (pr2_sim, musashi_sim), each of which states only its own warning and values.
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -16,22 +15,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "tbnpb_sim/input_stats.h"
+#include "tbnpb_common/input_stats.h"
+#include "tbnpb_common/wall_diagnostics.h"
 
 namespace tbnpb_sim {
-
-// Reports `diag` every ~diagnostic_period [s, wall] (1; must be > 0, else std::runtime_error)
-// under the node's name as hardware id. Forced on the returned wall timer: the updater's own
-// schedule is in ROS time, which stops with /clock. Call after adding the tasks.
-inline ros::WallTimer reportOnWallClock(ros::NodeHandle& nh, const ros::NodeHandle& pnh,
-                                        diagnostic_updater::Updater& diag) {
-  double diagnostic_period = 1.0;
-  pnh.param("diagnostic_period", diagnostic_period, 1.0);
-  if (!(diagnostic_period > 0)) throw std::runtime_error("'~diagnostic_period' must be > 0 [s]");
-  diag.setHardwareID(ros::this_node::getName());
-  return nh.createWallTimer(ros::WallDuration(diagnostic_period),
-                            [&diag](const ros::WallTimerEvent&) { diag.force_update(); });
-}
 
 // The physical simulators' "simulation" status: simulated time and the real-time factor reached
 // over each report's window of wall time, whether paused, refused service calls by service,
@@ -70,7 +57,7 @@ class SimulationStats {
   }
 
   void report(Status& stat, double real_time_factor, const Warning& warning, const Values& values) {
-    const InputStats::Window calls = calls_.window();
+    const tbnpb_common::InputStats::Window calls = calls_.window();
     const Clock::time_point now = Clock::now();
     const double wall = std::max(1e-3, std::chrono::duration<double>(now - last_).count());
     const double t = sim_seconds_.load();
@@ -115,7 +102,7 @@ class SimulationStats {
   }
 
  private:
-  InputStats calls_{"service call", {"set_grasp_state", "apply_disturbance", "move_and_settle", "step"}};
+  tbnpb_common::InputStats calls_{"service call", {"set_grasp_state", "apply_disturbance", "move_and_settle", "step"}};
   std::atomic<uint64_t> not_settled_{0}, push_timeouts_{0};
   std::atomic<double> sim_seconds_{0};  // the simulation's time, readable without its lock
   std::atomic<bool> paused_{false};

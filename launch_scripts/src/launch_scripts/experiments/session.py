@@ -13,7 +13,7 @@ from std_srvs.srv import SetBool
 
 from launch_scripts import grasps, timeseries
 from launch_scripts.duster_motion import DusterTask, task_targets
-from launch_scripts.lock_step import LockStepClock
+from tbnpb_common.lock_step import LockStepClock
 from tbnpb_msgs.msg import GraspingState, GraspState
 from tbnpb_msgs.srv import ApplyDisturbance, SetGraspState, SetParametricBias
 
@@ -58,7 +58,7 @@ class TipHistory:
 class Session:
     """Drives the graph of tbnpb_graph.launch and records what an experiment plots.
 
-    lock_step: the experiment takes part in the graph's lock step (launch_scripts.lock_step), so
+    lock_step: the experiment takes part in the graph's lock step (tbnpb_common.lock_step), so
     that the same seed gives the same run: simulated time stands while it decides, its waits are
     counted in the ground truth's stamps, and it starts the simulator, which waits paused for it."""
 
