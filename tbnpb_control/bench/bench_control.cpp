@@ -26,8 +26,8 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--solves")) solves = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--save")) save = argv[i + 1];  // the model, for the action round trip
   }
-  const tbnpb::Dataset data = tbnpb::kinematicDusterDataset(tbnpb_core_test::analyticPr2DusterArm(),
-                                                            {0.3, 0.5, 0.7}, {0.0, M_PI / 6, M_PI / 3}, 100, 1);
+  const tbnpb::Dataset data = tbnpb::kinematicDusterDataset(tbnpb_core_test::analyticPr2DusterArm(), {0.3, 0.5, 0.7},
+                                                            {0.0, M_PI / 6, M_PI / 3}, 100, 1);
   tbnpb::TrainerConfig cfg;
   cfg.epochs = 5;  // the timing does not depend on how well it is trained
   const tbnpb::TbnpbModel model = tbnpb::train(data, cfg).model;

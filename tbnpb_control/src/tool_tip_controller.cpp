@@ -9,8 +9,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "tbnpb_kinematics/tree_kinematics.h"
 #include "tbnpb_core/model_io.h"
+#include "tbnpb_kinematics/tree_kinematics.h"
 
 namespace tbnpb_control {
 namespace {

@@ -9,9 +9,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "tbnpb_learning/bag_io.h"
 #include "tbnpb_core/model_io.h"
 #include "tbnpb_core/trainer.h"
+#include "tbnpb_learning/bag_io.h"
 #include "tbnpb_learning/updater_reconfigure.h"
 #include "tbnpb_msgs/GraspingState.h"
 

@@ -9,9 +9,9 @@
 
 #include <ros/package.h>
 
+#include "tbnpb_core/kinematic_duster.h"
 #include "tbnpb_kinematics/tree_kinematics.h"
 #include "tbnpb_learning/bag_io.h"
-#include "tbnpb_core/kinematic_duster.h"
 #include "tbnpb_learning/urdf_duster_arm.h"
 
 using namespace tbnpb;

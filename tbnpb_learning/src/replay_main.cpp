@@ -26,8 +26,8 @@
 #include <vector>
 
 #include "tbnpb_core/model_io.h"
-#include "tbnpb_learning/replay.h"
 #include "tbnpb_core/state_file.h"
+#include "tbnpb_learning/replay.h"
 #include "tbnpb_learning/updater_reconfigure.h"
 
 namespace {

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "tbnpb_learning/bag_io.h"
 #include "tbnpb_core/model_io.h"
-#include "tbnpb_learning/plot.h"
 #include "tbnpb_core/trainer.h"
+#include "tbnpb_learning/bag_io.h"
+#include "tbnpb_learning/plot.h"
 
 using namespace tbnpb;
 

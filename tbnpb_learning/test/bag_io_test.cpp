@@ -7,9 +7,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "tbnpb_learning/bag_io.h"
 #include "tbnpb_core/kinematic_duster.h"
 #include "tbnpb_core_test/pr2_duster_arm.h"
+#include "tbnpb_learning/bag_io.h"
 
 using namespace tbnpb;
 

@@ -3,9 +3,9 @@
 // seed, and the same tips to 1e-9 m.
 #include <gtest/gtest.h>
 
+#include "tbnpb_core_test/pr2_duster_arm.h"
 #include "tbnpb_kinematics/tree_kinematics.h"
 #include "tbnpb_learning/urdf_duster_arm.h"
-#include "tbnpb_core_test/pr2_duster_arm.h"
 
 using namespace tbnpb;
 

@@ -39,9 +39,9 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
+#include <tbnpb_common/lock_step.h>
 #include <tbnpb_msgs/JointToMuscle.h>
 #include <tbnpb_msgs/MuscleStates.h>
-#include <tbnpb_common/lock_step.h>
 #include <trajectory_msgs/JointTrajectory.h>
 #include <urdf_parser/urdf_parser.h>
 #include <lcm/lcm-cpp.hpp>

@@ -19,10 +19,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "tbnpb_kinematics/tree_kinematics.h"
 #include "tbnpb_common/input_stats.h"
-#include "tbnpb_musashi/muscles.h"
 #include "tbnpb_common/wall_diagnostics.h"
+#include "tbnpb_kinematics/tree_kinematics.h"
+#include "tbnpb_musashi/muscles.h"
 
 namespace tbnpb_musashi {
 
@@ -99,7 +99,8 @@ class MuscleConversionNode {
 
   diagnostic_updater::Updater diag_;
   ros::WallTimer diag_timer_;
-  tbnpb_common::InputStats calls_{"conversion", {"unknown or repeated joint", "sizes", "NaN or Inf", "beyond the limits"}};
+  tbnpb_common::InputStats calls_{"conversion",
+                                  {"unknown or repeated joint", "sizes", "NaN or Inf", "beyond the limits"}};
   std::unique_ptr<tbnpb_kinematics::TreeKinematics> kinematics_;
   std::unique_ptr<MuscleGeometry> geometry_;
   std::unique_ptr<JointMuscleMapping> mapping_;  // refers to *geometry_

@@ -88,7 +88,8 @@ TEST(MusashiLcmDecode, EveryTruncationAndTrailingBytesRefused) {
   tbnpb_lcm::muscle_state_t s;
   tbnpb_lcm::muscle_command_t c;
   std::string why;
-  for (size_t n = 0; n < state.size(); ++n) EXPECT_FALSE(tbnpb_musashi::decodeMuscleState(state.data(), n, s, why)) << n;
+  for (size_t n = 0; n < state.size(); ++n)
+    EXPECT_FALSE(tbnpb_musashi::decodeMuscleState(state.data(), n, s, why)) << n;
   for (size_t n = 0; n < command.size(); ++n) {
     EXPECT_FALSE(tbnpb_musashi::decodeMuscleCommand(command.data(), n, c, why)) << n;
   }

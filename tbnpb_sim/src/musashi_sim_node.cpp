@@ -624,7 +624,7 @@ class MusashiSimNode {
   ros::Publisher cloud_pub_, tip_pub_, grasp_pub_, clock_pub_, marker_pub_, muscle_pub_;
   std::vector<ros::ServiceServer> srvs_;
   std::unique_ptr<tbnpb_common::LockStepLink> gate_;  // lock step (null: simulated time waits for nobody)
-  bool was_pushing_ = false;            // the tool was pushed in the last step (run loop only)
+  bool was_pushing_ = false;                          // the tool was pushed in the last step (run loop only)
   // lock step: the last messages, for republish()
   tbnpb_lcm::muscle_state_t last_state_{};
   sensor_msgs::PointCloud2Ptr last_cloud_;

@@ -793,7 +793,7 @@ class Pr2SimNode {
   std::vector<ros::ServiceServer> motor_srvs_;
   ros::WallTimer halted_timer_;
   std::unique_ptr<tbnpb_common::LockStepLink> gate_;  // lock step (null: simulated time waits for nobody)
-  bool was_pushing_ = false;            // the tool was pushed in the last step (run loop only)
+  bool was_pushing_ = false;                          // the tool was pushed in the last step (run loop only)
   // lock step: the last messages, for republish()
   sensor_msgs::JointState last_js_;
   sensor_msgs::PointCloud2Ptr last_cloud_;

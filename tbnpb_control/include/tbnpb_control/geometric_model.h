@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "tbnpb_core/types.h"
 #include "tbnpb_kinematics/chain_kinematics.h"
 #include "tbnpb_kinematics/rigid_tool.h"
-#include "tbnpb_core/types.h"
 
 namespace tbnpb_control {
 

@@ -31,9 +31,9 @@
 #include <std_msgs/Bool.h>
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
+#include <tbnpb_common/lock_step.h>
 #include <tbnpb_msgs/GraspingState.h>
 #include <tbnpb_msgs/ReachToolTipAction.h>
-#include <tbnpb_common/lock_step.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 

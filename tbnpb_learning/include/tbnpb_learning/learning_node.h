@@ -11,13 +11,13 @@
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/Trigger.h>
+#include <tbnpb_common/lock_step.h>
 #include <tbnpb_learning/UpdaterConfig.h>
 #include <tbnpb_msgs/EstimateToolTip.h>
 #include <tbnpb_msgs/GetModelInfo.h>
 #include <tbnpb_msgs/SetParametricBias.h>
 #include <tbnpb_msgs/TrainAction.h>
 #include <tbnpb_msgs/UpdateGraspingState.h>
-#include <tbnpb_common/lock_step.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <trajectory_msgs/JointTrajectory.h>

@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "tbnpb_kinematics/tree_kinematics.h"
+#include "tbnpb_musashi/muscles.h"
 #include "tbnpb_sim/camera.h"
 #include "tbnpb_sim/duster.h"
-#include "tbnpb_musashi/muscles.h"
 #include "tbnpb_sim/robot_model.h"
 
 namespace tbnpb_sim {

@@ -4,8 +4,8 @@
 // urdf_duster_arm_test checks that both give the same datasets.)
 #pragma once
 
-#include "tbnpb_kinematics_test/pr2_arm_oracle.h"
 #include "tbnpb_core/kinematic_duster.h"
+#include "tbnpb_kinematics_test/pr2_arm_oracle.h"
 
 namespace tbnpb_core_test {
 
