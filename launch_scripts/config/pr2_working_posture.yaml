@@ -4,7 +4,7 @@
 # stack commands them). The simulator starts here (tbnpb_sim/config/pr2_sim.yaml's
 # initial_positions, which a pytest keeps equal to this file). On a real PR2 the torso and the
 # head must be brought here before work starts (docs/REAL_ROBOT.md, "Before work starts"); collect_data and
-# tbnpb_robot.launch's check refuse to start when /joint_states says otherwise.
+# pr2_robot.launch's check refuse to start when /joint_states says otherwise.
 arm:
   r_shoulder_pan_joint: 0.08
   r_shoulder_lift_joint: 0.114

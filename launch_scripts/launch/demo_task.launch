@@ -1,8 +1,8 @@
 <launch>
-  <!-- What both demos run beside their robot's graph (demo.launch, musashi_demo.launch): the
+  <!-- What both demos run beside their robot's graph (pr2_demo.launch, musashi_demo.launch): the
        duster task through the controller, the recorder that pushes the tool partway, writes
        results_dir and ends the launch, the grasping-state display and, if asked, rviz. The defaults are the PR2's. -->
-  <arg name="task" default="duster_task.yaml" doc="the duster task's parameters (a file in config/)"/>
+  <arg name="task" default="pr2_duster_task.yaml" doc="the duster task's parameters (a file in config/)"/>
   <arg name="joints" default="" doc="the joints of u as a YAML list (empty: the PR2's arm)"/>
   <arg name="robot" default="the simulated PR2" doc="the summary's name of the robot"/>
   <arg name="simulator" default="/pr2_sim" doc="the simulator's namespace (its apply_disturbance)"/>
@@ -16,7 +16,7 @@
   <arg name="panel_yaw" default="0.95" doc="[rad] the direction the panel faces"/>
   <arg name="panel_size" default="0.5" doc="[m]"/>
   <arg name="rviz" default="false"/>
-  <arg name="rviz_config" default="demo.rviz" doc="the rviz configuration (rviz/)"/>
+  <arg name="rviz_config" default="pr2_demo.rviz" doc="the rviz configuration (rviz/)"/>
 
   <node pkg="launch_scripts" type="duster_task" name="duster_task" output="screen">
     <rosparam file="$(find launch_scripts)/config/$(arg task)" command="load"/>

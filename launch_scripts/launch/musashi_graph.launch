@@ -1,6 +1,6 @@
 <launch>
-  <!-- The whole tbnpb graph on the simulated MusashiLarm: simulator -> perception -> learning -> control,
-       the nodes of tbnpb_graph.launch with the MusashiLarm's topics, frames and tool.
+  <!-- The whole tbnpb graph on the simulated MusashiLarm: simulator -> the method's nodes
+       (method.launch, as in pr2_graph.launch) with the MusashiLarm's topics, frames and tool.
          musashi.launch (tbnpb_sim)          musashi_sim (muscles over LCM), conversion, bridge:
                                              /musashi/joint_states, tf, /head_camera/depth_registered/points
          tool_tip_perception (nodelets)      /tool_tip/measured
@@ -12,8 +12,7 @@
        doc="the model file the controller follows (the learning node's adapted_model_path in mode W)"/>
   <arg name="adapted_model_path" default=""/>
   <arg name="model_check_period" default="1.0" doc="[s] the controller checks its model file this often"/>
-  <!-- as tbnpb_graph.launch: the refined line search with 30 iterations (refine:=false
-       iterations:=10 are the paper's settings) -->
+  <!-- as pr2_graph.launch: refine:=false iterations:=10 are the paper's settings -->
   <arg name="refine" default="true"/>
   <arg name="iterations" default="30"/>
   <arg name="state_path" default=""/>
@@ -62,39 +61,30 @@
     <!-- lock step: tf for every joint state (the muscle states' 200 Hz) -->
     <arg name="tf_rate" value="$(eval 400.0 if lock_step else 50.0)"/>
   </include>
-  <!-- the same cloth as the PR2's: the tip lies 2/3 of a cloth ball's radius (25 mm) behind the
-       surface the camera sees -->
-  <include if="$(arg perception)" file="$(find tbnpb_perception)/launch/tool_tip_perception.launch">
-    <arg name="input" value="/head_camera/depth_registered/points"/>
-    <arg name="surface_offset" value="0.0167"/>
-  </include>
-  <!-- u is the command (the muscles do not reach the commanded angles exactly; the model maps
-       commands, as the paper's theta_ref) -->
-  <include file="$(find tbnpb_learning)/launch/learning.launch">
+  <!-- the same cloth as the PR2's (method.launch's surface_offset); u is the command (the
+       muscles do not reach the commanded angles exactly; the model maps commands, as the paper's
+       theta_ref) -->
+  <include file="$(find launch_scripts)/launch/method.launch">
     <arg name="model_path" value="$(arg model_path)"/>
+    <arg name="controller_model_path" value="$(arg controller_model_path)"/>
     <arg name="adapted_model_path" value="$(arg adapted_model_path)"/>
     <arg name="state_path" value="$(arg state_path)"/>
     <arg name="initial_label" value="$(arg initial_label)"/>
+    <arg name="joint_states" value="/musashi/joint_states"/>
+    <arg name="command" value="/musashi/command"/>
+    <arg name="perception" value="$(arg perception)"/>
+    <arg name="cloud" value="/head_camera/depth_registered/points"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="change_detection" value="$(arg change_detection)"/>
     <arg name="command_source" value="command"/>
-    <arg name="command" value="/musashi/command"/>
-    <arg name="joint_states" value="/musashi/joint_states"/>
-    <arg name="measured_tip" value="$(eval '/tool_tip/measured' if arg('perception') else '/tbnpb_sim/ground_truth/tool_tip')"/>
-    <arg name="output" value="$(arg output)"/>
-  </include>
-  <include file="$(find tbnpb_control)/launch/tool_tip_controller.launch">
-    <arg name="model_path" value="$(arg controller_model_path)"/>
-    <arg name="command" value="/musashi/command"/>
-    <arg name="joint_states" value="/musashi/joint_states"/>
     <arg name="model_check_period" value="$(arg model_check_period)"/>
     <arg name="refine" value="$(arg refine)"/>
     <arg name="iterations" value="$(arg iterations)"/>
-    <arg name="direction" value="$(arg controller_direction)"/>
+    <arg name="controller_direction" value="$(arg controller_direction)"/>
+    <arg name="controller_mode" value="$(arg controller_mode)"/>
     <arg name="arrival_tolerance" value="$(arg arrival_tolerance)"/>
     <!-- the elastic body's sway at rest is not measured yet: arrival by position as before -->
     <arg name="rest_velocity" value="0"/>
-    <arg name="mode" value="$(arg controller_mode)"/>
     <arg name="tool_frame" value="l_hand_tool_frame"/>
     <arg name="geometric_l_tool" value="0.5"/>
     <arg name="geometric_phi_tool" value="0.5236"/>

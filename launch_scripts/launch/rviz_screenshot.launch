@@ -4,7 +4,7 @@
          roslaunch launch_scripts rviz_screenshot.launch
        or bringing up the simulator, perception, state_display and (with a model) the learning node:
          roslaunch launch_scripts rviz_screenshot.launch graph:=true model_path:=/path/model.tbnpb -->
-  <arg name="config" default="$(find launch_scripts)/rviz/demo.rviz" doc="rviz config"/>
+  <arg name="config" default="$(find launch_scripts)/rviz/pr2_demo.rviz" doc="rviz config"/>
   <arg name="output" default="$(optenv TBNPB_RESULTS /tmp/tbnpb_results)/rviz/demo.png" doc="PNG to write"/>
   <arg name="settle" default="3.0" doc="seconds after rviz's displays came up before the shot"/>
   <arg name="timeout" default="60.0" doc="give up when rviz is not up after this many seconds"/>

@@ -2,7 +2,7 @@
 # to start, with which models, and the duster task's geometry. Another robot (the MusashiLarm)
 # gets its own file with the same keys; the experiment code does not change.
 name: pr2
-graph: [launch_scripts, tbnpb_graph.launch]       # package, launch file
+graph: [launch_scripts, pr2_graph.launch]       # package, launch file
 models:
   sim: stage1.tbnpb        # trained on the simulator profile (launch_scripts/train_models)
   real: stage2.tbnpb       # fine-tuned on the real profile
@@ -19,4 +19,4 @@ joints: [r_shoulder_pan_joint, r_shoulder_lift_joint, r_upper_arm_roll_joint, r_
 # control_update_p_vs_w stays near this very different one (the upper arm rolled, the forearm
 # and the wrist turned), within the postures the models were trained on.
 other_posture: [-0.2, 0.2, 0.15, -0.5, -0.3, -1.5, -0.45]
-task: duster_task.yaml        # the duster task's geometry (launch_scripts/config/)
+task: pr2_duster_task.yaml        # the duster task's geometry (launch_scripts/config/)

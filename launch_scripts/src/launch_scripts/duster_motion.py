@@ -14,13 +14,13 @@ from tbnpb_common.goal_client import GoalClient
 from tbnpb_msgs.msg import ReachToolTipAction, ReachToolTipGoal
 
 
-# The duster task's parameters (config/duster_task.yaml) and their defaults.
+# The duster task's parameters (config/pr2_duster_task.yaml) and their defaults.
 TASK_DEFAULTS = dict(reference=[0.8, 0.15, 1.6], dy=0.1, dxz=[0.2, -0.2], y_span=0.5, y_direction=-1.0, alpha=0.3,
                      dwell=0.0)
 
 
 def task_parameters(task):
-    """The duster task's parameters from a dict with the keys of config/duster_task.yaml (missing
+    """The duster task's parameters from a dict with the keys of config/pr2_duster_task.yaml (missing
     ones take TASK_DEFAULTS; other keys are kept), checked: ValueError when one is wrong."""
     t = dict(TASK_DEFAULTS, **task)
     t['reference'] = [float(v) for v in t['reference']]

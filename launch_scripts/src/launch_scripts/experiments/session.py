@@ -56,7 +56,7 @@ class TipHistory:
 
 
 class Session:
-    """Drives the graph of tbnpb_graph.launch and records what an experiment plots.
+    """Drives the graph of pr2_graph.launch and records what an experiment plots.
 
     lock_step: the experiment takes part in the graph's lock step (tbnpb_common.lock_step), so
     that the same seed gives the same run: simulated time stands while it decides, its waits are
