@@ -152,7 +152,7 @@ TEST(TipPairing, BadConfigurationIsRefused) {
 // ---- pairing at rest (a camera that stamps on arrival) ----
 
 // The arm moves at 0.2 rad/s until 100.5 s, then stands (joint states at 100 Hz); the window is
-// 0.1 s and the tolerance 8 mrad, as tbnpb_robot.launch sets them.
+// 0.1 s and the tolerance 8 mrad, as pr2_robot.launch sets them.
 TipPairing movingThenAtRest() {
   TipPairing p(CommandSource::kJointStates, kTol, kAge);
   p.setRestWindow(0.1, 0.008);

@@ -114,7 +114,7 @@ TEST(Replay, WrapsTheContinuousJointsOfJointStates) {
 
 TEST(Replay, PairsAtRestOnlyWithARestWindow) {
   ReplayOptions o;
-  o.pair_at_rest_window = 0.1;  // as tbnpb_robot.launch
+  o.pair_at_rest_window = 0.1;  // as pr2_robot.launch
   Replay r(tinyModel(), VectorD::Zero(2), UpdaterConfig(), o);
   // the arm moves at 1 rad/s for 0.2 s, then stands; joint states at 100 Hz
   for (int k = 0; k <= 50; ++k)

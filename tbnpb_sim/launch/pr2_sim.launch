@@ -1,6 +1,6 @@
 <launch>
   <!-- The PR2 + duster simulator: the robot model and tf (robot_state_publisher) and the
-       simulator node. (launch_scripts/launch/sim.launch adds rviz.)
+       simulator node. (launch_scripts/launch/pr2_sim.launch adds rviz.)
 
        interface:=robot puts the simulator behind what a real PR2 offers, and nothing else:
        /joint_states, /r_arm_controller/command, /kinect_head/depth_registered/points at the

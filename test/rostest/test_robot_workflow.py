@@ -5,7 +5,7 @@ The simulator stands behind what a real PR2 offers (pr2_sim.launch interface:=ro
 and ground truth under /simulator/, the wall clock, no /clock) and test_operator plays the person
 who regrasps the tool. The test then does what a PR2 owner does:
 
-1. a short stage-2 collection: `roslaunch launch_scripts collect_data.launch interface:=robot`,
+1. a short stage-2 collection: `roslaunch launch_scripts pr2_collect_data.launch interface:=robot`,
    STATES x SAMPLES postures of the duster motion planned with the small stage-1 test model, each
    grasp set by the test operator; after HALT_AFTER samples the motors halt (the run-stop,
    /pr2_ethercat/halt_motors, which the simulator offers as a PR2's pr2_ethercat does; its
@@ -16,7 +16,7 @@ who regrasps the tool. The test then does what a PR2 owner does:
    alone (W kept): 40 samples are too few for W (train_models' stage-2 recipe, 100 epochs of the
    PB table then 100 of both at batch 30, fits them to 6 mm and then misses the task's targets by
    about 100 mm on the true tip; the PB table alone, 1000 epochs at lr 1e-2, fits them to 10 mm);
-3. the method on the robot: `roslaunch launch_scripts tbnpb_robot.launch duster_task:=true` with
+3. the method on the robot: `roslaunch launch_scripts pr2_robot.launch duster_task:=true` with
    the fine-tuned model, p starting at the other collected state than the grasp held, the paper's
    updater, for TARGETS targets, and `record:=true`: demo_recorder scored on the perceived tip,
    told of a push by hand (/demo_recorder/pushed) after PUSH_AFTER targets, written when the
@@ -179,7 +179,7 @@ class RobotWorkflow(unittest.TestCase):
         # after HALT_AFTER samples (the collection must stop and hold the arm), then released and
         # the same command run again (it must resume)
         t0 = time.monotonic()
-        cmd = ['roslaunch', '--skip-log-check', 'launch_scripts', 'collect_data.launch', 'interface:=robot',
+        cmd = ['roslaunch', '--skip-log-check', 'launch_scripts', 'pr2_collect_data.launch', 'interface:=robot',
                'out_csv:=' + csv, 'out_bag:=' + bag, 'states:=' + ','.join(STATES), 'samples_per_state:=%d' % SAMPLES,
                'plan_model_path:=' + self.model, 'references:=1', 'seed:=2']
         # the robot's run-stop (pr2_ethercat's services, which the simulator offers behind the interface)
@@ -246,7 +246,7 @@ class RobotWorkflow(unittest.TestCase):
             self.rec.targets = []
         log = os.path.join(self.tmp, 'graph.log')
         results = os.path.join(self.tmp, 'recorder')
-        graph = subprocess.Popen(['roslaunch', '--skip-log-check', 'launch_scripts', 'tbnpb_robot.launch',
+        graph = subprocess.Popen(['roslaunch', '--skip-log-check', 'launch_scripts', 'pr2_robot.launch',
                                   'model_path:=' + tuned, 'initial_label:=' + STATES[0], 'duster_task:=true',
                                   'record:=true', 'results_dir:=' + results],
                                  stdout=open(log, 'w'), stderr=subprocess.STDOUT)

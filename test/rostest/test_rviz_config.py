@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""state_display's markers follow the learning node's p; rviz_screenshot renders demo.rviz under Xvfb.
+"""state_display's markers follow the learning node's p; rviz_screenshot renders pr2_demo.rviz under Xvfb.
 
 The graph (rviz_config.test): the simulator, the real learning node with tbnpb_learning's
 small test model (9 trained states l300..l700 x phi0..phi60, dim(p) 2), state_display. The
@@ -35,7 +35,7 @@ import matplotlib.image  # noqa: E402 (after the backend)
 WAIT = 20.0  # [s] for the graph's start-up and for each marker update (published at 5 Hz)
 SCREENSHOT_TIMEOUT = 60.0  # [s] Xvfb + rviz start-up under load, and the settle time
 SETTLE = 3.0  # [s] rviz_screenshot waits this long after the displays came up
-BACKGROUND = np.array([48, 48, 48]) / 255.0  # demo.rviz's Background Color
+BACKGROUND = np.array([48, 48, 48]) / 255.0  # pr2_demo.rviz's Background Color
 
 
 class RvizConfig(unittest.TestCase):
