@@ -1,8 +1,7 @@
 """state_display's confidence ellipse of p (the Gauss-Newton updater's covariance) on the PB panel."""
-import importlib.machinery
-import importlib.util
 import math
 import os
+import sys
 
 import pytest
 
@@ -10,18 +9,9 @@ rospy = pytest.importorskip('rospy')
 from visualization_msgs.msg import Marker  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, '..', 'src'))
 
-
-def load_state_display():
-    path = os.path.join(HERE, '..', 'scripts', 'state_display')
-    loader = importlib.machinery.SourceFileLoader('state_display', path)
-    spec = importlib.util.spec_from_loader('state_display', loader)
-    module = importlib.util.module_from_spec(spec)
-    loader.exec_module(module)
-    return module
-
-
-sd = load_state_display()
+from launch_scripts.nodes import state_display as sd  # noqa: E402
 
 
 def test_the_ellipse_is_the_two_sigma_outline_of_the_covariance():

@@ -3,7 +3,7 @@
 What collect_data's robot interface (~interface robot) decides from what a real PR2 offers: the
 URDF's joints (soft limits, velocity limits, continuous joints), the joint states and the
 perceived tip on the wall clock. The rospy side (sending, waiting, stopping) is in
-launch_scripts/scripts/collect_data; everything here is a plain function or class with a pytest.
+launch_scripts.nodes.collect_data; everything here is a plain function or class with a pytest.
 """
 import math
 

@@ -1,0 +1,1 @@
+"""The rospy nodes of launch_scripts (their scripts/ are entry points)."""
