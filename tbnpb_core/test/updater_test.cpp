@@ -175,17 +175,21 @@ void expectFastPathMatchesReference(const std::vector<int>& layers, PbSgd::Kerne
 
 }  // namespace
 
-TEST(Updater, FastPUpdateMatchesReferencePaperNetwork) {
-  // The paper's 9-300x5-3 network; the panel kernel runs when this CPU has AVX-512.
-  expectFastPathMatchesReference(defaultLayerSizes(7, 2), PbSgd::Kernel::kAuto, 4);
-  expectFastPathMatchesReference(defaultLayerSizes(7, 2), PbSgd::Kernel::kEigen, 0);
+// The fast p update against the reference on Eigen's products (every machine) and on the
+// AVX-512 panel kernel (skipped, and reported as skipped, where the CPU has no AVX-512F).
+TEST(Updater, FastPUpdateMatchesReferenceEigenKernel) {
+  expectFastPathMatchesReference(defaultLayerSizes(7, 2), PbSgd::Kernel::kEigen, 0);  // the paper's 9-300x5-3
+  // layer sizes that are no multiple of the panel kernel's 16-row padding or 32-row panels
+  expectFastPathMatchesReference({5, 37, 50, 17, 3}, PbSgd::Kernel::kEigen, 0);
+  expectFastPathMatchesReference({4, 3}, PbSgd::Kernel::kEigen, 0);  // no hidden layer
 }
 
-TEST(Updater, FastPUpdateMatchesReferenceOddSizes) {
-  // Layer sizes that are no multiple of the kernel's 16-row padding or 32-row panels.
+TEST(Updater, FastPUpdateMatchesReferencePanelKernel) {
+  if (!panel_gemm::available()) GTEST_SKIP() << "no AVX-512F on this CPU: the panel kernel cannot run";
+  // kAuto takes the panel kernel where it is available (FastPUpdateReportsItsKernel checks that)
+  expectFastPathMatchesReference(defaultLayerSizes(7, 2), PbSgd::Kernel::kAuto, 4);
   expectFastPathMatchesReference({5, 37, 50, 17, 3}, PbSgd::Kernel::kAuto, 2);
-  expectFastPathMatchesReference({5, 37, 50, 17, 3}, PbSgd::Kernel::kEigen, 0);
-  expectFastPathMatchesReference({4, 3}, PbSgd::Kernel::kAuto, 0);  // no hidden layer
+  expectFastPathMatchesReference({4, 3}, PbSgd::Kernel::kAuto, 0);
 }
 
 TEST(Updater, FastPUpdateReportsItsKernel) {
