@@ -93,6 +93,12 @@ class InputStats {
   }
 
   const std::string& noun() const { return noun_; }
+  // The refusals for `reason` since the start (0 for a reason never given).
+  uint64_t refusedFor(const std::string& reason) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = by_reason_.find(reason);
+    return it == by_reason_.end() ? 0 : it->second;
+  }
 
  private:
   static double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }

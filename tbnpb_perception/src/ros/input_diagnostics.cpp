@@ -1,7 +1,7 @@
 #include "tbnpb_perception/ros/input_diagnostics.h"
 
 #include <algorithm>
-#include <numeric>
+#include <vector>
 
 namespace tbnpb_perception {
 
@@ -9,13 +9,15 @@ namespace {
 
 using diagnostic_msgs::DiagnosticStatus;
 
-double age(const ros::WallTime& t, const ros::WallTime& now) { return t.isZero() ? -1.0 : (now - t).toSec(); }
+std::vector<std::string> refusalNames() {
+  std::vector<std::string> names;
+  for (int r = 0; r < InputDiagnostics::kRefusals; ++r) {
+    names.emplace_back(InputDiagnostics::name(static_cast<InputDiagnostics::Refusal>(r)));
+  }
+  return names;
+}
 
 }  // namespace
-
-uint64_t InputDiagnostics::Counts::refusedTotal() const {
-  return std::accumulate(refused.begin(), refused.end(), uint64_t{0});
-}
 
 const char* InputDiagnostics::name(Refusal reason) {
   switch (reason) {
@@ -35,7 +37,7 @@ const char* InputDiagnostics::name(Refusal reason) {
 
 InputDiagnostics::InputDiagnostics(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name,
                                    const std::string& output)
-    : updater_(nh, pnh, name), output_(output) {
+    : clouds_("cloud", refusalNames()), outputs_(output, {}), updater_(nh, pnh, name), output_(output) {
   pnh.param("diagnostic_stale_after", stale_after_, 2.0);
   double period = updater_.getPeriod();
   if (!(period > 0) || !(stale_after_ > 0)) {
@@ -46,38 +48,25 @@ InputDiagnostics::InputDiagnostics(ros::NodeHandle nh, ros::NodeHandle pnh, cons
   }
   updater_.setHardwareID(name);
   updater_.add("input", this, &InputDiagnostics::diagnose);
-  last_report_ = ros::WallTime::now();
   timer_ =
       pnh.createWallTimer(ros::WallDuration(period), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
 }
 
-void InputDiagnostics::received() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  ++counts_.received;
-  last_received_ = ros::WallTime::now();
-}
+void InputDiagnostics::received() { clouds_.received(); }
 
-void InputDiagnostics::refused(Refusal reason, const std::string& why) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  ++counts_.refused[static_cast<size_t>(reason)];
-  last_refusal_ = std::string(name(reason)) + ": " + why;
-}
+void InputDiagnostics::refused(Refusal reason, const std::string& why) { clouds_.refused(name(reason), why); }
 
 void InputDiagnostics::nothingFound(const std::string& why) {
   std::lock_guard<std::mutex> lock(mutex_);
-  ++counts_.nothing;
+  ++nothing_;
   last_nothing_ = why;
 }
 
-void InputDiagnostics::published() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  ++counts_.published;
-  last_published_ = ros::WallTime::now();
-}
+void InputDiagnostics::published() { outputs_.received(); }
 
 void InputDiagnostics::setSubscribed(bool subscribed) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (subscribed && !subscribed_) last_received_ = ros::WallTime::now();  // the wait for a cloud starts now
+  if (subscribed && !subscribed_) subscribed_at_ = ros::WallTime::now();  // the wait for a cloud starts now
   subscribed_ = subscribed;
 }
 
@@ -87,45 +76,44 @@ void InputDiagnostics::setInvalidParameters(const std::string& why) {
 }
 
 void InputDiagnostics::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  const tbnpb_common::InputStats::Window in = clouds_.window(), out = outputs_.window();
   std::lock_guard<std::mutex> lock(mutex_);
-  const ros::WallTime now = ros::WallTime::now();
-  const double period = std::max(1e-3, (now - last_report_).toSec());
-  const uint64_t received = counts_.received - reported_.received;
-  const uint64_t published = counts_.published - reported_.published;
-  const uint64_t refused = counts_.refusedTotal() - reported_.refusedTotal();
-  const double input_age = age(last_received_, now);
+  // the age of the last cloud, or of the subscription when that came later
+  double input_age = in.age;
+  if (!subscribed_at_.isZero()) {
+    const double since = (ros::WallTime::now() - subscribed_at_).toSec();
+    input_age = input_age < 0 ? since : std::min(input_age, since);
+  }
   if (!invalid_.empty()) {
     stat.summaryf(DiagnosticStatus::ERROR, "invalid parameters (%s): nothing is published", invalid_.c_str());
-  } else if (refused > 0) {
+  } else if (in.refused > 0) {
     stat.summaryf(DiagnosticStatus::WARN, "%llu of %llu clouds refused since the last report (last: %s)",
-                  static_cast<unsigned long long>(refused), static_cast<unsigned long long>(received),
-                  last_refusal_.c_str());
-  } else if (received > 0 && published == 0) {
+                  static_cast<unsigned long long>(in.refused), static_cast<unsigned long long>(in.received),
+                  in.last_refusal.c_str());
+  } else if (in.received > 0 && out.received == 0) {
     stat.summaryf(DiagnosticStatus::WARN, "no %s in the last %llu clouds (%s)", output_.c_str(),
-                  static_cast<unsigned long long>(received), last_nothing_.c_str());
+                  static_cast<unsigned long long>(in.received), last_nothing_.c_str());
   } else if (subscribed_ && input_age > stale_after_) {
     stat.summaryf(DiagnosticStatus::WARN, "subscribed, but no cloud for %.1f s", input_age);
   } else if (!subscribed_) {
     stat.summary(DiagnosticStatus::OK, "idle: nobody subscribes to the output (lazy)");
   } else {
-    stat.summaryf(DiagnosticStatus::OK, "clouds at %.1f Hz, a %s in %llu of %llu", received / period, output_.c_str(),
-                  static_cast<unsigned long long>(published), static_cast<unsigned long long>(received));
+    stat.summaryf(DiagnosticStatus::OK, "clouds at %.1f Hz, a %s in %llu of %llu", in.rate, output_.c_str(),
+                  static_cast<unsigned long long>(out.received), static_cast<unsigned long long>(in.received));
   }
   stat.add("subscribed", subscribed_);
-  stat.add("clouds received", counts_.received);
-  stat.add("input rate [Hz, wall clock]", received / period);
+  stat.add("clouds received", in.total_received);
+  stat.add("input rate [Hz, wall clock]", in.rate);
   stat.add("age of the last cloud [s]", input_age);
-  stat.add("published: " + output_, counts_.published);
-  stat.add("output rate [Hz, wall clock]", published / period);
-  stat.add("age of the last " + output_ + " [s]", age(last_published_, now));
+  stat.add("published: " + output_, out.total_received);
+  stat.add("output rate [Hz, wall clock]", out.rate);
+  stat.add("age of the last " + output_ + " [s]", out.age);
   for (int r = 0; r < kRefusals; ++r) {
-    stat.add(std::string("refused: ") + name(static_cast<Refusal>(r)), counts_.refused[static_cast<size_t>(r)]);
+    stat.add(std::string("refused: ") + name(static_cast<Refusal>(r)), clouds_.refusedFor(name(static_cast<Refusal>(r))));
   }
-  stat.add("last refusal", last_refusal_);
-  stat.add("nothing found", counts_.nothing);
+  stat.add("last refusal", in.last_refusal);
+  stat.add("nothing found", nothing_);
   stat.add("invalid parameters", invalid_);
-  reported_ = counts_;
-  last_report_ = now;
 }
 
 }  // namespace tbnpb_perception

@@ -1,7 +1,7 @@
 // The diagnostics of a perception nodelet on /diagnostics (diagnostic_updater, hardware id = the nodelet's name,
 // one status "<name>: input"): clouds received and their rate, outputs published and the age of the last one (the
 // tip, for the nodelets that publish one), the clouds refused by reason, and clouds processed with nothing to
-// publish. Reported every ~diagnostic_period s (1.0) on a wall timer: ROS time stands still with a stopped
+// publish (counted by tbnpb_common::InputStats, as every node's inputs are). Reported every ~diagnostic_period s (1.0) on a wall timer: ROS time stands still with a stopped
 // simulator, exactly when an input going quiet must be reported.
 //
 // Levels: ERROR while the parameters are invalid (nothing is published until they are fixed); WARN when clouds
@@ -10,13 +10,13 @@
 // listens and the lazy nodelet is not subscribed).
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <mutex>
 #include <string>
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
+#include <tbnpb_common/input_stats.h>
 
 namespace tbnpb_perception {
 
@@ -48,19 +48,19 @@ class InputDiagnostics {
  private:
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
-  std::mutex mutex_;  // the counters: callbacks run on the manager's threads, the report on the timer's
+  // The clouds (received, refused by reason) and the outputs (received: published) are counted
+  // by the stack's one input counter; the rest under mutex_ (callbacks run on the manager's
+  // threads, the report on the timer's).
+  tbnpb_common::InputStats clouds_, outputs_;
+  std::mutex mutex_;
   diagnostic_updater::Updater updater_;
   ros::WallTimer timer_;
   std::string output_;
   double stale_after_ = 2.0;
   bool subscribed_ = false;
-  std::string invalid_, last_refusal_, last_nothing_;
-  struct Counts {
-    uint64_t received = 0, published = 0, nothing = 0;
-    std::array<uint64_t, kRefusals> refused{};
-    uint64_t refusedTotal() const;
-  } counts_, reported_;
-  ros::WallTime last_received_, last_published_, last_report_;
+  std::string invalid_, last_nothing_;
+  uint64_t nothing_ = 0;
+  ros::WallTime subscribed_at_;  // the wait for a cloud starts when the nodelet subscribes
 };
 
 }  // namespace tbnpb_perception
