@@ -20,14 +20,17 @@ find_package(OpenMP REQUIRED)
 # plain malloc/free across the boundary). Every user sees the same definitions
 # (cmake/tbnpb_core-extras.cmake.in).
 option(TBNPB_SIMD "build the TBNPB core for AVX2 + FMA when the CPU has them" ON)
-set(TBNPB_CORE_FLAGS -Wall -Wextra)
+# The same instruction set for the code around the core that tbnpb_learning builds (the learning
+# node, the tools): exported as tbnpb_core_SIMD_FLAGS (cmake/tbnpb_core-extras.cmake.in).
+set(TBNPB_CORE_SIMD_FLAGS "")
 if(TBNPB_SIMD AND EXISTS /proc/cpuinfo)
   file(READ /proc/cpuinfo _cpuinfo)
   if(_cpuinfo MATCHES " avx2 " AND _cpuinfo MATCHES " fma ")
-    list(APPEND TBNPB_CORE_FLAGS -march=x86-64-v3)
+    set(TBNPB_CORE_SIMD_FLAGS -march=x86-64-v3)
     message(STATUS "tbnpb_core: built with -march=x86-64-v3 (AVX2, FMA)")
   endif()
 endif()
+set(TBNPB_CORE_FLAGS -Wall -Wextra ${TBNPB_CORE_SIMD_FLAGS})
 set(TBNPB_EIGEN_DEFS EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=0)
 
 catkin_package(

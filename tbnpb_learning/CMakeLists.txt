@@ -15,8 +15,10 @@ find_package(OpenMP REQUIRED)
 find_package(tbnpb_kinematics REQUIRED)
 find_package(roslib REQUIRED)
 
-# libtbnpb_core's users see Eigen's alignment as the core was built with (tbnpb_core's CFG_EXTRAS).
-set(TBNPB_CORE_FLAGS -Wall -Wextra)
+# libtbnpb_core's users see Eigen's alignment as the core was built with (tbnpb_core's CFG_EXTRAS);
+# the node and the tools are built for the core's instruction set too (AVX2 + FMA where the CPU
+# has them: the same rounding as the core's own code).
+set(TBNPB_CORE_FLAGS -Wall -Wextra ${tbnpb_core_SIMD_FLAGS})
 
 catkin_python_setup()
 generate_dynamic_reconfigure_options(cfg/Updater.cfg)

@@ -21,7 +21,8 @@ catkin_package(
 
 # The MusashiLarm's robot side, what the robot would run as much as the simulator:
 #   libtbnpb_musashi_muscles   the nominal muscle routes and the joint-muscle mapping (Eigen, KDL; no ROS, no ODE)
-#   libtbnpb_musashi_lcm       the LCM codec: safe decoding, state checks, the linear trajectory (no ROS)
+#   libtbnpb_musashi_lcm       the bridge without ROS: safe LCM decoding, state checks, the linear
+#                              trajectory, its options
 #   musashi_muscle_conversion  the mapping as a service
 #   musashi_bridge             JointTrajectory -> LCM muscle commands, LCM muscle states -> ROS
 #   musashi_conversion_bench   calls/s of the service through ROS, and the in-process mapping
@@ -31,7 +32,7 @@ target_include_directories(tbnpb_musashi_muscles SYSTEM PUBLIC ${EIGEN3_INCLUDE_
 target_link_libraries(tbnpb_musashi_muscles PUBLIC ${tbnpb_kinematics_LIBRARIES})
 target_compile_options(tbnpb_musashi_muscles PRIVATE -Wall -Wextra)
 
-add_library(tbnpb_musashi_lcm src/lcm_codec.cpp)
+add_library(tbnpb_musashi_lcm src/lcm_codec.cpp src/bridge_options.cpp)
 target_include_directories(tbnpb_musashi_lcm PUBLIC include)
 # the generated tbnpb_lcm headers are in the devel include space (catkin_INCLUDE_DIRS)
 target_include_directories(tbnpb_musashi_lcm SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${LCM_INCLUDE_DIRS})
@@ -65,7 +66,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(tbnpb_musashi_lcm_test test/lcm_codec_test.cpp)
+  catkin_add_gtest(tbnpb_musashi_lcm_test test/lcm_codec_test.cpp test/bridge_options_test.cpp)
   target_link_libraries(tbnpb_musashi_lcm_test tbnpb_musashi_lcm)
   target_compile_options(tbnpb_musashi_lcm_test PRIVATE -Wall -Wextra)
   add_dependencies(tbnpb_musashi_lcm_test ${catkin_EXPORTED_TARGETS})

@@ -58,6 +58,7 @@
 #include <thread>
 #include <vector>
 
+#include "tbnpb_musashi/bridge_options.h"
 #include "tbnpb_musashi/lcm_codec.h"
 
 namespace tbnpb_musashi {
@@ -68,8 +69,19 @@ using Clock = std::chrono::steady_clock;  // ages and rates: still runs when /cl
 
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
-const std::vector<std::string> kCommandedJoints = {"l_shoulder_p_joint", "l_shoulder_r_joint", "l_shoulder_y_joint",
-                                                   "l_elbow_p_joint", "l_elbow_y_joint"};
+// The parameters, each defaulting to BridgeOptions' value.
+BridgeOptions readOptions(const ros::NodeHandle& pnh) {
+  BridgeOptions o;
+  pnh.param("joints", o.joints, o.joints);
+  pnh.param("lcm_url", o.lcm_url, o.lcm_url);
+  pnh.param("command_channel", o.command_channel, o.command_channel);
+  pnh.param("state_channel", o.state_channel, o.state_channel);
+  pnh.param("conversion_service", o.conversion_service, o.conversion_service);
+  pnh.param("command_rate", o.command_rate, o.command_rate);
+  pnh.param("resend_rate", o.resend_rate, o.resend_rate);
+  pnh.param("stale_after", o.stale_after, o.stale_after);
+  return o;
+}
 
 // The model's movable joints and their limits, from the URDF (urdfdom: the bridge needs nothing of
 // the simulator's core).
@@ -112,27 +124,21 @@ class MusashiBridge {
     if (!pnh_.getParam("robot_description", urdf) && !nh_.getParam("robot_description", urdf)) {
       throw std::runtime_error("need the MusashiLarm's URDF on 'robot_description' (or '~robot_description')");
     }
-    pnh_.param("joints", joints_, kCommandedJoints);
-    if (joints_.empty()) throw std::runtime_error("'~joints' is empty");
+    const BridgeOptions options = readOptions(pnh_);
+    const std::string invalid = options.validate();
+    if (!invalid.empty()) throw std::runtime_error(invalid);
+    joints_ = options.joints;
     const JointModel model = readJoints(urdf, joints_);
     limits_ = model.limits;
     expected_.joints = model.movable;
 
-    pnh_.param<std::string>("lcm_url", lcm_url_, "udpm://239.255.76.67:7667?ttl=0");
-    pnh_.param<std::string>("command_channel", command_channel_, "MUSASHI_MUSCLE_COMMAND");
-    pnh_.param<std::string>("state_channel", state_channel_, "MUSASHI_MUSCLE_STATE");
-    pnh_.param<std::string>("conversion_service", service_, "musashi_muscle_conversion/joint_to_muscle");
-    double command_rate, resend_rate;
-    pnh_.param("command_rate", command_rate, 100.0);
-    pnh_.param("resend_rate", resend_rate, 10.0);
-    pnh_.param("stale_after", stale_after_, 0.5);
-    if (!(command_rate > 0 && resend_rate > 0 && stale_after_ > 0)) {
-      throw std::runtime_error("'~command_rate', '~resend_rate' and '~stale_after' must be > 0");
-    }
-    if (command_channel_.empty() || state_channel_.empty() || service_.empty()) {
-      throw std::runtime_error("'~command_channel', '~state_channel' and '~conversion_service' must not be empty");
-    }
-    resend_period_ = 1.0 / resend_rate;
+    lcm_url_ = options.lcm_url;
+    command_channel_ = options.command_channel;
+    state_channel_ = options.state_channel;
+    service_ = options.conversion_service;
+    stale_after_ = options.stale_after;
+    const double command_rate = options.command_rate;
+    resend_period_ = 1.0 / options.resend_rate;
 
     lcm_ = std::make_unique<lcm::LCM>(lcm_url_);
     if (!lcm_->good()) throw std::runtime_error("cannot open LCM at '" + lcm_url_ + "'");

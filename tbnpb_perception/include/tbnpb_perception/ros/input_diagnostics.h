@@ -1,8 +1,8 @@
 // The diagnostics of a perception nodelet on /diagnostics (diagnostic_updater, hardware id = the nodelet's name,
 // one status "<name>: input"): clouds received and their rate, outputs published and the age of the last one (the
 // tip, for the nodelets that publish one), the clouds refused by reason, and clouds processed with nothing to
-// publish (counted by tbnpb_common::InputStats, as every node's inputs are). Reported every ~diagnostic_period s (1.0) on a wall timer: ROS time stands still with a stopped
-// simulator, exactly when an input going quiet must be reported.
+// publish (counted by tbnpb_common::InputStats, as every node's inputs are). Reported every ~diagnostic_period s (1.0)
+// on a wall timer: ROS time stands still with a stopped simulator, exactly when an input going quiet must be reported.
 //
 // Levels: ERROR while the parameters are invalid (nothing is published until they are fixed); WARN when clouds
 // were refused since the last report, when every cloud since then gave nothing to publish, or when the nodelet is
