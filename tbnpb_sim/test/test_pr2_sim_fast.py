@@ -32,13 +32,20 @@ class FastSim(unittest.TestCase):
             time.sleep(0.05)
 
     def test_faster_than_real_time(self):
+        # The default tests (pr2_sim_fast.test): simulated time runs, a second of it within a
+        # generous wall limit whatever the load. The timing tests (pr2_sim_fast_rate.test,
+        # ~min_real_time_factor 5: physics alone runs at ~90x on this machine, tbnpb_sim bench,
+        # publishing costs some of it): the factor over 2 s of wall time.
+        floor = rospy.get_param('~min_real_time_factor', None)
         t0, w0 = self.clock, time.time()
+        if floor is None:
+            while self.clock < t0 + 1.0:
+                self.assertLess(time.time() - w0, TIMEOUT, 'simulated time ran only %.3f s in %.0f s of wall time' % (
+                    self.clock - t0, TIMEOUT))
+                time.sleep(0.02)
+            return
         time.sleep(2.0)
         rate = (self.clock - t0) / (time.time() - w0)
-        # ~min_real_time_factor: 1 in the default tests (simulated time runs ahead of the wall
-        # clock at all); 5 in the timing tests (pr2_sim_fast_rate.test: physics alone runs at
-        # ~90x on this machine, tbnpb_sim bench, publishing costs some of it)
-        floor = rospy.get_param('~min_real_time_factor', 1.0)
         self.assertGreater(rate, floor, 'simulated time ran at only %.1fx the wall clock' % rate)
 
     def test_move_and_settle(self):
