@@ -2,7 +2,9 @@
 """The MusashiLarm's nodes on /diagnostics (musashi_diagnostics.test): each status under its node
 name; musashi_sim counts the muscle commands it receives over LCM and drops undecodable ones by
 reason, counts refused service calls and reports its simulated time; musashi_muscle_conversion
-counts refused conversions by reason; musashi_geometric_sim counts refused calls and moves."""
+counts refused conversions by reason; musashi_geometric_sim counts refused calls and moves. The
+rates and the real-time factor are bounded in the timing tests (MusashiRates,
+musashi_diagnostics_rate.test)."""
 import math
 import socket
 import struct
@@ -45,7 +47,6 @@ class MusashiDiagnostics(unittest.TestCase):
 
     @classmethod
     def setUpClass(cls):
-        rospy.init_node('test_musashi_diagnostics')
         cls.lcm_url = rospy.get_param('~lcm_url')
         cls.diag = DiagnosticsReader(WAIT)
         services = ('/musashi_sim/set_grasp_state', '/musashi_sim/step', '/musashi_muscle_conversion/joint_to_muscle',
@@ -88,8 +89,11 @@ class MusashiDiagnostics(unittest.TestCase):
                             after=start)
         self.assertIsNotNone(s, 'musashi_sim did not count the bridge\'s muscle commands; the last: %s' %
                              self.diag.latest(SIM_COMMANDS))
-        self.assertLess(float(self.diag.value(s, 'age of the last muscle command [s]')), 1.0)
-        self.assertGreater(float(self.diag.value(s, 'muscle command rate [Hz]')), 5.0)
+        # reported, finite and positive; their bounds are the timing tests' (MusashiRates below)
+        age = float(self.diag.value(s, 'age of the last muscle command [s]'))
+        self.assertTrue(0.0 <= age < WAIT, 'age of the last muscle command %r s' % age)
+        rate = float(self.diag.value(s, 'muscle command rate [Hz]'))
+        self.assertTrue(math.isfinite(rate) and rate > 0.0, 'muscle command rate %r Hz' % rate)
 
     def test_sim_counts_refused_service_calls(self):
         def connected():
@@ -103,16 +107,18 @@ class MusashiDiagnostics(unittest.TestCase):
             self.assertIn(service, self.diag.value(s, 'last refused service call'))
 
     def test_sim_reports_its_time(self):
+        # simulated time runs (a later report shows more of it, within the wait); the factor and
+        # the muscle state rate are reported, finite and positive (their bounds: MusashiRates)
         a = self.diag.first(SIM, lambda s: True, after=time.monotonic())
-        time.sleep(1.0)
-        b = self.diag.first(SIM, lambda s: True, after=time.monotonic())
         self.assertIsNotNone(a)
-        self.assertIsNotNone(b)
-        ta, tb = (float(self.diag.value(s, 'simulated time [s]')) for s in (a, b))
-        self.assertGreater(tb, ta, 'simulated time stands still')
+        ta = float(self.diag.value(a, 'simulated time [s]'))
+        b = self.diag.first(SIM, lambda s: float(self.diag.value(s, 'simulated time [s]')) > ta,
+                            after=time.monotonic())
+        self.assertIsNotNone(b, 'simulated time stands still at %.3f s' % ta)
         factor = float(self.diag.value(b, 'real-time factor'))
-        self.assertTrue(0.1 < factor < 1.5 and not math.isnan(factor), 'real-time factor %.2f' % factor)
-        self.assertGreater(float(self.diag.value(b, 'muscle state rate [Hz]')), 10.0)
+        self.assertTrue(math.isfinite(factor) and factor > 0.0, 'real-time factor %r' % factor)
+        rate = float(self.diag.value(b, 'muscle state rate [Hz]'))
+        self.assertTrue(math.isfinite(rate) and rate > 0.0, 'muscle state rate %r Hz' % rate)
 
     # ---- musashi_muscle_conversion ----
 
@@ -153,5 +159,47 @@ class MusashiDiagnostics(unittest.TestCase):
                                  levels=(WARN,))
 
 
+class MusashiRates(unittest.TestCase):
+    """The timing tests' part (launch_scripts/timing_tests, musashi_diagnostics_rate.test: ~timing
+    true): the rates and the factor musashi_sim reports, against bounds a loaded machine may miss."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.diag = DiagnosticsReader(WAIT)
+        cls.cmd = rospy.Publisher('/musashi/command', JointTrajectory, queue_size=10)
+        deadline = time.monotonic() + WAIT
+        while cls.cmd.get_num_connections() == 0 and time.monotonic() < deadline:
+            time.sleep(0.05)
+
+    def test_muscle_command_rate(self):
+        before = self.diag.count(SIM_COMMANDS, 'muscle commands received')
+        start = time.monotonic()
+        t = JointTrajectory(joint_names=JOINTS)
+        t.points = [JointTrajectoryPoint(positions=POSTURE, time_from_start=rospy.Duration(0.5))]
+        self.cmd.publish(t)
+        # the bridge sends at ~command_rate (100 Hz) along the trajectory, then again at 10 Hz
+        s = self.diag.first(SIM_COMMANDS, lambda s: int(self.diag.value(s, 'muscle commands received')) >= before + 10,
+                            after=start)
+        self.assertIsNotNone(s, 'musashi_sim did not count the bridge\'s muscle commands')
+        self.assertLess(float(self.diag.value(s, 'age of the last muscle command [s]')), 1.0)
+        self.assertGreater(float(self.diag.value(s, 'muscle command rate [Hz]')), 5.0)
+
+    def test_simulation_rate(self):
+        a = self.diag.first(SIM, lambda s: True, after=time.monotonic())
+        time.sleep(1.0)
+        b = self.diag.first(SIM, lambda s: True, after=time.monotonic())
+        self.assertIsNotNone(a)
+        self.assertIsNotNone(b)
+        ta, tb = (float(self.diag.value(s, 'simulated time [s]')) for s in (a, b))
+        self.assertGreater(tb, ta, 'simulated time stands still')
+        factor = float(self.diag.value(b, 'real-time factor'))
+        self.assertTrue(0.1 < factor < 1.5 and not math.isnan(factor), 'real-time factor %.2f' % factor)
+        self.assertGreater(float(self.diag.value(b, 'muscle state rate [Hz]')), 10.0)
+
+
 if __name__ == '__main__':
-    rostest.rosrun('tbnpb_sim', 'musashi_diagnostics', MusashiDiagnostics)
+    rospy.init_node('test_musashi_diagnostics')
+    if rospy.get_param('~timing', False):
+        rostest.rosrun('tbnpb_sim', 'musashi_diagnostics_rate', MusashiRates)
+    else:
+        rostest.rosrun('tbnpb_sim', 'musashi_diagnostics', MusashiDiagnostics)

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """pr2_sim's /diagnostics (pr2_sim_diagnostics.test): its status under its node name, the arm
 commands it refuses counted by reason, refused service calls counted by service, a move that did
-not settle counted, and the simulation's time and real-time factor as it runs."""
+not settle counted, and the simulation's time and real-time factor as it runs (their bounds in
+the timing tests: Pr2SimRates, pr2_sim_diagnostics_rate.test)."""
 import math
 import time
 import unittest
@@ -24,7 +25,6 @@ class Pr2SimDiagnostics(unittest.TestCase):
 
     @classmethod
     def setUpClass(cls):
-        rospy.init_node('test_pr2_sim_diagnostics')
         cls.diag = DiagnosticsReader(WAIT)
         cls.cmd = rospy.Publisher('/r_arm_controller/command', JointTrajectory, queue_size=10)
         for s in ('set_grasp_state', 'move_and_settle', 'step', 'reset'):
@@ -103,10 +103,40 @@ class Pr2SimDiagnostics(unittest.TestCase):
         r = self.move(joint_names=['r_shoulder_pan_joint', 'r_elbow_flex_joint'], positions=[-0.3, -0.6],
                       move_time=1.0, settle_time=4.0)
         self.assertTrue(r.success and r.message.startswith('settled after'), r.message)
-        time.sleep(0.6)
-        self.assertEqual(self.diag.count(SIMULATION, 'moves not settled'), before + 1)
+        # the second report to arrive after the call returned was made after it
+        returned = time.monotonic()
+        first = self.diag.first(SIMULATION, lambda s: True, after=returned)
+        self.assertIsNotNone(first)
+        s = self.diag.first(SIMULATION, lambda s: s is not first, after=returned)
+        self.assertIsNotNone(s)
+        self.assertEqual(int(self.diag.value(s, 'moves not settled')), before + 1)
 
     def test_simulation_time_and_rate(self):
+        # the behaviour: simulated time runs (a later report shows more of it, within the wait),
+        # the factor and the joint state rate are reported, finite and positive; their bounds are
+        # the timing tests' (Pr2SimRates below, pr2_sim_diagnostics_rate.test)
+        a = self.diag.first(SIMULATION, lambda s: True, after=time.monotonic())
+        self.assertIsNotNone(a)
+        ta = float(self.diag.value(a, 'simulated time [s]'))
+        b = self.diag.first(SIMULATION, lambda s: float(self.diag.value(s, 'simulated time [s]')) > ta,
+                            after=time.monotonic())
+        self.assertIsNotNone(b, 'simulated time stands still at %.3f s' % ta)
+        factor = float(self.diag.value(b, 'real-time factor'))
+        self.assertTrue(math.isfinite(factor) and factor > 0.0, 'real-time factor %r' % factor)
+        rate = float(self.diag.value(b, 'joint state rate [Hz]'))
+        self.assertTrue(math.isfinite(rate) and rate > 0.0, 'joint state rate %r Hz' % rate)
+        self.assertEqual(self.diag.value(b, 'paused'), 'False')
+
+
+class Pr2SimRates(unittest.TestCase):
+    """The timing tests' part (launch_scripts/timing_tests, pr2_sim_diagnostics_rate.test: ~timing
+    true): the factor and the rate pr2_sim reports, against bounds a loaded machine may miss."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.diag = DiagnosticsReader(WAIT)
+
+    def test_simulation_rate(self):
         a = self.diag.first(SIMULATION, lambda s: True, after=time.monotonic())
         self.assertIsNotNone(a)
         time.sleep(1.0)
@@ -118,9 +148,11 @@ class Pr2SimDiagnostics(unittest.TestCase):
         # ~real_time_factor 1: paced against the wall clock (never ahead of it; behind on a loaded machine)
         self.assertTrue(0.1 < factor < 1.5, 'real-time factor %.2f' % factor)
         self.assertGreater(float(self.diag.value(b, 'joint state rate [Hz]')), 10.0)
-        self.assertEqual(self.diag.value(b, 'paused'), 'False')
-        self.assertFalse(math.isnan(factor))
 
 
 if __name__ == '__main__':
-    rostest.rosrun('tbnpb_sim', 'pr2_sim_diagnostics', Pr2SimDiagnostics)
+    rospy.init_node('test_pr2_sim_diagnostics')
+    if rospy.get_param('~timing', False):
+        rostest.rosrun('tbnpb_sim', 'pr2_sim_diagnostics_rate', Pr2SimRates)
+    else:
+        rostest.rosrun('tbnpb_sim', 'pr2_sim_diagnostics', Pr2SimDiagnostics)
