@@ -105,6 +105,16 @@ class LearningNodeDiagnostics(unittest.TestCase):
         t.points = [pt]
         self.command_pub.publish(t)
 
+    def commands_received(self):
+        return self.diag.count(self.COMMANDS, 'received')
+
+    def wait_commands_in(self, before, n):
+        """Waits until the node has taken in `n` commands more than `before` (its count of received
+        commands): a tip sent after that arrives after them (the two topics are separate
+        connections, so publishing in order does not order their arrival)."""
+        self.diag.expect(self, self.COMMANDS, lambda c: int(self.diag.value(c, 'received')) >= before + n,
+                         '%d more commands received than %d' % (n, before))
+
     def tip(self, x, stamp):
         m = PointStamped()
         m.header.stamp = rospy.Time.from_sec(stamp)
@@ -135,8 +145,9 @@ class LearningNodeDiagnostics(unittest.TestCase):
         """Commands posture(k) and sends the tip the model puts there; waits until it is the one
         sample in the buffer. Returns the posture."""
         u = self.posture(k)
+        before = self.commands_received()
         self.command(u, due=self.t0)
-        time.sleep(0.3)  # the command arrives before the tip (separate connections)
+        self.wait_commands_in(before, 1)
         self.tip(self.model_tip(u), self.t0 + 0.5)
         self.wait_buffered(1)
         return u
@@ -147,9 +158,10 @@ class LearningNodeDiagnostics(unittest.TestCase):
         a, b = self.posture(1), self.posture(4)
         x_a, x_b = self.model_tip(a), self.model_tip(b)
         self.assertGreater(math.dist(x_a, x_b), 0.05, 'the two postures must put the tip apart')
+        before = self.commands_received()
         self.command(a, due=self.t0)
         self.command(b, due=self.t0 + 3.0, stamp=self.t0)  # sent at t0, due 3 s later
-        time.sleep(0.3)  # the commands arrive before the tips (separate connections)
+        self.wait_commands_in(before, 2)
         # 2 s after a: b is nearer in time (1 s) but not yet due: a is in effect
         self.tip(x_a, self.t0 + 2.0)
         s = self.wait_buffered(1)
@@ -182,7 +194,11 @@ class LearningNodeDiagnostics(unittest.TestCase):
         s = self.diag.expect_counted(self, self.TIPS, 'refused: not newer than the last',
                                      lambda: self.tip(self.model_tip(u), self.t0 + 0.2))
         self.assertIn('not newer', self.diag.value(s, 'last refusal'))
-        time.sleep(0.5)
+        # a report of the model made after the refusal was counted: still the one sample
+        counted = time.monotonic()
+        m = self.diag.expect(self, self.MODEL, lambda m: True, 'a report', after=counted)
+        m = self.diag.expect(self, self.MODEL, lambda r: r is not m, 'a second report', after=counted)
+        self.assertEqual(int(self.diag.value(m, 'buffered samples')), 1, 'the refused tip went into the buffer')
         with self.lock:
             self.assertEqual(self.state.buffered_samples, 1, 'the refused tip went into the buffer')
 
@@ -190,10 +206,11 @@ class LearningNodeDiagnostics(unittest.TestCase):
         # the only commands kept are due long after the tip (older ones are dropped 10 s behind
         # the newest, keeping two): nothing was in effect when it was seen
         far = self.t0 + 1000.0
+        before = self.commands_received()
         self.command(self.posture(5), due=far)
         self.command(self.posture(6), due=far + 1.0)
         self.command(self.posture(7), due=far + 2.0)
-        time.sleep(0.3)
+        self.wait_commands_in(before, 3)
         s = self.diag.expect_counted(self, self.TIPS, 'refused: unpaired',
                                      lambda: self.tip(self.model_tip(self.posture(5)), self.t0 + 0.5))
         self.assertIn('no command within 0.100 s', self.diag.value(s, 'last refusal'))
