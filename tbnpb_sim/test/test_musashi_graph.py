@@ -10,7 +10,8 @@ musashi_bridge on simulated time, the simulator respawned when it dies.
    points) are dropped and counted by the bridge, and move nothing.
 4. /musashi/muscle_states names the model's muscles in the service's order, tensions >= 0, and
    commanded_length is the service's lengths of the final posture, which the bridge keeps
-   sending on LCM at ~10 Hz once the trajectory has ended.
+   sending on LCM once the trajectory has ended (at ~10 Hz: MusashiGraphRates, the timing
+   tests' musashi_graph_rate.test).
 5. Malformed LCM is survived: garbage bytes and states with a wrong n, a NaN, an unknown joint or
    counts that lie are dropped and counted by the bridge; garbage bytes and commands naming an
    unknown muscle or with a NaN are dropped by the simulator; every node keeps running (same pid)
@@ -34,7 +35,10 @@ import threading
 import time
 import unittest
 import urllib.parse
+import xml.etree.ElementTree as ElementTree
 import xmlrpc.client
+
+import numpy as np
 
 import rosgraph
 import rosnode
@@ -89,8 +93,8 @@ class LcmUdpm:
         self.tx.sendto(packet, self.group)
         time.sleep(0.005)  # a burst of datagrams could overflow a receiver's socket buffer
 
-    def listen(self, channel, duration):
-        """The messages' bytes on `channel` over `duration` s of wall time."""
+    def listen(self, channel, duration, count=None):
+        """The messages' bytes on `channel` over `duration` s of wall time (or until `count` arrived)."""
         rx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM, socket.IPPROTO_UDP)
         rx.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # beside the nodes' LCM sockets
         if hasattr(socket, 'SO_REUSEPORT'):
@@ -102,7 +106,7 @@ class LcmUdpm:
         out = []
         deadline = time.monotonic() + duration
         try:
-            while time.monotonic() < deadline:
+            while time.monotonic() < deadline and (count is None or len(out) < count):
                 rx.settimeout(max(0.01, deadline - time.monotonic()))
                 try:
                     packet = rx.recv(65536)
@@ -114,6 +118,33 @@ class LcmUdpm:
         finally:
             rx.close()
         return out
+
+
+def _rotation(axis, angle):
+    """The rotation matrix of `angle` [rad] about the unit vector `axis` (Rodrigues)."""
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
+
+
+def urdf_position(urdf_xml, base, frame, q):
+    """The origin of `frame` in `base` [m] by the URDF's chain at the joint angles q (name -> rad):
+    each joint's origin (xyz, then rpy as Rz(y) Ry(p) Rx(r)), then its rotation about its axis."""
+    joints = {j.find('child').get('link'): j for j in ElementTree.fromstring(urdf_xml).iter('joint')}
+    chain, link = [], frame
+    while link != base:
+        chain.append(joints[link])
+        link = chain[-1].find('parent').get('link')
+    rot, pos = np.eye(3), np.zeros(3)
+    for j in reversed(chain):
+        origin = j.find('origin')
+        xyz = [float(v) for v in origin.get('xyz', '0 0 0').split()]
+        r, p, y = (float(v) for v in origin.get('rpy', '0 0 0').split())
+        pos = pos + rot @ np.array(xyz)
+        rot = rot @ _rotation((0, 0, 1), y) @ _rotation((0, 1, 0), p) @ _rotation((1, 0, 0), r)
+        if j.get('type') in ('revolute', 'continuous'):
+            axis = np.array([float(v) for v in j.find('axis').get('xyz').split()])
+            rot = rot @ _rotation(axis / np.linalg.norm(axis), q[j.get('name')])
+    return pos
 
 
 def lie_about_count(data, value):
@@ -133,7 +164,8 @@ def pid_of(node):
     return pid if code == 1 else None
 
 
-class MusashiGraph(unittest.TestCase):
+class GraphFixture(unittest.TestCase):
+    """What the cases share: the subscriptions, the LCM transport, the helpers (no test)."""
 
     @classmethod
     def setUpClass(cls):
@@ -141,6 +173,7 @@ class MusashiGraph(unittest.TestCase):
         cls.js = None
         cls.js_count = 0
         cls.js_log = []  # (stamp [s], commanded joints' angles) of every joint state
+        cls.js_recent = []  # the last joint states, whole
         cls.ms = None
         cls.diag = {}  # the bridge's statuses by name
         rospy.Subscriber('/musashi/joint_states', JointState, cls.on_joint_state, queue_size=50)
@@ -158,6 +191,8 @@ class MusashiGraph(unittest.TestCase):
         with cls.lock:
             cls.js = m
             cls.js_count += 1
+            cls.js_recent.append(m)
+            del cls.js_recent[:-1000]
             if set(JOINTS) <= set(m.name):
                 cls.js_log.append((m.header.stamp.to_sec(), [m.position[m.name.index(n)] for n in JOINTS]))
                 del cls.js_log[:-5000]
@@ -228,6 +263,9 @@ class MusashiGraph(unittest.TestCase):
         self.assertTrue(res.success, 'the conversion refused %s: %s' % (angles, res.message))
         return res
 
+
+class MusashiGraph(GraphFixture):
+
     # ---- cases ----
 
     def test_1_conversion_refuses_bad_input(self):
@@ -272,10 +310,28 @@ class MusashiGraph(unittest.TestCase):
         self.assertTrue(0.25 < fraction < 0.75, '%s was %.0f%% of the way at half time' % (JOINTS[j], 100 * fraction))
         with self.lock:
             self.assertEqual(sorted(self.js.name), sorted(ALL_JOINTS), 'joint_states names every joint')
+        # tf has the hand from the model: robot_state_publisher's transform at a joint state's
+        # stamp is the URDF's chain at that joint state's angles (all seven, the wrist's too), to
+        # 1 mm (float rounding only; a wrong joint, axis or origin is centimetres off: the
+        # smallest link, the wrist's, is 45 mm)
         buf = tf2_ros.Buffer()
         tf2_ros.TransformListener(buf)
         tr = buf.lookup_transform('base_link', 'l_hand_tool_frame', rospy.Time(0), rospy.Duration(WAIT))
-        self.assertGreater(tr.transform.translation.y, 0.0, 'the left hand is left of base_link')
+        with self.lock:
+            same = [m for m in self.js_recent if m.header.stamp == tr.header.stamp]
+        self.assertTrue(same, 'no joint state stamped as the hand\'s transform (%.3f s)' % tr.header.stamp.to_sec())
+        expected = urdf_position(rospy.get_param('/robot_description'), 'base_link', 'l_hand_tool_frame',
+                                 dict(zip(same[-1].name, same[-1].position)))
+        t = tr.transform.translation
+        off = math.dist((t.x, t.y, t.z), expected)
+        self.assertLess(off, 0.001, 'tf puts the hand at (%.3f, %.3f, %.3f) m, the URDF at %s: %.1f mm off' % (
+            t.x, t.y, t.z, np.round(expected, 3), 1e3 * off))
+        # and where TARGET_A puts it: the URDF has the tool frame at y 0.435 m there (the wrist
+        # straight); each commanded joint within ~tolerance moves it at most 0.035 rad x 0.61 m
+        # (shoulder to tool frame), 0.11 m for the five, the springy wrist's few degrees x 0.07 m
+        # less than 0.01 m: above 0.3 m (a mirrored arm or a flipped joint would put it near or
+        # right of base_link's 0)
+        self.assertGreater(t.y, 0.3, 'the left hand at y %.3f m (0.435 m at TARGET_A by the URDF)' % t.y)
 
     def test_3_bad_trajectories_dropped(self):
         self.wait_ready()
@@ -328,9 +384,10 @@ class MusashiGraph(unittest.TestCase):
             self.assertEqual(len(getattr(ms, field)), self.muscles, field)
         self.assertTrue(all(math.isfinite(f) and f >= 0 for f in ms.tension), 'tensions [N] %s' % list(ms.tension))
         self.assertTrue(all(0 < v < 1 for v in ms.length), 'lengths [m] %s' % list(ms.length))
-        # the trajectory has ended: the final command again at ~resend_rate (10 Hz) of wall time
-        got = self.lcm.listen(COMMAND_CHANNEL, 1.0)
-        self.assertTrue(5 <= len(got) <= 20, '%d muscle commands in 1 s (10 Hz expected)' % len(got))
+        # the trajectory has ended: the final command sent again (at ~resend_rate, 10 Hz of wall
+        # time: its rate is the timing tests', MusashiGraphRates), 3 of them within the wait
+        got = self.lcm.listen(COMMAND_CHANNEL, WAIT, count=3)
+        self.assertEqual(len(got), 3, '%d muscle commands re-sent in %.0f s' % (len(got), WAIT))
         for data in got:
             c = muscle_command_t.decode(data)
             self.assertEqual(list(c.names), list(expected.muscle_names))
@@ -453,6 +510,25 @@ class MusashiGraph(unittest.TestCase):
         self.assertIsNotNone(pid_of('/musashi_bridge'), 'the bridge died')
 
 
+class MusashiGraphRates(GraphFixture):
+    """The timing tests' part (launch_scripts/timing_tests, musashi_graph_rate.test: ~timing true):
+    the bridge re-sends the final command at ~resend_rate (10 Hz) of wall time once a trajectory
+    has ended."""
+
+    def test_resend_rate(self):
+        self.wait_ready()
+        self.move_to(TARGET_B)
+        final = list(self.convert_ok(TARGET_B).muscle_lengths)
+        # the trajectory over: the bridge's muscle state says it commands the final lengths
+        self.wait_for(lambda: self.ms is not None and len(self.ms.commanded_length) == len(final) and all(
+            abs(c - e) < 1e-9 for c, e in zip(self.ms.commanded_length, final)), 'the final command')
+        got = self.lcm.listen(COMMAND_CHANNEL, 1.0)
+        self.assertTrue(5 <= len(got) <= 20, '%d muscle commands in 1 s (10 Hz expected)' % len(got))
+
+
 if __name__ == '__main__':
     rospy.init_node(NAME[1:])
-    rostest.rosrun('tbnpb_sim', 'musashi_graph', MusashiGraph)
+    if rospy.get_param('~timing', False):
+        rostest.rosrun('tbnpb_sim', 'musashi_graph_rate', MusashiGraphRates)
+    else:
+        rostest.rosrun('tbnpb_sim', 'musashi_graph', MusashiGraph)
