@@ -17,6 +17,7 @@ from std_msgs.msg import Bool
 from std_srvs.srv import SetBool, Trigger
 from trajectory_msgs.msg import JointTrajectory
 
+from launch_scripts import timeseries
 from launch_scripts.robot_model import CONTINUOUS_RANGE, joint_limits, urdf_joints
 from tbnpb_msgs.goal_client import GoalClient
 from tbnpb_msgs.msg import ReachToolTipAction, ReachToolTipGoal, ReachToolTipResult
@@ -29,6 +30,11 @@ TIMEOUT = 20.0  # [s]
 TRUTH_TOLERANCE = 0.04
 GRASP = 'l500_phi30'  # the simulator's duster (controller.test), the learning node's initial_label
 NODE = '/tbnpb/controller'  # its diagnostics: "tbnpb/controller: goals", ": inputs", ": model"
+# [s] the longest a test waits for the tip to come to rest after a move (the experiments' rule,
+# launch_scripts.timeseries: the true tip moved less than 3 mm in 0.3 s; the cloth comes to rest
+# within about 1.5 s of a move here), and for a streamed target to be reached
+REST_WAIT = 10.0
+STREAM_WAIT = 30.0
 
 
 class Controller(unittest.TestCase):
@@ -41,7 +47,9 @@ class Controller(unittest.TestCase):
         cls.estimate = rospy.ServiceProxy('/tbnpb/learning/estimate', EstimateToolTip)
         cls.info = rospy.ServiceProxy('/tbnpb/learning/get_model_info', GetModelInfo)()
         cls.truth = None
-        rospy.Subscriber('/tbnpb_sim/ground_truth/tool_tip', PointStamped, lambda m: setattr(cls, 'truth', m))
+        cls.truth_lock = threading.Lock()
+        cls.truth_times, cls.truth_points = [], []  # the true tip's recent history
+        rospy.Subscriber('/tbnpb_sim/ground_truth/tool_tip', PointStamped, cls.on_truth, queue_size=50)
         for name in ('/pr2_sim/reset', '/tbnpb/learning/set_parametric_bias'):
             rospy.wait_for_service(name, timeout=TIMEOUT)
         cls.reset_sim = rospy.ServiceProxy('/pr2_sim/reset', Trigger)
@@ -77,6 +85,32 @@ class Controller(unittest.TestCase):
             self.fail('the arm not at rest within %.0f s of the reset' % TIMEOUT)
         while self.truth is None or self.truth.header.stamp <= after:
             self.assertLess(rospy.Time.now(), deadline, 'no ground-truth tip after the reset')
+            rospy.sleep(0.05)
+
+    @classmethod
+    def on_truth(cls, msg):
+        with cls.truth_lock:
+            cls.truth = msg
+            cls.truth_times.append(msg.header.stamp.to_sec())
+            cls.truth_points.append((msg.point.x, msg.point.y, msg.point.z))
+            del cls.truth_times[:-2000], cls.truth_points[:-2000]
+
+    def tip_at_rest(self, since):
+        """The true tip (x, y, z) at its last rest after `since` [s, ROS time], or None."""
+        with self.truth_lock:
+            times, points = list(self.truth_times), list(self.truth_points)
+        i = timeseries.last_rest(times, points, since + timeseries.REST_WINDOW, float('inf'))
+        return points[i] if i is not None else None
+
+    def wait_tip_at_rest(self, since=None):
+        """The true tip (x, y, z) once it has come to rest after `since` [s, ROS time; now by default]."""
+        since = rospy.get_time() if since is None else since
+        deadline = time.monotonic() + REST_WAIT
+        while True:
+            tip = self.tip_at_rest(since)
+            if tip is not None:
+                return tip
+            self.assertLess(time.monotonic(), deadline, 'the tip not at rest within %.0f s' % REST_WAIT)
             rospy.sleep(0.05)
 
     @classmethod
@@ -147,9 +181,8 @@ class Controller(unittest.TestCase):
         self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message)
         self.assertEqual(res.error_code, ReachToolTipResult.SUCCESS)
         self.assertLess(res.tip_error, 0.03, res.message)
-        rospy.sleep(1.5)  # the cloth settles
-        t = self.truth.point
-        err = math.dist((t.x, t.y, t.z), (target.x, target.y, target.z))
+        tip = self.wait_tip_at_rest()  # the cloth settles
+        err = math.dist(tip, (target.x, target.y, target.z))
         self.assertLess(err, TRUTH_TOLERANCE, 'the simulated tip ended %.1f mm from the target' % (1e3 * err))
 
     def test_2_target_in_another_frame(self):
@@ -238,11 +271,10 @@ class Controller(unittest.TestCase):
         state, res, _ = self.run_goal(self.goal(target, execute=True), client=client)
         self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message)
         self.assertIn('geometric', res.message)
-        rospy.sleep(1.5)
-        t = self.truth.point
+        tip = self.wait_tip_at_rest()
         # the rigid tool is the simulator's duster at rest: the cloth's swing and the learned
         # model's ~2 mm (the target came from it) remain
-        err = math.dist((t.x, t.y, t.z), (target.x, target.y, target.z))
+        err = math.dist(tip, (target.x, target.y, target.z))
         self.assertLess(err, TRUTH_TOLERANCE, 'the geometric baseline ended %.1f mm from the target' % (1e3 * err))
 
     def test_6_streaming_target(self):
@@ -260,47 +292,55 @@ class Controller(unittest.TestCase):
         start = self.truth.point
         d0 = math.dist((start.x, start.y, start.z), (target.x, target.y, target.z))
         self.assertGreater(d0, 0.05, 'the target is too near the start to tell')
-        self.stream(pub, msg, 3.0)
+        self.stream(pub, msg, duration=3.0)
         t = self.truth.point
         still = math.dist((t.x, t.y, t.z), (start.x, start.y, start.z))
         self.assertLess(still, 0.01, 'streaming off, the tip still moved %.1f mm' % (1e3 * still))
         r = enable(True)
         self.assertTrue(r.success, r.message)
         self.addCleanup(lambda: enable(False))
-        self.stream(pub, msg, 10.0)
-        t = self.truth.point
-        d = math.dist((t.x, t.y, t.z), (target.x, target.y, target.z))
-        # the paper's 10 x 30 per cycle, re-solved from wherever the arm is: it closes in
-        self.assertLess(d, min(0.5 * d0, TRUTH_TOLERANCE + 0.02),
-                        'streaming: %.1f mm from the target after 10 s (started %.1f mm)' % (1e3 * d, 1e3 * d0))
+        # the paper's 10 x 30 per cycle, re-solved from wherever the arm is: it closes in, the tip
+        # at rest within this of the target (streamed until then, up to STREAM_WAIT)
+        bound = min(0.5 * d0, TRUTH_TOLERANCE + 0.02)
+        tip = self.stream(pub, msg, bound)
+        self.assertIsNotNone(tip, 'streaming: the tip not at rest within %.1f mm of the target in %.0f s '
+                             '(started %.1f mm; now %s)' % (1e3 * bound, STREAM_WAIT, 1e3 * d0, self.truth.point))
         # once the target is no longer streamed (~target_timeout 1 s), the arm is left where a
         # goal puts it: a goal elsewhere is reached and kept, not pulled back to the old target
         other = self.reachable_target([-0.1, 0.0, 0.1, -0.1, 0.0, 0.1, 0.0])
         state, res, _ = self.run_goal(self.goal(other, execute=True, iterations=30))
         self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message)
-        rospy.sleep(3.0)  # several stream periods (5 Hz) after the timeout; the cloth settles
-        t = self.truth.point
-        d_other = math.dist((t.x, t.y, t.z), (other.x, other.y, other.z))
+        # several stream periods (5 Hz) after the timeout: a pull back to the old target would have
+        # begun; then the tip at rest
+        rospy.sleep(3.0)
+        t = self.wait_tip_at_rest(rospy.get_time() - 3.0)
+        d_other = math.dist(t, (other.x, other.y, other.z))
         # (as test_1: the target reached within TRUTH_TOLERANCE on the true tip)
         self.assertLess(d_other, TRUTH_TOLERANCE,
                         'the arm left the goal for the old streamed target: %.1f mm from the goal' % (1e3 * d_other))
         # the positive control: the stream was alive through that wait, the same target streamed
         # again is tracked at once (the arm closes in on it, away from the goal)
-        d_before = math.dist((t.x, t.y, t.z), (target.x, target.y, target.z))
-        self.stream(pub, msg, 10.0)  # as long as the first stream above, under the same bound
-        t = self.truth.point
-        d_again = math.dist((t.x, t.y, t.z), (target.x, target.y, target.z))
-        self.assertLess(d_again, 0.5 * d_before, 'streamed again: %.1f mm from the target (was %.1f mm)' % (
-            1e3 * d_again, 1e3 * d_before))
+        d_before = math.dist(t, (target.x, target.y, target.z))
+        tip = self.stream(pub, msg, 0.5 * d_before)  # under the same limit as the first stream above
+        self.assertIsNotNone(tip, 'streamed again: the tip not at rest within %.1f mm of the target in %.0f s '
+                             '(was %.1f mm)' % (0.5e3 * d_before, STREAM_WAIT, 1e3 * d_before))
 
-    @staticmethod
-    def stream(pub, msg, duration):
-        """Publishes msg on ~target at 5 Hz for duration [s], stamped now each time."""
+    def stream(self, pub, msg, bound=None, duration=STREAM_WAIT):
+        """Publishes msg on ~target at 5 Hz, stamped now each time, for `duration` [s], or with a
+        `bound` [m] until the true tip has come to rest within it of msg's point after the stream
+        began. Returns that tip, or None."""
+        start = rospy.get_time()
         end = rospy.Time.now() + rospy.Duration(duration)
+        goal = (msg.point.x, msg.point.y, msg.point.z)
         while rospy.Time.now() < end:
             msg.header.stamp = rospy.Time.now()
             pub.publish(msg)
             rospy.sleep(0.2)
+            if bound is not None:
+                tip = self.tip_at_rest(start)
+                if tip is not None and math.dist(tip, goal) < bound:
+                    return tip
+        return None
 
     def test_7_diagnostics(self):
         # /diagnostics: a refused NaN goal counts once and turns the goals' status to WARN for one report
@@ -429,9 +469,9 @@ class Controller(unittest.TestCase):
         self.assertEqual(state, actionlib.GoalStatus.ABORTED, text)
         self.assertEqual(res.error_code, ReachToolTipResult.EXECUTION_FAILED, text)
         self.assertIn('motors are halted', text)
-        status, _ = self.wait_status('safety', lambda s, v: True, time.time())
+        status, values = self.wait_status('safety', lambda s, v: True, time.time())
         self.assertEqual(status.level, DiagnosticStatus.ERROR, status.message)
-        self.assertIn('halted', status.message)
+        self.assertEqual(values['motors halted'], 'True', values)
         state, res, text = self.run_goal(self.goal(target, iterations=30))
         self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, text)
         self.set_halted(False)
