@@ -35,7 +35,6 @@ import threading
 import time
 import unittest
 import urllib.parse
-import xml.etree.ElementTree as ElementTree
 import xmlrpc.client
 
 import numpy as np
@@ -53,6 +52,8 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from tbnpb_lcm import muscle_command_t, muscle_state_t
 from tbnpb_msgs.msg import MuscleStates
 from tbnpb_msgs.srv import JointToMuscle
+
+import urdf_chain  # tbnpb_sim/test/urdf_chain.py
 
 NAME = '/test_musashi_graph'
 WAIT = 20.0  # [s] wall: start-up, a motion and its settling, the simulator's respawn
@@ -118,33 +119,6 @@ class LcmUdpm:
         finally:
             rx.close()
         return out
-
-
-def _rotation(axis, angle):
-    """The rotation matrix of `angle` [rad] about the unit vector `axis` (Rodrigues)."""
-    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
-
-
-def urdf_position(urdf_xml, base, frame, q):
-    """The origin of `frame` in `base` [m] by the URDF's chain at the joint angles q (name -> rad):
-    each joint's origin (xyz, then rpy as Rz(y) Ry(p) Rx(r)), then its rotation about its axis."""
-    joints = {j.find('child').get('link'): j for j in ElementTree.fromstring(urdf_xml).iter('joint')}
-    chain, link = [], frame
-    while link != base:
-        chain.append(joints[link])
-        link = chain[-1].find('parent').get('link')
-    rot, pos = np.eye(3), np.zeros(3)
-    for j in reversed(chain):
-        origin = j.find('origin')
-        xyz = [float(v) for v in origin.get('xyz', '0 0 0').split()]
-        r, p, y = (float(v) for v in origin.get('rpy', '0 0 0').split())
-        pos = pos + rot @ np.array(xyz)
-        rot = rot @ _rotation((0, 0, 1), y) @ _rotation((0, 1, 0), p) @ _rotation((1, 0, 0), r)
-        if j.get('type') in ('revolute', 'continuous'):
-            axis = np.array([float(v) for v in j.find('axis').get('xyz').split()])
-            rot = rot @ _rotation(axis / np.linalg.norm(axis), q[j.get('name')])
-    return pos
 
 
 def lie_about_count(data, value):
@@ -318,10 +292,11 @@ class MusashiGraph(GraphFixture):
         tf2_ros.TransformListener(buf)
         tr = buf.lookup_transform('base_link', 'l_hand_tool_frame', rospy.Time(0), rospy.Duration(WAIT))
         with self.lock:
-            same = [m for m in self.js_recent if m.header.stamp == tr.header.stamp]
+            # (to 1 us: tf2's Python side carries the stamp as a double)
+            same = [m for m in self.js_recent if abs((m.header.stamp - tr.header.stamp).to_sec()) < 1e-6]
         self.assertTrue(same, 'no joint state stamped as the hand\'s transform (%.3f s)' % tr.header.stamp.to_sec())
-        expected = urdf_position(rospy.get_param('/robot_description'), 'base_link', 'l_hand_tool_frame',
-                                 dict(zip(same[-1].name, same[-1].position)))
+        expected = urdf_chain.position(rospy.get_param('/robot_description'), 'base_link', 'l_hand_tool_frame',
+                                       dict(zip(same[-1].name, same[-1].position)))
         t = tr.transform.translation
         off = math.dist((t.x, t.y, t.z), expected)
         self.assertLess(off, 0.001, 'tf puts the hand at (%.3f, %.3f, %.3f) m, the URDF at %s: %.1f mm off' % (

@@ -17,6 +17,8 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from tbnpb_msgs.msg import GraspState
 from tbnpb_msgs.srv import ApplyDisturbance, SetGraspState
 
+import urdf_chain  # tbnpb_sim/test/urdf_chain.py
+
 TIMEOUT = 15.0  # [s]
 INITIAL_GRASP = 'l500_phi30'  # pr2_sim.launch's l_tool and phi_tool, where reset puts the tool back
 # The ground-truth tip read with the cloth at rest (it moved less than REST_MOTION in REST_WINDOW)
@@ -37,7 +39,8 @@ class Pr2SimNode(unittest.TestCase):
         cls.tip = None
         cls.lock = threading.Lock()
         cls.tips = collections.deque(maxlen=200)  # (stamp [s], tip [m]) of the last 4 s at 50 Hz
-        rospy.Subscriber('/joint_states', JointState, lambda m: setattr(cls, 'js', m))
+        cls.js_recent = collections.deque(maxlen=500)  # the last 5 s of joint states at 100 Hz
+        rospy.Subscriber('/joint_states', JointState, cls.on_joint_state)
         rospy.Subscriber('/tbnpb_sim/ground_truth/grasp_state', GraspState, lambda m: setattr(cls, 'gt', m))
         rospy.Subscriber('/tbnpb_sim/ground_truth/tool_tip', PointStamped, cls.on_tip)
         # a queue for a burst of commands (the simulator's subscriber keeps 10 too): none dropped
@@ -49,6 +52,11 @@ class Pr2SimNode(unittest.TestCase):
         cls.reset = rospy.ServiceProxy('/pr2_sim/reset', Trigger)
         cls.tf = tf2_ros.Buffer()
         cls.tf_listener = tf2_ros.TransformListener(cls.tf)
+
+    @classmethod
+    def on_joint_state(cls, msg):
+        cls.js = msg
+        cls.js_recent.append(msg)
 
     @classmethod
     def on_tip(cls, msg):
@@ -93,7 +101,25 @@ class Pr2SimNode(unittest.TestCase):
         buf = tf2_ros.Buffer()
         tf2_ros.TransformListener(buf)
         tr = buf.lookup_transform('base_link', 'r_gripper_tool_frame', rospy.Time(0), rospy.Duration(TIMEOUT))
-        self.assertLess(abs(tr.transform.translation.y), 1.5)
+        # tf has the gripper from the simulator's joint states: robot_state_publisher's transform at
+        # a joint state's stamp is the URDF's chain at that state's positions (the torso's too), to
+        # 1 mm (float rounding only; a wrong joint, axis or origin is centimetres off)
+        urdf = rospy.get_param('/robot_description')
+        # (to 1 us: tf2's Python side carries the stamp as a double)
+        same = [m for m in list(self.js_recent) if abs((m.header.stamp - tr.header.stamp).to_sec()) < 1e-6]
+        self.assertTrue(same, 'no joint state stamped as the gripper\'s transform (%.3f s)' % tr.header.stamp.to_sec())
+        q = dict(zip(same[-1].name, same[-1].position))
+        t = tr.transform.translation
+        off = math.dist((t.x, t.y, t.z), urdf_chain.position(urdf, 'base_link', 'r_gripper_tool_frame', q))
+        self.assertLess(off, 1e-3, 'tf and the URDF at the same joint state: %.1f mm apart' % (1e3 * off))
+        # and where the target puts it: each of the 7 joints within 2 mrad of the target moves the
+        # tool frame at most 2 mrad x 1.0 m (shoulder to tool frame: 0.1 + 0.4 + 0.321 + 0.18 m),
+        # 14 mm for the seven; the torso as it is (the arm's command does not move it)
+        q.update(zip(ARM, target))
+        want = urdf_chain.position(urdf, 'base_link', 'r_gripper_tool_frame', q)
+        off = math.dist((t.x, t.y, t.z), want)
+        self.assertLess(off, 0.014, 'the gripper %.1f mm from where the target puts it (%s)' % (
+            1e3 * off, np.round(want, 3)))
         cloud = rospy.wait_for_message('/kinect_head/depth_registered/points', PointCloud2, timeout=TIMEOUT)
         self.assertEqual((cloud.width, cloud.height), (320, 240))
         self.assertEqual(cloud.header.frame_id, 'head_mount_kinect_rgb_optical_frame')
