@@ -21,6 +21,7 @@ import numpy as np
 import rospkg
 import rospy
 import rostest
+from geometry_msgs.msg import PointStamped
 from tbnpb_msgs.msg import GraspingState
 from tbnpb_msgs.srv import GetModelInfo, SetParametricBias
 from visualization_msgs.msg import Marker
@@ -36,6 +37,11 @@ WAIT = 20.0  # [s] for the graph's start-up and for each marker update (publishe
 SCREENSHOT_TIMEOUT = 60.0  # [s] Xvfb + rviz start-up under load, and the settle time
 SETTLE = 3.0  # [s] rviz_screenshot waits this long after the displays came up
 BACKGROUND = np.array([48, 48, 48]) / 255.0  # demo.rviz's Background Color
+# [mm] the small model's estimate against the true tip at the simulator's initial posture: its
+# mean error over its own training data is 227 mm (`rosrun tbnpb_learning inspect small.tbnpb`:
+# final_train_error_m; 150 postures per state over the arm's range, 2 x 64 units), 233.6 mm measured
+# here; 1.5 times the mean (a model that estimates the tip at all, in the right frame and units)
+TIP_ERROR_BOUND = 350.0
 
 
 class RvizConfig(unittest.TestCase):
@@ -110,11 +116,18 @@ class RvizConfig(unittest.TestCase):
         self.assertEqual(len(label), 1)
         self.assertGreater(label[0].color.r, 0.9)
         self.assertLess(label[0].color.b, 0.1)
-        # the estimated tip against the simulator's ground truth: both are near the gripper, so
-        # the error is finite and under 0.5 m (wrong frames or units would give metres or nothing)
+        # the estimated tip against the simulator's ground truth, as the text shows it (state_display
+        # reports it nowhere else: no diagnostics value), is the distance of the two tips the test
+        # reads itself: the arm rests at the simulator's initial posture, so both stand still; to
+        # 1 mm (the text's 0.1 mm and the cloth's last sway)
+        estimated = rospy.wait_for_message('/tbnpb/estimated_tool_tip', PointStamped, WAIT).point
+        truth = rospy.wait_for_message('/tbnpb_sim/ground_truth/tool_tip', PointStamped, WAIT).point
+        mine = 1e3 * math.dist((estimated.x, estimated.y, estimated.z), (truth.x, truth.y, truth.z))
         arr = self.wait_markers('a tip error', lambda a: 'vs ground truth' in text_of(a))
         err = float(re.search(r'tip error ([0-9.]+) mm vs ground truth', text_of(arr)).group(1))
-        self.assertLess(err, 500.0)
+        rospy.loginfo('rviz_config: tip error %.1f mm shown, %.1f mm from the two topics', err, mine)
+        self.assertAlmostEqual(err, mine, delta=1.0)
+        self.assertLess(err, TIP_ERROR_BOUND, 'the estimated tip %.1f mm from the true one' % err)
 
     def test_2_bad_grasping_states_are_skipped(self):
         self.model_info()
