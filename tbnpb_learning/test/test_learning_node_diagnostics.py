@@ -288,9 +288,10 @@ class LearningNodeDiagnostics(unittest.TestCase):
         s = self.startup_model
         self.assertIsNotNone(s, 'no report of %r at start-up' % self.MODEL)
         self.assertEqual(s.level, WARN, s.message)
-        self.assertIn('refused at start-up', s.message)
-        self.assertIn('cut short', s.message)
-        self.assertIn(self.state_path, self.diag.value(s, 'state file at start-up'))
+        at_start = self.diag.value(s, 'state file at start-up')
+        self.assertIn('refused at start-up', at_start)
+        self.assertIn('cut short', at_start)
+        self.assertIn(self.state_path, at_start)
         # p started from the initial label (setUp's answer), not from the file's 0.25, -0.7...
         self.assertIsNotNone(self.first_state)
         self.assertEqual(list(self.first_state.p), self.p)
@@ -303,8 +304,8 @@ class LearningNodeDiagnostics(unittest.TestCase):
         line = next(x for x in text.splitlines() if x.startswith('p:'))
         self.assertEqual([float(v) for v in line[line.index('[') + 1:line.index(']')].split(',')], self.p)
         # and the model's status no longer reports the refused file
-        after = self.diag.expect(self, self.MODEL, lambda r: 'refused at start-up' not in r.message,
-                                 'the refusal cleared', after=time.monotonic())
+        after = self.diag.expect(self, self.MODEL, lambda r: r.level == OK, 'the refusal cleared (level OK)',
+                                 after=time.monotonic())
         self.assertIn('refused at start-up', self.diag.value(after, 'state file at start-up'), 'kept for the record')
 
 
