@@ -33,7 +33,7 @@ from geometry_msgs.msg import PointStamped
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from launch_scripts import duster_motion
+from launch_scripts import duster_motion, timeseries
 from tbnpb_msgs.goal_client import GoalClient
 from tbnpb_msgs.grasp_label import grasp_label
 from tbnpb_msgs.msg import GraspingState, ReachToolTipAction, ReachToolTipGoal, ReachToolTipResult
@@ -51,8 +51,12 @@ GRASPS = [dict(grasp_name=g) for g in ('grasp1', 'grasp2', 'grasp3', 'grasp4')] 
     dict(l_tool=0.5, phi_tool=math.radians(30), psi_tool=0.0),
     dict(l_tool=0.5, phi_tool=math.radians(60), psi_tool=math.radians(30)),
     dict(l_tool=0.5, phi_tool=0.0, psi_tool=math.radians(-30))]
-FRAMES = 5  # at least this many measured tips per case (5 Hz camera, COLLECT s)
-COLLECT = 2.0  # [s] of frames per case, after the cloth has settled
+# Each case's mean is over COLLECT s of frames after the cloth has settled, and at least FRAMES
+# of them (the 5 Hz camera gives 10 in COLLECT s; on a loaded machine perception may fall
+# behind, and the case waits longer for its frames, up to WAIT). That FRAMES arrive within
+# COLLECT s is the timing tests' (MusashiPerceptionRate, test/timing/musashi_perception_rate.test).
+FRAMES = 5
+COLLECT = 2.0  # [s]
 PERCEPTION_BOUND = 0.045  # [m] see the docstring
 PERCEPTION_MEDIAN_BOUND = 0.015  # [m]
 GEOMETRIC_BOUND = 0.200  # [m]
@@ -67,28 +71,21 @@ def label(g):
     return grasp_label(g['l_tool'], g['phi_tool'], g['psi_tool'])
 
 
-class MusashiPerception(unittest.TestCase):
+class PerceptionFixture(unittest.TestCase):
+    """What the cases share: the subscriptions, the simulator's services, the helpers (no test)."""
 
     @classmethod
     def setUpClass(cls):
-        rospy.init_node('test_musashi_perception')
         cls.measured, cls.truth, cls.estimated, cls.states = [], [], [], []
         rospy.Subscriber('/tool_tip/measured', PointStamped, cls.measured.append, queue_size=50)
         rospy.Subscriber('/tbnpb_sim/ground_truth/tool_tip', PointStamped, cls.truth.append, queue_size=50)
         rospy.Subscriber('/tbnpb/estimated_tool_tip', PointStamped, cls.estimated.append, queue_size=50)
         rospy.Subscriber('/tbnpb/grasping_state', GraspingState, cls.states.append, queue_size=50)
-        for srv in ('/musashi_sim/move_and_settle', '/musashi_sim/set_grasp_state', '/tbnpb/learning/estimate'):
+        for srv in ('/musashi_sim/move_and_settle', '/musashi_sim/set_grasp_state'):
             rospy.wait_for_service(srv, timeout=WAIT)
         cls.move = rospy.ServiceProxy('/musashi_sim/move_and_settle', MoveAndSettle)
         cls.set_grasp = rospy.ServiceProxy('/musashi_sim/set_grasp_state', SetGraspState)
-        cls.estimate = rospy.ServiceProxy('/tbnpb/learning/estimate', EstimateToolTip)
-        cls.geometric = GoalClient('/tbnpb/controller/reach', ReachToolTipAction)
-        cls.tbnpb = GoalClient('/tbnpb/controller_tbnpb/reach', ReachToolTipAction)
         cls.command = rospy.Publisher('/musashi/command', JointTrajectory, queue_size=1)
-        assert cls.geometric.wait_for_server(WAIT), 'no /tbnpb/controller/reach'
-        assert cls.tbnpb.wait_for_server(WAIT), 'no /tbnpb/controller_tbnpb/reach'
-        with open(rospy.get_param('~task')) as f:
-            cls.task = duster_motion.task_parameters(yaml.safe_load(f))
 
     # helpers
 
@@ -121,13 +118,33 @@ class MusashiPerception(unittest.TestCase):
         p = self.truth[-1].point
         return (p.x, p.y, p.z)
 
+    def wait_tip_at_rest(self):
+        """Waits (up to WAIT) until the true tip has come to rest after now (the experiments' rule,
+        launch_scripts.timeseries: it moved less than 3 mm in 0.3 s)."""
+        since = rospy.get_time()
+        deadline = time.monotonic() + WAIT
+        while True:
+            truth = [m for m in list(self.truth) if m.header.stamp.to_sec() >= since]
+            times = [m.header.stamp.to_sec() for m in truth]
+            points = [(m.point.x, m.point.y, m.point.z) for m in truth]
+            if timeseries.last_rest(times, points, since + timeseries.REST_WINDOW, float('inf')) is not None:
+                return
+            self.assertLess(time.monotonic(), deadline, 'the tip not at rest within %.0f s' % WAIT)
+            rospy.sleep(0.05)
+
+    def frames_since(self, start):
+        return [m.point for m in list(self.measured) if m.header.stamp > start]
+
     def perceived_error(self):
-        """Mean |measured - true| [m] over COLLECT s of frames seen from now, and their count."""
+        """Mean |measured - true| [m] over the frames seen from now: COLLECT s of them and at least
+        FRAMES (waiting for them up to WAIT); and their count."""
         start = rospy.Time.now()
         rospy.sleep(COLLECT)
+        deadline = time.monotonic() + WAIT
+        while len(self.frames_since(start)) < FRAMES and time.monotonic() < deadline:
+            rospy.sleep(0.05)
         truth = self.latest_truth()
-        seen = [m.point for m in list(self.measured) if m.header.stamp > start]
-        errors = [math.dist((p.x, p.y, p.z), truth) for p in seen]
+        errors = [math.dist((p.x, p.y, p.z), truth) for p in self.frames_since(start)]
         return (sum(errors) / len(errors) if errors else float('inf')), len(errors)
 
     def reach(self, client, target, execute=True, timeout=60.0):
@@ -138,6 +155,29 @@ class MusashiPerception(unittest.TestCase):
         self.assertFalse(goal.timed_out, 'no result for %s within %.0f s' % (target, timeout))
         return goal
 
+    def settle_at(self, q, what):
+        """q held at the bridge too (whichever test ran before), then move_and_settle."""
+        self.hold_at_the_bridge(q)
+        r = self.move(joint_names=JOINTS, positions=q, move_time=1.5, settle_time=1.5)
+        self.assertTrue(r.success, r.message)
+        self.assertFalse(r.clamped, '%s is within the limits' % what)
+        rospy.sleep(0.3)  # the camera renders again after the call
+
+
+class MusashiPerception(PerceptionFixture):
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        rospy.wait_for_service('/tbnpb/learning/estimate', timeout=WAIT)
+        cls.estimate = rospy.ServiceProxy('/tbnpb/learning/estimate', EstimateToolTip)
+        cls.geometric = GoalClient('/tbnpb/controller/reach', ReachToolTipAction)
+        cls.tbnpb = GoalClient('/tbnpb/controller_tbnpb/reach', ReachToolTipAction)
+        assert cls.geometric.wait_for_server(WAIT), 'no /tbnpb/controller/reach'
+        assert cls.tbnpb.wait_for_server(WAIT), 'no /tbnpb/controller_tbnpb/reach'
+        with open(rospy.get_param('~task')) as f:
+            cls.task = duster_motion.task_parameters(yaml.safe_load(f))
+
     # tests
 
     def test_1_perception_against_ground_truth(self):
@@ -146,14 +186,10 @@ class MusashiPerception(unittest.TestCase):
         for g in GRASPS:
             self.grasp(g)
             for name, q in POSTURES.items():
-                self.hold_at_the_bridge(q)
-                r = self.move(joint_names=JOINTS, positions=q, move_time=1.5, settle_time=1.5)
-                self.assertTrue(r.success, r.message)
-                self.assertFalse(r.clamped, '%s is within the limits' % name)
-                rospy.sleep(0.3)  # the camera renders again after the call
+                self.settle_at(q, name)
                 e, n = self.perceived_error()
-                self.assertGreaterEqual(n, FRAMES, '%s at %s: %d measured tips in %.1f s (the tip out of view?)' % (
-                    label(g), name, n, COLLECT))
+                self.assertGreaterEqual(n, FRAMES, '%s at %s: %d measured tips in %.0f s (the tip out of view?)' % (
+                    label(g), name, n, COLLECT + WAIT))
                 errors[(label(g), name)] = e
         for (g, name), e in sorted(errors.items()):
             rospy.loginfo('musashi_perception: %s at %s: %.1f mm', g, name, 1e3 * e)
@@ -176,7 +212,7 @@ class MusashiPerception(unittest.TestCase):
         self.assertIn('geometric', res.message)
         self.assertEqual(list(res.joint_names), JOINTS, 'the model names the 5 commanded joints')
         self.assertLess(res.tip_error, IK_TOLERANCE, res.message)
-        rospy.sleep(1.5)  # the arm and the cloth settle
+        self.wait_tip_at_rest()  # the arm and the cloth settle
         after = self.joints()
         moved = max(abs(a - b) for a, b in zip(after, before))
         self.assertGreater(moved, 0.1, 'the arm moved only %.3f rad' % moved)
@@ -207,7 +243,7 @@ class MusashiPerception(unittest.TestCase):
         for target in [(x0, y0, z0), (x0, y0 + dy, z0), (x0 + dx, y0 + dy, z0 + dz), (x0 + dx, y0, z0 + dz)]:
             goal = self.reach(self.geometric, target)
             self.assertEqual(goal.status, actionlib.GoalStatus.SUCCEEDED, '%s: %s' % (target, goal.text))
-            rospy.sleep(1.0)  # the cloth settles
+            self.wait_tip_at_rest()  # the cloth settles
             e, n = self.perceived_error()
             rospy.loginfo('musashi_perception: task target (%.2f, %.2f, %.2f) executed: perception %.1f mm off '
                           '(%d frames)', *target, 1e3 * e, n)
@@ -245,5 +281,22 @@ class MusashiPerception(unittest.TestCase):
         self.assertLess(d, 1e-3, 'the learning node estimates %.1f mm from the controller' % (1e3 * d))
 
 
+class MusashiPerceptionRate(PerceptionFixture):
+    """The timing tests' part (test/timing/musashi_perception_rate.test: ~timing true): with the
+    tip in view and the arm still, FRAMES measured tips within COLLECT s of the 5 Hz camera."""
+
+    def test_frames_in_time(self):
+        self.grasp(GRASPS[4])  # l500_phi30: in view at every posture (test_1)
+        self.settle_at(POSTURES['lifted'], 'lifted')
+        start = rospy.Time.now()
+        rospy.sleep(COLLECT)
+        n = len(self.frames_since(start))
+        self.assertGreaterEqual(n, FRAMES, '%d measured tips in %.1f s of the 5 Hz camera' % (n, COLLECT))
+
+
 if __name__ == '__main__':
-    rostest.rosrun('tbnpb_test', 'musashi_perception', MusashiPerception)
+    rospy.init_node('test_musashi_perception')
+    if rospy.get_param('~timing', False):
+        rostest.rosrun('tbnpb_test', 'musashi_perception_rate', MusashiPerceptionRate)
+    else:
+        rostest.rosrun('tbnpb_test', 'musashi_perception', MusashiPerception)
