@@ -5,7 +5,8 @@ demo_graph.test (the PR2) and musashi_demo.test (the MusashiLarm) run it. Parame
 ~push_text, what the simulator's answer to the push says when the grasp changed ("slipped" on
 the PR2, "the grasp moved" on the MusashiLarm); ~min_estimates, the estimated tips expected
 (the PR2's learning node estimates from /joint_states at 10 Hz; the MusashiLarm's from each
-command, one per target).
+command, one per target); ~control_bound, the largest control error at rest [m] on the true tip
+of a target scored before the push (unset: not checked).
 """
 import csv
 import json
@@ -18,9 +19,11 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 
-# [s] of wall time: the graph records 24 s of simulated time, in lock step at most real time (on a
-# loaded machine slower: 10 s of start-up and 24 s at half real time fit)
-TIMEOUT = 80.0
+# [s] of wall time for summary.json: the graph records 24 s of simulated time, in lock step at
+# most real time (about 30 s with start-up on an idle machine). On a loaded two-core machine: 20 s
+# of start-up (the nodes, the model), the 24 s at a third of real time (72 s) and the recorder's
+# plots fit. (demo_graph.test's and musashi_demo.test's time-limit holds it.)
+TIMEOUT = 120.0
 
 
 class DemoOutputs(unittest.TestCase):
@@ -56,6 +59,7 @@ class DemoOutputs(unittest.TestCase):
         # more than 0.05 rad (measured: ~0.2 and ~1 rad)
         self.assertGreater(abs(late[-1] - early[0]), 0.05, 'the push did not slip the grasp')
         self.assertIsNotNone(figures['push'], 'the push was not made: %s' % figures)
+        self.assertTrue(figures['push']['slipped'], figures['push'])  # the simulator's answer, as a field
         self.assertIn(rospy.get_param('~push_text', 'slipped'), figures['push']['message'])
         self.assertEqual(figures['samples'], len(rows))
         # perception ran on the camera and tracked the tip: bound 40 mm on the mean error
@@ -82,6 +86,23 @@ class DemoOutputs(unittest.TestCase):
         self.assertGreaterEqual(at_rest, rospy.get_param('~min_at_rest', 1), '%d of %d targets at rest' % (
             at_rest, len(control)))
         self.assertEqual((figures['targets_scored'], figures['targets_at_rest']), (len(control), at_rest))
+        # the control error on the true tip of every target scored before the grasp changed (the
+        # push, seen in tip.csv as phi_tool leaving its first value), with p at the grasp held
+        bound = rospy.get_param('~control_bound', None)
+        if bound is not None:
+            slip = next(float(r['t']) for r, p in zip(rows, phi) if abs(p - phi[0]) > 0.01)
+            before = [c for c in control if float(c['t_scored']) < slip and c['at_rest'] == '1']
+            errors = ['%.1f' % (1e3 * float(c['error_m'])) for c in before]
+            rospy.loginfo('demo_outputs: control error at rest before the push (at %.2f s): %s mm; after it: %s mm',
+                          slip, ', '.join(errors), ', '.join('%.1f' % (1e3 * float(c['error_m'])) for c in control
+                                                             if float(c['t_scored']) >= slip))
+            self.assertGreaterEqual(len(before), 2, 'only %d targets scored at rest before the push at %.2f s' % (
+                len(before), slip))
+            for c in before:
+                where = '(%s, %s, %s)' % (c['target_x'], c['target_y'], c['target_z'])
+                self.assertLess(float(c['error_m']), bound, 'target %s: the true tip %.1f mm from it (bound %.0f mm; '
+                                'before the push: %s mm)' % (where, 1e3 * float(c['error_m']), 1e3 * bound,
+                                                             ', '.join(errors)))
         with open(os.path.join(out, 'estimation.csv')) as f:
             # the PR2: at least 5 s of the 10 Hz estimates (the learning node starts last: it loads
             # the model); the MusashiLarm: one per target
