@@ -6,7 +6,8 @@ demo_graph.test (the PR2) and musashi_demo.test (the MusashiLarm) run it. Parame
 the PR2, "the grasp moved" on the MusashiLarm); ~min_estimates, the estimated tips expected
 (the PR2's learning node estimates from /joint_states at 10 Hz; the MusashiLarm's from each
 command, one per target); ~control_bound, the largest control error at rest [m] on the true tip
-of a target scored before the push (unset: not checked).
+of a target scored before the push, and ~adapt_ratio, the most the last target's error after the
+push may be of the first's after it (p follows the new grasp; unset: neither checked).
 """
 import csv
 import json
@@ -103,6 +104,12 @@ class DemoOutputs(unittest.TestCase):
                 self.assertLess(float(c['error_m']), bound, 'target %s: the true tip %.1f mm from it (bound %.0f mm; '
                                 'before the push: %s mm)' % (where, 1e3 * float(c['error_m']), 1e3 * bound,
                                                              ', '.join(errors)))
+            after = [float(c['error_m']) for c in control if float(c['t_scored']) >= slip and c['at_rest'] == '1']
+            self.assertGreaterEqual(len(after), 2, 'only %d targets scored at rest after the push' % len(after))
+            ratio = rospy.get_param('~adapt_ratio')
+            self.assertLess(after[-1], ratio * after[0], 'after the push the error went from %.1f to %.1f mm (%s mm): '
+                            'p did not follow the grasp' % (1e3 * after[0], 1e3 * after[-1],
+                                                            ', '.join('%.1f' % (1e3 * e) for e in after)))
         with open(os.path.join(out, 'estimation.csv')) as f:
             # the PR2: at least 5 s of the 10 Hz estimates (the learning node starts last: it loads
             # the model); the MusashiLarm: one per target
