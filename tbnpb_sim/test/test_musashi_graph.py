@@ -457,9 +457,12 @@ class MusashiGraph(GraphFixture):
         try:
             self.wait_for(lambda: self.diag[STATE_DIAG].level == DiagnosticStatus.ERROR,
                           'the bridge to report the muscle state stale')
+            # stale, not "none yet": states received, the last older than ~stale_after (0.5 s)
             with self.lock:
-                message = self.diag[STATE_DIAG].message
-            self.assertIn('stale', message)
+                received = int(self.diag_value(STATE_DIAG, 'received'))
+                age = float(self.diag_value(STATE_DIAG, 'age [s]'))
+            self.assertGreater(received, 0)
+            self.assertGreater(age, rospy.get_param('/musashi_bridge/stale_after', 0.5))
         finally:
             self.assertTrue(pause(False).success, 'resuming the simulator')
         self.wait_for(lambda: self.diag[STATE_DIAG].level == DiagnosticStatus.OK and int(
