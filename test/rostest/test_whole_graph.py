@@ -38,6 +38,7 @@ from tbnpb_msgs.srv import ApplyDisturbance, EstimateToolTip, GetModelInfo
 
 ESTIMATION_BOUND = 0.060  # [m]
 CONTROL_BOUND = 0.070  # [m]
+PERCEPTION_BOUND = 0.040  # [m] test_5, see there
 SAMPLES = 20
 TRUE_GRASP, INITIAL_PB = 'l500_phi60', 'l500_phi30'  # whole_graph.test: the tool held, where p starts
 
@@ -49,14 +50,22 @@ class WholeGraph(unittest.TestCase):
         cls.s = Session(load_profile('pr2'))
         cls.s.wait_ready(timeout=120.0)
         cls.targets = cls.s.targets(cycles=20)
-        cls.k = 0
+        cls.perception = None  # the perception test_5 started in place of the graph's
+
+    @classmethod
+    def tearDownClass(cls):
+        if cls.perception is not None:
+            cls.perception.terminate()
+            cls.perception.wait(30)
 
     def setUp(self):
         # Each test from the graph's start, whichever ran before it (unittest runs them in name
         # order; each must pass alone): the tool re-seated at the grasp whole_graph.test holds
-        # (a push may have slipped it), p back where the learning node starts, an empty buffer.
+        # (a push may have slipped it), p back where the learning node starts, an empty buffer,
+        # and the duster task from its first target.
         self.s.set_grasp(TRUE_GRASP)
         self.s.set_pb(INITIAL_PB)
+        self.k = 0
 
     def run_until_samples(self, n, timeout=400.0):
         """Run the duster task until n more samples were collected; the time it started [s]."""
@@ -66,7 +75,7 @@ class WholeGraph(unittest.TestCase):
             self.assertLess(time.monotonic(), deadline, 'only %d of %d samples in %.0f s' % (
                 self.s.collected - start, n, timeout))
             self.s.reach(self.targets[self.k % len(self.targets)], settle=0.0)
-            WholeGraph.k += 1
+            self.k += 1
         return t0
 
     def errors_between(self, t0, t1):
@@ -146,6 +155,9 @@ class WholeGraph(unittest.TestCase):
         nodes = ['/tool_tip_perception_manager', '/tool_tip/detector']
         for n in nodes:
             self.assertIn(n, rosnode.get_node_names())
+        # the detector's parameters as the graph set them (tbnpb_graph.launch): the restart gets
+        # the same, and leaves it running for whatever test comes next
+        params = rospy.get_param('/tool_tip/detector')
         rosnode.kill_nodes(nodes)
         deadline = time.monotonic() + 20
         while set(nodes) & set(rosnode.get_node_names()):
@@ -156,8 +168,13 @@ class WholeGraph(unittest.TestCase):
         self.assertTrue(info.success, info.message)
         state, res, err = self.s.reach(self.targets[1], settle=0.5)
         self.assertEqual(state, actionlib.GoalStatus.SUCCEEDED, res.message if res else 'no result')
-        proc = subprocess.Popen(['roslaunch', 'tbnpb_perception', 'tool_tip_perception.launch',
-                                 'surface_offset:=0.0167'], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        args = ['%s:=%s' % (a, params[a]) for a in ('surface_offset', 'target_frame', 'tf_timeout')]
+        args.append('lazy:=%s' % str(params['lazy']).lower())
+        if self.perception is not None:  # (the test run again in the same session)
+            self.perception.terminate()
+            self.perception.wait(30)
+        type(self).perception = subprocess.Popen(['roslaunch', 'tbnpb_perception', 'tool_tip_perception.launch'] +
+                                                 args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         tips = []
         sub = rospy.Subscriber('/tool_tip/measured', PointStamped, tips.append)
         try:
@@ -165,11 +182,23 @@ class WholeGraph(unittest.TestCase):
             # collected again from the restarted perception
             self.run_until_samples(3, timeout=120.0)
             self.assertTrue(tips, 'no tip from the restarted perception')
-            self.assertTrue(all(math.isfinite(v) for v in (tips[-1].point.x, tips[-1].point.y, tips[-1].point.z)))
+            # and it tracks the true tip as the graph's own did: the median error of its tips below
+            # 40 mm (demo_outputs' bound on perception's mean; measured about 8 mm in the demo graph,
+            # 10-13 mm with the arm moving, tbnpb_perception/README.md)
+            errors = [math.dist((m.point.x, m.point.y, m.point.z), truth) for m in tips
+                      for truth in [self.s.truth.at(m.header.stamp.to_sec())] if truth is not None]
+            self.assertTrue(errors, 'no true tip at the stamps of the restarted perception\'s %d tips' % len(tips))
+            median = sorted(errors)[len(errors) // 2]
+            self.assertLess(median, PERCEPTION_BOUND, 'the restarted perception: median %.1f mm off the true tip (%d '
+                            'tips)' % (1e3 * median, len(errors)))
         finally:
             sub.unregister()
-            proc.terminate()
-            proc.wait(30)
+        # the restarted detector runs with the graph's parameters, every one of them
+        restarted = rospy.get_param('/tool_tip/detector')
+        differ = {k: (params.get(k), restarted.get(k)) for k in set(params) | set(restarted)
+                  if params.get(k) != restarted.get(k)}
+        self.assertEqual(differ, {}, 'the restarted detector\'s parameters (graph, restart)')
+        self.assertIsNone(self.perception.poll(), 'the restarted perception stopped')
 
 
 if __name__ == '__main__':
