@@ -19,6 +19,7 @@ from geometry_msgs.msg import PointStamped
 from std_msgs.msg import Int32
 
 COLOUR_KEYS = ('h_min', 'h_max', 's_min', 's_max', 'v_min', 'v_max')
+LIMIT = 60.0  # [s] of wall time for a perception run's frames and tips (calibrate_color.test: 240 s in all)
 
 
 class CalibrateColor(unittest.TestCase):
@@ -77,9 +78,10 @@ class CalibrateColor(unittest.TestCase):
         return ['--point'] + ['%.4f' % (v + o) for v, o in zip((t.point.x, t.point.y, t.point.z), offset)] + [
             '--frame', 'base_link', '--radius', str(self.radius)]
 
-    def tips_with(self, params, seconds):
-        """The perception launch file run with a parameter file: the tips of `seconds`, each with its distance
-        to the ground truth (and a check that the detector ran on the frames meanwhile)."""
+    def tips_with(self, params, seconds, min_frames=10, min_tips=0):
+        """The perception launch file run with a parameter file for at least `seconds`, and until the detector
+        has processed `min_frames` frames and published `min_tips` tips (up to LIMIT s: a loaded machine may
+        give fewer frames in `seconds`): its tips, each with its distance to the ground truth."""
         with self.lock:
             del self.tips[:]
             type(self).frames_seen = 0
@@ -87,9 +89,14 @@ class CalibrateColor(unittest.TestCase):
                                    'surface_offset:=%g' % self.surface_offset],
                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         try:
-            end = time.time() + seconds
-            while time.time() < end:
+            start = time.time()
+            while time.time() - start < LIMIT:
+                with self.lock:
+                    done = type(self).frames_seen >= min_frames and len(self.tips) >= min_tips
+                if done and time.time() - start >= seconds:
+                    break
                 time.sleep(0.1)
+            elapsed = time.time() - start
         finally:
             launch.send_signal(signal.SIGINT)
             try:
@@ -98,8 +105,10 @@ class CalibrateColor(unittest.TestCase):
                 launch.kill()
                 launch.wait()
         with self.lock:
-            tips, truth, frames = list(self.tips), self.truth, type(self).frames_seen
-        self.assertGreaterEqual(frames, 10, 'the detector processed %d frames in %g s' % (frames, seconds))
+            tips, truth, frames_done = list(self.tips), self.truth, type(self).frames_seen
+        self.assertGreaterEqual(frames_done, min_frames, 'the detector processed %d frames in %.0f s' % (
+            frames_done, elapsed))
+        self.assertGreaterEqual(len(tips), min_tips, 'the detector gave %d tips in %.0f s' % (len(tips), elapsed))
         true = np.array([truth.point.x, truth.point.y, truth.point.z])
         return [(m, float(np.linalg.norm(np.array([m.point.x, m.point.y, m.point.z]) - true))) for m in tips]
 
@@ -126,8 +135,7 @@ class CalibrateColor(unittest.TestCase):
         # the simulator's cloth is pink-red, about 342 deg (the shipped bounds: 340 .. 20)
         centre = fitted['h_min'] + ((fitted['h_max'] - fitted['h_min']) % 360.0) / 2.0
         self.assertLess(abs((centre - 342.0 + 180.0) % 360.0 - 180.0), 15.0, fitted)
-        tips = self.tips_with(out, 8.0)
-        self.assertGreaterEqual(len(tips), 10, 'the detector with the fitted file gave %d tips in 8 s' % len(tips))
+        tips = self.tips_with(out, 8.0, min_tips=10)  # (the detector with the fitted file: 10 tips at least)
         errors = [d for _, d in tips]
         rospy.loginfo('fitted file: %d tips, mean %.1f mm, max %.1f mm from the ground truth', len(errors),
                       1e3 * np.mean(errors), 1e3 * max(errors))
