@@ -43,6 +43,18 @@ def lcm_datagram(url, channel, payload, seq=0):
         s.close()
 
 
+def command_and_count(diag, cmd):
+    """Commands the arm to POSTURE; musashi_sim's report once it counted 10 more muscle commands
+    (the bridge sends at ~command_rate, 100 Hz, along the trajectory, then again at 10 Hz), or None."""
+    before = diag.count(SIM_COMMANDS, 'muscle commands received')
+    start = time.monotonic()
+    t = JointTrajectory(joint_names=JOINTS)
+    t.points = [JointTrajectoryPoint(positions=POSTURE, time_from_start=rospy.Duration(0.5))]
+    cmd.publish(t)
+    return diag.first(SIM_COMMANDS, lambda s: int(diag.value(s, 'muscle commands received')) >= before + 10,
+                      after=start)
+
+
 class MusashiDiagnostics(unittest.TestCase):
 
     @classmethod
@@ -79,14 +91,7 @@ class MusashiDiagnostics(unittest.TestCase):
         self.assertIn('undecodable', self.diag.value(s, 'last refused muscle command'))
 
     def test_sim_counts_the_bridges_muscle_commands(self):
-        before = self.diag.count(SIM_COMMANDS, 'muscle commands received')
-        start = time.monotonic()
-        t = JointTrajectory(joint_names=JOINTS)
-        t.points = [JointTrajectoryPoint(positions=POSTURE, time_from_start=rospy.Duration(0.5))]
-        self.cmd.publish(t)
-        # the bridge sends at ~command_rate (100 Hz) along the trajectory, then again at 10 Hz
-        s = self.diag.first(SIM_COMMANDS, lambda s: int(self.diag.value(s, 'muscle commands received')) >= before + 10,
-                            after=start)
+        s = command_and_count(self.diag, self.cmd)
         self.assertIsNotNone(s, 'musashi_sim did not count the bridge\'s muscle commands; the last: %s' %
                              self.diag.latest(SIM_COMMANDS))
         # reported, finite and positive; their bounds are the timing tests' (MusashiRates below)
@@ -172,14 +177,7 @@ class MusashiRates(unittest.TestCase):
             time.sleep(0.05)
 
     def test_muscle_command_rate(self):
-        before = self.diag.count(SIM_COMMANDS, 'muscle commands received')
-        start = time.monotonic()
-        t = JointTrajectory(joint_names=JOINTS)
-        t.points = [JointTrajectoryPoint(positions=POSTURE, time_from_start=rospy.Duration(0.5))]
-        self.cmd.publish(t)
-        # the bridge sends at ~command_rate (100 Hz) along the trajectory, then again at 10 Hz
-        s = self.diag.first(SIM_COMMANDS, lambda s: int(self.diag.value(s, 'muscle commands received')) >= before + 10,
-                            after=start)
+        s = command_and_count(self.diag, self.cmd)
         self.assertIsNotNone(s, 'musashi_sim did not count the bridge\'s muscle commands')
         self.assertLess(float(self.diag.value(s, 'age of the last muscle command [s]')), 1.0)
         self.assertGreater(float(self.diag.value(s, 'muscle command rate [Hz]')), 5.0)
