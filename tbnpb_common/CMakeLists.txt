@@ -11,7 +11,8 @@ find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
 catkin_python_setup()
 
 # include/tbnpb_common:
-#   lock_step.h        the graph's side of lock step: LockStepAcker (header only, roscpp)
+#   lock_step.h        the graph's side of lock step (header only, roscpp): the layer (LockStep's
+#                      subscriptions and goals, PassOnPublisher, HandOff) over LockStepAcker
 #   lock_step_gate.h   the simulator's side, without ROS: LockStepGate
 #   lock_step_link.h   the gate fed over ROS (/lock_step/ack), for the simulator nodes
 #   input_stats.h      InputStats, the counter of what a node receives and refuses (header only)
@@ -40,6 +41,13 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(tbnpb_lock_step_gate_test test/lock_step_gate_test.cpp)
   target_link_libraries(tbnpb_lock_step_gate_test tbnpb_lock_step_gate)
   target_compile_options(tbnpb_lock_step_gate_test PRIVATE -Wall -Wextra)
+  # the graph's side, without a master (the acknowledgements go to a recorder)
+  catkin_add_gtest(tbnpb_lock_step_test test/lock_step_test.cpp)
+  target_include_directories(tbnpb_lock_step_test PRIVATE include)
+  target_include_directories(tbnpb_lock_step_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(tbnpb_lock_step_test ${catkin_LIBRARIES})
+  target_compile_options(tbnpb_lock_step_test PRIVATE -Wall -Wextra)
+  add_dependencies(tbnpb_lock_step_test ${catkin_EXPORTED_TARGETS})
   catkin_run_tests_target("pytest" lock_step "pytest-lock_step.xml"
     COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_lock_step.py \
 --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-lock_step.xml")
