@@ -1,6 +1,7 @@
-// Counts of what a simulator node receives and refuses (messages, service calls), for its
-// /diagnostics: totals, by reason, the rate and the age of the last one over each report's window
-// of wall time (wall: simulated time stops when the simulator does, exactly when it matters).
+// Counts of what a node receives, uses and refuses (messages, service calls), for its
+// /diagnostics (the simulators, the controller): totals, by reason, the rate and the age of the
+// last one over each report's window of wall time (wall: simulated time stops when the simulator
+// does, exactly when it matters).
 // Thread-safe, and never taken under the simulation's own lock, which a synchronous move holds
 // for seconds.
 #pragma once
@@ -29,6 +30,11 @@ class InputStats {
     double rate = 0;                                 // [Hz] received in the window
     double age = -1;                                 // [s] since the last one; -1: none yet
     std::string last_refusal;                        // "reason: why" of the last refusal, ever
+    // What used() counted (a node that tells which inputs it took; 0 and -1 otherwise):
+    uint64_t used = 0, total_used = 0;                  // in the window, since the start
+    double used_rate = 0;                               // [Hz] used in the window
+    double used_age = -1;                               // [s] since the last one used; -1: none yet
+    std::map<std::string, uint64_t> refused_by_reason;  // since the start, every reason named
   };
 
   // `noun`: what is counted ("arm command"); `reasons`: the refusal reasons, each reported from
@@ -52,6 +58,20 @@ class InputStats {
     last_refusal_ = reason + ": " + why;
   }
 
+  // One input received() counted was used (taken, not refused): for a node whose rate and age of
+  // its inputs count only the ones it could use (Window's used, used_rate, used_age).
+  void used() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++used_;
+    last_used_ = Clock::now();
+  }
+
+  // [s] since the last used() without closing the window; -1 when none yet.
+  double usedAge() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return used_ > 0 ? seconds(Clock::now() - last_used_) : -1;
+  }
+
   // Closes the window: what came since the last call.
   Window window() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -64,6 +84,12 @@ class InputStats {
     w.rate = static_cast<double>(w.received) / std::max(1e-3, seconds(now - window_start_));
     w.age = received_ > 0 ? seconds(now - last_) : -1;
     w.last_refusal = last_refusal_;
+    w.used = used_ - reported_used_;
+    w.total_used = used_;
+    w.used_rate = static_cast<double>(w.used) / std::max(1e-3, seconds(now - window_start_));
+    w.used_age = used_ > 0 ? seconds(now - last_used_) : -1;
+    w.refused_by_reason = by_reason_;
+    reported_used_ = used_;
     reported_received_ = received_;
     reported_refused_ = refused_;
     window_start_ = now;
@@ -100,9 +126,10 @@ class InputStats {
   const std::string noun_;
   mutable std::mutex mutex_;
   uint64_t received_ = 0, refused_ = 0, reported_received_ = 0, reported_refused_ = 0;
+  uint64_t used_ = 0, reported_used_ = 0;
   std::map<std::string, uint64_t> by_reason_;
   std::string last_refusal_;
-  Clock::time_point last_, window_start_;
+  Clock::time_point last_, window_start_, last_used_;
 };
 
 }  // namespace tbnpb_common
