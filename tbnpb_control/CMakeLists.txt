@@ -21,15 +21,16 @@ catkin_package(
 
 # libtbnpb_control_core: the tool-tip optimiser over a TBNPB model (libtbnpb_core) and the
 # geometric baseline (tbnpb_kinematics); no ROS: it links libtbnpb_core (tbnpb_core), tbnpb_kinematics and OpenMP only.
-add_library(tbnpb_control_core src/optimizer.cpp src/geometric_model.cpp src/safety.cpp)
+add_library(tbnpb_control_core src/optimizer.cpp src/geometric_model.cpp src/safety.cpp src/tip_solver.cpp)
 target_include_directories(tbnpb_control_core PUBLIC include)
 target_include_directories(tbnpb_control_core SYSTEM PUBLIC ${tbnpb_kinematics_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 target_include_directories(tbnpb_control_core SYSTEM PUBLIC ${tbnpb_core_INCLUDE_DIRS})
 target_link_libraries(tbnpb_control_core PUBLIC ${tbnpb_core_LIBRARIES} ${tbnpb_kinematics_LIBRARIES} OpenMP::OpenMP_CXX)
 target_compile_options(tbnpb_control_core PRIVATE -Wall -Wextra)
 
-# libtbnpb_control_ros: the ReachToolTip action server (ToolTipController), and its 18-line main.
-add_library(tbnpb_control_ros src/tool_tip_controller.cpp)
+# libtbnpb_control_ros: the ReachToolTip action server (ToolTipController), its parameters
+# (ControllerOptions), and its 18-line main.
+add_library(tbnpb_control_ros src/tool_tip_controller.cpp src/controller_options.cpp)
 target_include_directories(tbnpb_control_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS})
 target_link_libraries(tbnpb_control_ros PUBLIC tbnpb_control_core ${catkin_LIBRARIES} ${URDFDOM_LIBRARIES})
 target_compile_options(tbnpb_control_ros PRIVATE -Wall -Wextra)
@@ -59,6 +60,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(tbnpb_control_optimizer_test test/optimizer_test.cpp)
   target_link_libraries(tbnpb_control_optimizer_test tbnpb_control_core)
   target_compile_options(tbnpb_control_optimizer_test PRIVATE -Wall -Wextra)
+  # the node's parameters without a master (from XmlRpc structs)
+  catkin_add_gtest(tbnpb_control_options_test test/controller_options_test.cpp)
+  target_link_libraries(tbnpb_control_options_test tbnpb_control_ros)
+  target_compile_options(tbnpb_control_options_test PRIVATE -Wall -Wextra)
   catkin_add_gtest(tbnpb_control_safety_test test/safety_test.cpp)
   target_link_libraries(tbnpb_control_safety_test tbnpb_control_core)
   target_compile_options(tbnpb_control_safety_test PRIVATE -Wall -Wextra)
