@@ -17,19 +17,6 @@ namespace {
 
 using diagnostic_msgs::DiagnosticStatus;
 
-// Seconds since `t` on the wall clock; -1 when `t` is zero (never).
-double wallAge(const ros::WallTime& t) { return t.isZero() ? -1.0 : (ros::WallTime::now() - t).toSec(); }
-
-// A 3-vector parameter [m]; `fallback` when it is not set; throws when it is not 3 finite numbers.
-Eigen::Vector3d vector3Param(const ros::NodeHandle& pnh, const std::string& name, const Eigen::Vector3d& fallback) {
-  std::vector<double> v;
-  if (!pnh.hasParam(name)) return fallback;
-  if (!pnh.getParam(name, v) || v.size() != 3 || !Eigen::Vector3d(v[0], v[1], v[2]).allFinite()) {
-    throw std::runtime_error("'~" + name + "' must be a list of 3 finite numbers [m]");
-  }
-  return Eigen::Vector3d(v[0], v[1], v[2]);
-}
-
 // A modification time [ns since the epoch] as seconds before now.
 double fileAge(int64_t mtime_ns) {
   const int64_t now =
@@ -40,93 +27,24 @@ double fileAge(int64_t mtime_ns) {
 }  // namespace
 
 ToolTipController::ToolTipController(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), pnh_(pnh), tf_listener_(tf_), diag_(nh, pnh, ros::this_node::getName()) {
-  if (!pnh_.getParam("model_path", model_path_) || model_path_.empty()) {
-    throw std::runtime_error("need a '~model_path' parameter (the model file of the learning node)");
-  }
-  pnh_.param("trajectory_duration", trajectory_duration_, 2.0);
-  pnh_.param("goal_tolerance", goal_tolerance_, 0.03);
-  pnh_.param("arrival_tolerance", arrival_tolerance_, 0.01);
-  pnh_.param("arrival_timeout", arrival_timeout_, 5.0);
-  pnh_.param("rest_velocity", rest_velocity_, 0.02);
-  pnh_.param("iterations", defaults_.iterations, defaults_.iterations);
-  pnh_.param("line_search_size", defaults_.line_search, defaults_.line_search);
-  pnh_.param("gamma_max", defaults_.gamma_max, defaults_.gamma_max);
-  pnh_.param("alpha", defaults_.alpha, 0.0);
-  pnh_.param("refine", defaults_.refine, false);
-  std::string direction;
-  pnh_.param<std::string>("direction", direction, "gradient");
-  pnh_.param("damping", defaults_.damping, defaults_.damping);
-  try {
-    defaults_.direction = directionFromName(direction);
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(std::string("'~direction': ") + e.what());
-  }
-  pnh_.param<std::string>("mode", mode_, "tbnpb");
-  pnh_.param<std::string>("tool_frame", tool_frame_, "r_gripper_tool_frame");
-  pnh_.param("geometric_l_tool", tool_.l_tool, 0.5);
-  pnh_.param("geometric_phi_tool", tool_.phi_tool, 0.0);
-  pnh_.param("geometric_psi_tool", tool_.psi_tool, 0.0);
-  if (mode_ != "tbnpb" && mode_ != "geometric") throw std::runtime_error("'~mode' must be tbnpb or geometric");
-  double stream_rate = 5.0;
-  pnh_.param("stream_rate", stream_rate, 5.0);
-  pnh_.param("target_timeout", target_timeout_, 1.0);
-  if (!(trajectory_duration_ > 0 && goal_tolerance_ > 0 && arrival_tolerance_ > 0 && arrival_timeout_ > 0 &&
-        stream_rate > 0 && rest_velocity_ >= 0 && std::isfinite(rest_velocity_) && target_timeout_ > 0)) {
-    throw std::runtime_error(
-        "durations, tolerances, ~stream_rate and ~target_timeout must be > 0, ~rest_velocity >= 0");
-  }
-  if (!pnh_.getParam("geometric_fixed_joints", fixed_joints_) && pnh_.hasParam("geometric_fixed_joints")) {
-    throw std::runtime_error("'~geometric_fixed_joints' must map joint names to positions [rad]");
-  }
-  // ---- safety ----
-  pnh_.param<std::string>("joint_limits", joint_limits_, "soft");
-  if (joint_limits_ != "soft" && joint_limits_ != "hard")
-    throw std::runtime_error("'~joint_limits' must be soft or hard");
-  pnh_.param("max_joint_speed_fraction", max_joint_speed_fraction_, 0.5);
-  pnh_.param("max_tip_speed", timing_.tip_speed, 0.25);
-  pnh_.param("hold_duration", hold_duration_, 0.25);
-  if (!(max_joint_speed_fraction_ > 0 && max_joint_speed_fraction_ <= 1) || !(timing_.tip_speed > 0) ||
-      !std::isfinite(timing_.tip_speed) || !(hold_duration_ > 0) || !std::isfinite(hold_duration_)) {
-    throw std::runtime_error(
-        "'~max_joint_speed_fraction' must be in (0, 1], '~max_tip_speed' [m/s] and "
-        "'~hold_duration' [s] > 0");
-  }
-  timing_.min_duration = trajectory_duration_;
-  pnh_.param("joint_state_timeout", input_limits_.joint_state_timeout, 0.5);
-  // (0 by default: the learning node publishes p when a sample changes it, latched, so its age is
-  // the time since the last sample, not a sign of a dead node)
-  pnh_.param("grasping_state_timeout", input_limits_.grasping_state_timeout, 0.0);
-  if (!(input_limits_.joint_state_timeout > 0) || !(input_limits_.grasping_state_timeout >= 0) ||
-      !std::isfinite(input_limits_.joint_state_timeout) || !std::isfinite(input_limits_.grasping_state_timeout)) {
-    throw std::runtime_error(
-        "'~joint_state_timeout' must be > 0 and '~grasping_state_timeout' >= 0 (0: not checked) [s, wall clock]");
-  }
-  int max_failures = 5;
-  pnh_.param("max_consecutive_failures", max_failures, 5);
-  if (max_failures < 1) throw std::runtime_error("'~max_consecutive_failures' must be >= 1");
-  failures_ = FailureGuard(max_failures);
-  pnh_.param("enable_streaming", enable_streaming_, false);
-  // the tool tip's box in the model's frame, a keep-out sphere about a frame (the head's camera)
-  workspace_.min = vector3Param(pnh_, "workspace_min", Eigen::Vector3d(0.3, -0.6, 0.9));
-  workspace_.max = vector3Param(pnh_, "workspace_max", Eigen::Vector3d(1.3, 0.6, 2.0));
-  pnh_.param<std::string>("keep_out_frame", keep_out_frame_, "head_mount_kinect_rgb_link");
-  pnh_.param("keep_out_radius", keep_out_radius_, 0.25);
-  {
-    Workspace w = workspace_;
-    w.keep_out.push_back({keep_out_frame_, Eigen::Vector3d::Zero(), keep_out_radius_});
-    const std::string why = w.validate();
-    if (!why.empty()) throw std::runtime_error("'~workspace_min', '~workspace_max', '~keep_out_radius': " + why);
-  }
-  pnh_.param("trust_region_k", trust_k_, 2.0);
-  pnh_.param("trust_region", trust_margin_, 0.1);
-  if (!(trust_k_ > 0) || !std::isfinite(trust_k_) || !(trust_margin_ >= 0) || !std::isfinite(trust_margin_)) {
-    throw std::runtime_error("'~trust_region_k' must be > 0 and '~trust_region' [rad] >= 0");
-  }
-  pnh_.param("diagnostic_stale_after", stale_after_, 1.0);
-  if (!(diag_.getPeriod() > 0) || !(stale_after_ > 0)) {
-    throw std::runtime_error("'~diagnostic_period' and '~diagnostic_stale_after' must be > 0 [s]");
-  }
+    : nh_(nh),
+      pnh_(pnh),
+      opts_(ControllerOptions::fromParams(pnh)),
+      tf_listener_(tf_),
+      diag_(nh, pnh, ros::this_node::getName()),
+      lock_step_(nh) {
+  const std::string invalid = opts_.validate();
+  if (!invalid.empty()) throw std::runtime_error(invalid);
+  defaults_ = opts_.optimizer();
+  tool_.l_tool = opts_.geometric_l_tool;
+  tool_.phi_tool = opts_.geometric_phi_tool;
+  tool_.psi_tool = opts_.geometric_psi_tool;
+  timing_.tip_speed = opts_.max_tip_speed;
+  timing_.min_duration = opts_.trajectory_duration;
+  input_limits_ = opts_.inputLimits();
+  failures_ = FailureGuard(opts_.max_consecutive_failures);
+  enable_streaming_ = opts_.enable_streaming;
+  workspace_ = opts_.workspaceBox();  // the tool tip's box in the model's frame; the keep-out through tf
   std::string error;
   if (!reloadModel(error)) throw std::runtime_error(error);
   // The optimiser's settings against the model's dim(u); goals bring their own reference.
@@ -138,15 +56,14 @@ ToolTipController::ToolTipController(ros::NodeHandle nh, ros::NodeHandle pnh)
     updateModelRanges();
   }
 
-  command_pub_ = nh_.advertise<trajectory_msgs::JointTrajectory>("command", 1);
-  joint_state_ack_ = tbnpb_common::LockStepAcker(nh_, "joint_states");
-  grasping_state_ack_ = tbnpb_common::LockStepAcker(nh_, "grasping_state");
-  goal_ack_ = tbnpb_common::LockStepAcker(nh_, pnh_.resolveName("reach") + "/goal");
-  result_input_ = pnh_.resolveName("reach") + "/result";
+  command_pub_ =
+      tbnpb_common::PassOnPublisher(nh_.advertise<trajectory_msgs::JointTrajectory>("command", 1), "command");
+  arrival_tests_ = tbnpb_common::HandOff(lock_step_.acker("joint_states"));
   // no Nagle delay: in lock step the simulator waits for each joint state to be processed
-  js_sub_ =
-      nh_.subscribe("joint_states", 10, &ToolTipController::onJointState, this, ros::TransportHints().tcpNoDelay());
-  state_sub_ = nh_.subscribe("grasping_state", 1, &ToolTipController::onGraspingState, this);
+  js_sub_ = lock_step_.subscribe(nh_, "joint_states", 10, "joint_states", &ToolTipController::onJointState, this,
+                                 ros::TransportHints().tcpNoDelay());
+  state_sub_ =
+      lock_step_.subscribe(nh_, "grasping_state", 1, "grasping_state", &ToolTipController::onGraspingState, this);
   target_sub_ = pnh_.subscribe("target", 1, &ToolTipController::onTarget, this);
   // latched on a real PR2 (/pr2_ethercat/motors_halted)
   halted_sub_ = nh_.subscribe("motors_halted", 1, &ToolTipController::onMotorsHalted, this);
@@ -169,48 +86,50 @@ ToolTipController::ToolTipController(ros::NodeHandle nh, ros::NodeHandle pnh)
         ROS_INFO("tool_tip_controller: %s", res.message.c_str());
         return true;
       });
-  double check_period = 1.0;
-  pnh_.param("model_check_period", check_period, 1.0);
-  if (!(check_period > 0)) throw std::runtime_error("'~model_check_period' must be > 0 [s]");
-  reload_timer_ = nh_.createWallTimer(ros::WallDuration(check_period), [this](const ros::WallTimerEvent&) {
+  reload_timer_ = nh_.createWallTimer(ros::WallDuration(opts_.model_check_period), [this](const ros::WallTimerEvent&) {
     std::string e;
     if (!reloadModel(e)) ROS_WARN_THROTTLE(10.0, "tool_tip_controller: keeping the current model: %s", e.c_str());
   });
-  stream_timer_ = nh_.createTimer(ros::Duration(1.0 / stream_rate), &ToolTipController::onStream, this);
+  stream_timer_ = nh_.createTimer(ros::Duration(1.0 / opts_.stream_rate), &ToolTipController::onStream, this);
 
   diag_.setHardwareID(ros::this_node::getName());
   diag_.add("goals", this, &ToolTipController::diagnoseGoals);
   diag_.add("inputs", this, &ToolTipController::diagnoseInputs);
   diag_.add("model", this, &ToolTipController::diagnoseModel);
   diag_.add("safety", this, &ToolTipController::diagnoseSafety);
-  diag_last_ = ros::WallTime::now();
   diag_timer_ = nh_.createWallTimer(ros::WallDuration(diag_.getPeriod()),
                                     [this](const ros::WallTimerEvent&) { diag_.force_update(); });
 
+  // goals stamped with the experiment's time take part in lock step (tbnpb_common::LockStep::goals)
   server_ = std::make_unique<actionlib::SimpleActionServer<tbnpb_msgs::ReachToolTipAction>>(
-      pnh_, "reach", [this](const tbnpb_msgs::ReachToolTipGoalConstPtr& g) { execute(g); }, false);
+      pnh_, "reach",
+      lock_step_.goals<Goal>(
+          pnh_.resolveName("reach"), [](const Goal& g) { return g.target.header.stamp; },
+          [this](const tbnpb_msgs::ReachToolTipGoalConstPtr& g) { execute(g); }),
+      false);
   server_->start();
-  ROS_INFO("tool_tip_controller: model %s, %zu joints, frame %s, mode %s%s", model_path_.c_str(),
-           model_->joint_names.size(), model_->frame_id.c_str(), mode_.c_str(),
-           geometric_ ? (", tool frame " + tool_frame_).c_str() : "");
+  ROS_INFO("tool_tip_controller: model %s, %zu joints, frame %s, mode %s%s", opts_.model_path.c_str(),
+           model_->joint_names.size(), model_->frame_id.c_str(), opts_.mode.c_str(),
+           geometric_ ? (", tool frame " + opts_.tool_frame).c_str() : "");
 }
 
 void ToolTipController::readLimits() {
   std::string xml;
   if (!nh_.getParam("robot_description", xml)) {
-    if (mode_ == "geometric") throw std::runtime_error("the geometric mode needs robot_description");
+    if (opts_.mode == "geometric") throw std::runtime_error("the geometric mode needs robot_description");
     ROS_WARN("tool_tip_controller: no robot_description: commands are not bounded by joint limits");
     return;
   }
-  if (mode_ == "geometric") {
-    geometric_ = std::make_unique<GeometricModel>(xml, model_->frame_id, tool_frame_, model_->joint_names);
-    for (const auto& [name, position] : fixed_joints_) {
+  if (opts_.mode == "geometric") {
+    geometric_ = std::make_unique<GeometricModel>(xml, model_->frame_id, opts_.tool_frame, model_->joint_names);
+    for (const auto& [name, position] : opts_.geometric_fixed_joints) {
       if (!std::isfinite(position) || !geometric_->setHeldJoint(name, position)) {
         throw std::runtime_error("'~geometric_fixed_joints': " + name + " is not a joint of the chain " +
-                                 model_->frame_id + " -> " + tool_frame_ + " outside u, or its position is not finite");
+                                 model_->frame_id + " -> " + opts_.tool_frame +
+                                 " outside u, or its position is not finite");
       }
     }
-  } else if (!fixed_joints_.empty()) {
+  } else if (!opts_.geometric_fixed_joints.empty()) {
     ROS_WARN("tool_tip_controller: '~geometric_fixed_joints' is ignored outside the geometric mode");
   }
   // the limits from the shared URDF kinematics (continuous joints: unbounded)
@@ -223,7 +142,7 @@ void ToolTipController::readLimits() {
   hard_upper_.resize(n);
   joint_speed_.resize(n);
   continuous_.assign(names.size(), false);
-  const bool soft = joint_limits_ == "soft";
+  const bool soft = opts_.joint_limits == "soft";
   for (size_t j = 0; j < names.size(); ++j) {
     const int k = tree.jointIndex(names[j]);
     if (k < 0)
@@ -235,7 +154,7 @@ void ToolTipController::readLimits() {
     lower_[i] = soft ? joint.soft_lower : joint.lower;
     upper_[i] = soft ? joint.soft_upper : joint.upper;
     // no velocity limit in the URDF: the 1 rad/s the controller always kept to
-    joint_speed_[i] = max_joint_speed_fraction_ * (joint.velocity > 0 ? joint.velocity : 1.0);
+    joint_speed_[i] = opts_.max_joint_speed_fraction * (joint.velocity > 0 ? joint.velocity : 1.0);
     continuous_[j] = joint.continuous();
   }
   timing_.joint_speed = joint_speed_;
@@ -249,7 +168,7 @@ void ToolTipController::updateModelRanges() {
     wrap_ = tbnpb::JointWrap(continuous_, mean.head(model_->dimU()));
   }
   try {
-    trust_ = TrustRegion::fromModel(*model_, trust_k_, trust_margin_);
+    trust_ = TrustRegion::fromModel(*model_, opts_.trust_region_k, opts_.trust_region);
   } catch (const std::invalid_argument& e) {
     trust_ = TrustRegion();
     ROS_WARN("tool_tip_controller: no trust region: %s", e.what());
@@ -265,7 +184,7 @@ bool ToolTipController::reloadModel(std::string& error) {
     return false;
   };
   struct stat st {};
-  if (stat(model_path_.c_str(), &st) != 0) return failed("cannot read " + model_path_);
+  if (stat(opts_.model_path.c_str(), &st) != 0) return failed("cannot read " + opts_.model_path);
   const int64_t mtime = int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -275,19 +194,19 @@ bool ToolTipController::reloadModel(std::string& error) {
     }
   }
   try {
-    auto m = std::make_shared<const tbnpb::TbnpbModel>(tbnpb::loadModel(model_path_));
-    if (m->joint_names.empty()) return failed("model " + model_path_ + " has no joint names");
+    auto m = std::make_shared<const tbnpb::TbnpbModel>(tbnpb::loadModel(opts_.model_path));
+    if (m->joint_names.empty()) return failed("model " + opts_.model_path + " has no joint names");
     std::lock_guard<std::mutex> lock(mutex_);
     // The limits, the geometric chain and the commands were set up for the first model's
     // joints and frame: a model of another robot needs a restart.
     if (model_ && (m->joint_names != model_->joint_names || m->frame_id != model_->frame_id)) {
-      const std::string why = "model " + model_path_ + " names other joints or another frame than the loaded one";
+      const std::string why = "model " + opts_.model_path + " names other joints or another frame than the loaded one";
       if (why != reload_error_) ++reload_failures_;
       reload_error_ = error = why;
       return false;
     }
     if (model_) {
-      ROS_INFO_THROTTLE(10.0, "tool_tip_controller: reloaded %s", model_path_.c_str());
+      ROS_INFO_THROTTLE(10.0, "tool_tip_controller: reloaded %s", opts_.model_path.c_str());
       ++reloads_;
     }
     model_ = m;
@@ -301,9 +220,8 @@ bool ToolTipController::reloadModel(std::string& error) {
 }
 
 void ToolTipController::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
-  // acknowledged on return; in lock step, while a goal waits for the arm, by its arrival test
-  tbnpb_common::LockStepAcker::Scope processed(joint_state_ack_, msg->header.stamp);
   std::lock_guard<std::mutex> lock(mutex_);
+  joint_states_.received();
   const auto& names = model_->joint_names;
   VectorD u(static_cast<Eigen::Index>(names.size()));
   // the joints' largest speed, for arrival at rest (-1 when the joint states carry no velocities)
@@ -312,7 +230,7 @@ void ToolTipController::onJointState(const sensor_msgs::JointState::ConstPtr& ms
   for (size_t j = 0; j < names.size(); ++j) {
     const auto it = std::find(msg->name.begin(), msg->name.end(), names[j]);
     if (it == msg->name.end() || msg->position.size() != msg->name.size()) {  // another joint group
-      ++inputs_.joint_states_other;
+      joint_states_.refused(kOtherJoints, "no " + names[j]);
       return;
     }
     const size_t k = static_cast<size_t>(it - msg->name.begin());
@@ -320,25 +238,20 @@ void ToolTipController::onJointState(const sensor_msgs::JointState::ConstPtr& ms
     if (with_velocity) speed = std::max(speed, std::abs(msg->velocity[k]));
   }
   if (!u.allFinite()) {
-    ++inputs_.joint_states_nan;
+    joint_states_.refused(kNaN, "NaN in the joint states");
     ROS_WARN_THROTTLE(5.0, "tool_tip_controller: NaN in the joint states; ignored");
     return;
   }
-  ++inputs_.joint_states;
-  last_joint_state_wall_ = ros::WallTime::now();
+  joint_states_.used();
   // a real PR2 reports its continuous joints unwrapped: u as the model was trained on it
   u_cur_ = wrap_.empty() ? u : wrap_.wrap(u);
   have_u_ = true;
   speed_ = speed;
   joint_state_stamp_ = msg->header.stamp;
-  if (awaiting_arrival_) {
-    arrival_tests_.push_back(msg->header.stamp);
-    processed.handOver();
-  }
-  joint_state_cv_.notify_all();
+  if (awaiting_arrival_) arrival_tests_.push(msg->header.stamp);  // a goal's arrival test takes it on
   if (geometric_) {
     for (const auto& held : geometric_->heldJoints()) {
-      if (fixed_joints_.count(held)) continue;  // held where ~geometric_fixed_joints says
+      if (opts_.geometric_fixed_joints.count(held)) continue;  // held where ~geometric_fixed_joints says
       const auto it = std::find(msg->name.begin(), msg->name.end(), held);
       if (it != msg->name.end())
         geometric_->setHeldJoint(held, msg->position[static_cast<size_t>(it - msg->name.begin())]);
@@ -347,17 +260,17 @@ void ToolTipController::onJointState(const sensor_msgs::JointState::ConstPtr& ms
 }
 
 void ToolTipController::onGraspingState(const tbnpb_msgs::GraspingState::ConstPtr& msg) {
-  tbnpb_common::LockStepAcker::Scope processed(grasping_state_ack_, msg->header.stamp);
   std::lock_guard<std::mutex> lock(mutex_);
+  grasping_states_.received();
   VectorD p = Eigen::Map<const VectorD>(msg->p.data(), static_cast<Eigen::Index>(msg->p.size()));
   if (p.size() != model_->dimP() || !p.allFinite()) {
-    ++inputs_.grasping_states_refused;
+    grasping_states_.refused(
+        kSizeOrNaN, std::to_string(msg->p.size()) + " values, the model takes " + std::to_string(model_->dimP()));
     ROS_WARN_THROTTLE(5.0, "tool_tip_controller: a grasping state with %zu values (the model takes %d); ignored",
                       msg->p.size(), model_->dimP());
     return;
   }
-  ++inputs_.grasping_states;
-  last_grasping_state_wall_ = ros::WallTime::now();
+  grasping_states_.used();
   p_ = p;
   have_p_ = true;
 }
@@ -370,27 +283,27 @@ void ToolTipController::onMotorsHalted(const std_msgs::Bool::ConstPtr& msg) {
   have_motors_halted_ = true;
 }
 
-std::string ToolTipController::inputFaultNow(bool lock_step, bool needs_p, bool motors) {
+std::string ToolTipController::inputFaultNow(bool time_stands, bool needs_p, bool motors) {
   std::lock_guard<std::mutex> lock(mutex_);
   InputState in;
   in.motors_halted = motors && motors_halted_;
   InputLimits limits = input_limits_;
-  // In a lock-step graph (/tbnpb/lock_step) the simulator stands while the nodes work (a goal
-  // stamped or not): a wall-clock age says nothing there.
-  if (lock_step || joint_state_ack_.enabled()) {
+  // In a lock-step graph the simulator stands while the nodes work (a goal stamped or not): a
+  // wall-clock age says nothing there.
+  if (time_stands || lock_step_.enabled()) {
     limits.joint_state_timeout = limits.grasping_state_timeout = 0;
   } else {
-    in.joint_state_age = wallAge(last_joint_state_wall_);
-    in.grasping_state_age = have_p_ ? wallAge(last_grasping_state_wall_) : -1.0;
+    in.joint_state_age = joint_states_.usedAge();
+    in.grasping_state_age = grasping_states_.usedAge();
   }
   return inputFault(in, limits, needs_p);
 }
 
 void ToolTipController::onTarget(const geometry_msgs::PointStamped::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
-  ++inputs_.targets;
+  targets_.received();
   if (!enable_streaming_) {
-    ++inputs_.targets_refused;
+    targets_.refused(kStreamingOff, "streaming is off (~enable_streaming)");
     ROS_WARN_THROTTLE(10.0, "tool_tip_controller: a streamed target ignored: streaming is off (~enable_streaming)");
     return;
   }
@@ -435,40 +348,44 @@ bool ToolTipController::configure(const tbnpb_msgs::ReachToolTipGoal& g, int dim
   return why.empty();
 }
 
+// ---- a goal (the action server's thread) ----
+
 void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal) {
-  Result res;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++goals_.received;
   }
-  // Lock step: an experiment that takes part stamps the target with the time it sent the goal
-  // and passes the goal on; simulated time stands until it is acknowledged: once its command is
-  // out (passed on to the simulator), or with its result when it ends without moving the arm.
-  const ros::Time sent = goal->target.header.stamp;
-  const bool lock_step = goal_ack_.enabled() && !sent.isZero();
-  tbnpb_common::LockStepAcker::Scope goal_ack(goal_ack_, sent);
-  goal_ack.passOn(result_input_);  // a goal that ends without moving the arm: with its result
-  if (!lock_step) goal_ack.handOver();
-  // (the joint states up to its time are in: the simulator sent them, and waited for them to be
-  // processed, before the ground truth the experiment decided on)
-  res.estimated_tip.header.stamp = lock_step ? sent : ros::Time::now();
-  // aborted with `why`, counted under `counter` of the diagnostics
-  auto fail = [&](int code, const std::string& why, uint64_t GoalCounts::*counter) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      ++(goals_.*counter);
-      last_refusal_ = why;
-    }
-    res.success = false;
-    res.error_code = code;
-    res.message = why;
-    ROS_WARN("tool_tip_controller: goal aborted: %s", why.c_str());
-    server_->setAborted(res, why);
-  };
-  const auto& t = goal->target;
-  if (!std::isfinite(t.point.x) || !std::isfinite(t.point.y) || !std::isfinite(t.point.z)) {
-    return fail(Result::INVALID_GOAL, "the target contains NaN or Inf", &GoalCounts::nan_target);
+  GoalRun run;
+  // An experiment in lock step stamps the target with the time it sent the goal; simulated time
+  // stands there until the goal is processed (the joint states up to that time are in: the
+  // simulator sent them, and waited for them to be processed, before the ground truth the
+  // experiment decided on).
+  run.sent = goal->target.header.stamp;
+  run.time_stands = lock_step_.stands(run.sent);
+  Result res;
+  res.estimated_tip.header.stamp = run.time_stands ? run.sent : ros::Time::now();
+  Step refusal = checkGoal(*goal);
+  if (!refusal) refusal = startFrom(*goal, run);
+  if (!refusal) refusal = targetInModelFrame(*goal, run);
+  if (!refusal) refusal = solve(run);
+  if (refusal) return abort(res, *refusal);
+  fillResult(run, res);
+  if (run.plan.r.stop_reason == StopReason::kPreempted) return endPreempted(res);
+  refusal = checkPlan(run);
+  if (refusal) return abort(res, *refusal);
+  if (goal->execute && !executeMotion(run, res)) return;
+  finishGoal(run, goal->execute, res);
+}
+
+ToolTipController::Step ToolTipController::checkGoal(const Goal& goal) {
+  const auto& t = goal.target.point;
+  if (!std::isfinite(t.x) || !std::isfinite(t.y) || !std::isfinite(t.z)) {
+    return Refusal{Result::INVALID_GOAL, "the target contains NaN or Inf", &GoalCounts::nan_target};
   }
+  return std::nullopt;
+}
+
+ToolTipController::Step ToolTipController::startFrom(const Goal& goal, GoalRun& run) {
   // The model file as it is when the goal starts, not as the wall-clock check last saw it: in
   // lock step every sample before the goal's time has been processed (and a weight update
   // written) before the goal was sent, so the run does not depend on when the timer fired.
@@ -476,173 +393,156 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
     std::string e;
     if (!reloadModel(e)) ROS_WARN_THROTTLE(10.0, "tool_tip_controller: keeping the current model: %s", e.c_str());
   }
-  std::shared_ptr<const tbnpb::TbnpbModel> model;
-  std::unique_ptr<GeometricModel> geometric;  // a copy: joint states update the held joints
-  VectorD u_cur, p;
   bool have_u, have_p, tripped;
   int in_a_row;
-  tbnpb::JointWrap wrap;
-  TrustRegion trust;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    model = model_;
-    if (geometric_) geometric = std::make_unique<GeometricModel>(*geometric_);
+    run.model = model_;
+    run.solver = makeSolver();  // (the baseline's chain is copied: joint states update its held joints)
     have_u = have_u_;
     have_p = have_p_;
-    u_cur = u_cur_;
-    if (model) p = have_p_ ? p_ : VectorD::Zero(model->dimP());
-    wrap = wrap_;
-    trust = trust_;
+    run.u_cur = u_cur_;
+    if (run.model) run.p = have_p_ ? p_ : VectorD::Zero(run.model->dimP());
+    run.wrap = wrap_;
     tripped = failures_.tripped();
     in_a_row = failures_.consecutive();
   }
-  if (!have_u) return fail(Result::INVALID_GOAL, "no joint states of the model's joints yet", &GoalCounts::no_input);
-  if (!have_p && !geometric) {
-    return fail(Result::NO_GRASPING_STATE, "no grasping state yet (is the learning node running?)",
-                &GoalCounts::no_input);
+  if (!have_u) return Refusal{Result::INVALID_GOAL, "no joint states of the model's joints yet", &GoalCounts::no_input};
+  if (!have_p && run.solver->needsGraspingState()) {
+    return Refusal{Result::NO_GRASPING_STATE, "no grasping state yet (is the learning node running?)",
+                   &GoalCounts::no_input};
   }
-  if (!model) return fail(Result::NO_MODEL, "no model", &GoalCounts::no_input);
+  if (!run.model) return Refusal{Result::NO_MODEL, "no model", &GoalCounts::no_input};
   // The safety's refusals before planning: stale inputs (every goal: the plan starts from them);
   // halted motors and too many failures in a row (goals that would move the arm).
-  {
-    const std::string fault = inputFaultNow(lock_step, !geometric, goal->execute);
-    if (!fault.empty()) {
-      const int code = fault.find("joint state") != std::string::npos ? Result::INVALID_GOAL
-                       : fault.find("grasping") != std::string::npos  ? Result::NO_GRASPING_STATE
-                                                                      : Result::EXECUTION_FAILED;
-      return fail(code, "refused: " + fault, &GoalCounts::input_fault);
-    }
+  const std::string fault = inputFaultNow(run.time_stands, run.solver->needsGraspingState(), goal.execute);
+  if (!fault.empty()) {
+    const int code = fault.find("joint state") != std::string::npos ? Result::INVALID_GOAL
+                     : fault.find("grasping") != std::string::npos  ? Result::NO_GRASPING_STATE
+                                                                    : Result::EXECUTION_FAILED;
+    return Refusal{code, "refused: " + fault, &GoalCounts::input_fault};
   }
-  if (goal->execute && tripped) {
-    return fail(Result::EXECUTION_FAILED,
-                "refused: " + std::to_string(in_a_row) +
-                    " executed goals in a row failed (~max_consecutive_failures); call ~reset_failures once the "
-                    "arm is fit to move",
-                &GoalCounts::failures_in_a_row);
+  if (goal.execute && tripped) {
+    return Refusal{Result::EXECUTION_FAILED,
+                   "refused: " + std::to_string(in_a_row) +
+                       " executed goals in a row failed (~max_consecutive_failures); call ~reset_failures once the "
+                       "arm is fit to move",
+                   &GoalCounts::failures_in_a_row};
   }
-  OptimizerConfig cfg;
   std::string why;
-  if (!configure(*goal, model->dimU(), cfg, why)) return fail(Result::INVALID_GOAL, why, &GoalCounts::bad_settings);
-  if (!wrap.empty() && cfg.reference.size() == wrap.size()) cfg.reference = wrap.wrap(cfg.reference);
+  if (!configure(goal, run.model->dimU(), run.config, why)) {
+    return Refusal{Result::INVALID_GOAL, why, &GoalCounts::bad_settings};
+  }
+  if (!run.wrap.empty() && run.config.reference.size() == run.wrap.size()) {
+    run.config.reference = run.wrap.wrap(run.config.reference);
+  }
+  return std::nullopt;
+}
+
+std::unique_ptr<TipSolver> ToolTipController::makeSolver() const {
+  if (geometric_) return std::make_unique<GeometricSolver>(*geometric_, tool_, kTipPathSegments);
+  return std::make_unique<TbnpbSolver>(model_, trust_, kTipPathSegments);
+}
+
+ToolTipController::Step ToolTipController::targetInModelFrame(const Goal& goal, GoalRun& run) {
+  const auto& t = goal.target;
+  const std::string& frame = run.model->frame_id;
   geometry_msgs::PointStamped target;
   try {
-    target = t.header.frame_id.empty() || t.header.frame_id == model->frame_id
-                 ? t
-                 : tf_.transform(t, model->frame_id, ros::Duration(0.5));
+    target = t.header.frame_id.empty() || t.header.frame_id == frame ? t : tf_.transform(t, frame, ros::Duration(0.5));
   } catch (const tf2::TransformException& e) {
-    return fail(
-        Result::TF_ERROR,
-        "cannot transform the target from '" + t.header.frame_id + "' to '" + model->frame_id + "': " + e.what(),
-        &GoalCounts::unknown_frame);
+    return Refusal{Result::TF_ERROR,
+                   "cannot transform the target from '" + t.header.frame_id + "' to '" + frame + "': " + e.what(),
+                   &GoalCounts::unknown_frame};
   }
-  const Eigen::Vector3d x_ref(target.point.x, target.point.y, target.point.z);
-  Workspace workspace;
-  if (!workspaceIn(model->frame_id, !lock_step, workspace, why)) {
-    return fail(Result::TF_ERROR, why, &GoalCounts::unknown_frame);
+  run.x_ref = Eigen::Vector3d(target.point.x, target.point.y, target.point.z);
+  std::string why;
+  // (while simulated time stands, tf gets nothing newer: no wait)
+  if (!workspaceIn(frame, !run.time_stands, run.workspace, why)) {
+    return Refusal{Result::TF_ERROR, why, &GoalCounts::unknown_frame};
   }
-  why = workspace.violation(x_ref, "the target");
-  if (!why.empty()) return fail(Result::INVALID_GOAL, "refused: " + why, &GoalCounts::workspace);
-  ToolTipOptimizer opt(*model);
-  OptimizerResult r;
-  std::string stopped;  // why the solver stopped, for the result's message
-  MatrixD path;         // the estimated tip along the straight joint path
+  why = run.workspace.violation(run.x_ref, "the target");
+  if (!why.empty()) return Refusal{Result::INVALID_GOAL, "refused: " + why, &GoalCounts::workspace};
+  return std::nullopt;
+}
+
+ToolTipController::Step ToolTipController::solve(GoalRun& run) {
+  const std::string& frame = run.model->frame_id;
   try {
-    if (geometric) {
-      // The baseline: a rigid tool on the URDF's kinematics, numerical IK.
-      const IkResult ik = geometric->solve(u_cur, x_ref, tool_);
-      r.u = ik.u;
-      r.tip = ik.tip;
-      r.tip_error = ik.tip_error;
-      r.loss = ik.tip_error;
-      r.iterations = ik.iterations;
-      stopped = "geometric IK";
-      path.resize(3, kTipPathSegments + 1);
-      for (int i = 0; i <= kTipPathSegments; ++i) {
-        path.col(i) = geometric->tip(u_cur + (static_cast<double>(i) / kTipPathSegments) * (r.u - u_cur), tool_);
-      }
-    } else {
-      r = opt.solve(u_cur, p, x_ref, cfg, [&](const IterationReport& it) {
-        tbnpb_msgs::ReachToolTipFeedback fb;
-        fb.iteration = static_cast<uint32_t>(it.iteration);
-        fb.loss = it.loss;
-        fb.estimated_tip.header.frame_id = model->frame_id;
-        fb.estimated_tip.header.stamp = ros::Time::now();
-        fb.estimated_tip.point.x = it.tip[0];
-        fb.estimated_tip.point.y = it.tip[1];
-        fb.estimated_tip.point.z = it.tip[2];
-        server_->publishFeedback(fb);
-        return !server_->isPreemptRequested() && ros::ok();
-      });
-      stopped = stopReasonName(r.stop_reason);
-      path = tipPath(*model, p, u_cur, r.u - u_cur, kTipPathSegments);
-    }
+    run.plan = run.solver->solve(run.u_cur, run.p, run.x_ref, run.config, [&](const IterationReport& it) {
+      tbnpb_msgs::ReachToolTipFeedback fb;
+      fb.iteration = static_cast<uint32_t>(it.iteration);
+      fb.loss = it.loss;
+      fb.estimated_tip.header.frame_id = frame;
+      fb.estimated_tip.header.stamp = ros::Time::now();
+      fb.estimated_tip.point.x = it.tip[0];
+      fb.estimated_tip.point.y = it.tip[1];
+      fb.estimated_tip.point.z = it.tip[2];
+      server_->publishFeedback(fb);
+      return !server_->isPreemptRequested() && ros::ok();
+    });
   } catch (const std::invalid_argument& e) {
-    return fail(Result::INVALID_GOAL, e.what(), &GoalCounts::bad_settings);
+    return Refusal{Result::INVALID_GOAL, e.what(), &GoalCounts::bad_settings};
   }
-  res.joint_names = model->joint_names;
+  return std::nullopt;
+}
+
+void ToolTipController::fillResult(const GoalRun& run, Result& res) const {
+  const OptimizerResult& r = run.plan.r;
+  res.joint_names = run.model->joint_names;
   res.command.assign(r.u.data(), r.u.data() + r.u.size());
-  res.estimated_tip.header.frame_id = model->frame_id;
-  if (!lock_step) res.estimated_tip.header.stamp = ros::Time::now();
+  res.estimated_tip.header.frame_id = run.model->frame_id;
+  if (!run.time_stands) res.estimated_tip.header.stamp = ros::Time::now();
   res.estimated_tip.point.x = r.tip[0];
   res.estimated_tip.point.y = r.tip[1];
   res.estimated_tip.point.z = r.tip[2];
   res.final_loss = r.loss;
   res.tip_error = r.tip_error;
   res.iterations = static_cast<uint32_t>(r.iterations);
-  if (!geometric && r.stop_reason == StopReason::kPreempted) {
-    res.success = false;
-    res.error_code = Result::PREEMPTED;
-    res.message = "preempted after " + std::to_string(r.iterations) + " iterations";
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      ++goals_.preempted;
-    }
-    server_->setPreempted(res, res.message);
-    return;
+}
+
+ToolTipController::Step ToolTipController::checkPlan(const GoalRun& run) const {
+  // The plan's safety (the result keeps the plan): trusted by its solver (the network only near its
+  // training postures), the estimated tip and its path within the workspace.
+  std::string why = run.solver->untrusted(run.plan.r.u, run.model->joint_names);
+  if (!why.empty()) {
+    return Refusal{Result::UNREACHABLE, "refused: the plan leaves the trust region: " + why, &GoalCounts::trust_region};
   }
-  // The plan's safety (the result keeps the plan): within the model's trust region (the network is
-  // only trusted near its training postures), the estimated tip and its path within the workspace.
-  if (!geometric) {
-    why = trust.violation(r.u, model->joint_names);
-    if (!why.empty())
-      return fail(Result::UNREACHABLE, "refused: the plan leaves the trust region: " + why, &GoalCounts::trust_region);
-  }
-  why = workspace.violation(r.tip, "the planned tip");
-  for (Eigen::Index i = 1; why.empty() && i < path.cols(); ++i) {
-    why = workspace.violation(path.col(i), "the planned tip's path");
-  }
-  if (!why.empty()) return fail(Result::UNREACHABLE, "refused: " + why, &GoalCounts::workspace);
-  const bool reached = r.tip_error <= goal_tolerance_;
-  ros::Time arrived;  // lock step: the joint state that decided the arrival, acknowledged below
-  Timing timing;
-  if (goal->execute) {
-    timing = trajectoryTiming(r.u - u_cur, pathLength(path), timing_);
-    if (lock_step) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      awaiting_arrival_ = true;  // from here on the joint states are the arrival test's
-    }
-    send(model->joint_names, r.u, timing.duration, lock_step ? sent : ros::Time());
-    if (lock_step) goal_ack_.ack(sent, {"command"});  // the result goes with the arrival's joint state
-    goal_ack.handOver();
-    const bool ok = waitArrival(r.u, res, arrived);
-    if (lock_step) res.estimated_tip.header.stamp = arrived;
-    if (!ok) {
-      if (lock_step) joint_state_ack_.ack(arrived, {result_input_});
-      return;
-    }
+  why = planOutside(run.workspace, run.plan);
+  if (!why.empty()) return Refusal{Result::UNREACHABLE, "refused: " + why, &GoalCounts::workspace};
+  return std::nullopt;
+}
+
+bool ToolTipController::executeMotion(GoalRun& run, Result& res) {
+  const VectorD& u = run.plan.r.u;
+  run.timing = trajectoryTiming(u - run.u_cur, pathLength(run.plan.path), timing_);
+  if (run.time_stands) {
     std::lock_guard<std::mutex> lock(mutex_);
-    failures_.success();
+    awaiting_arrival_ = true;  // from here on the joint states are the arrival test's
   }
+  send(run.model->joint_names, u, run.timing.duration, run.time_stands ? run.sent : ros::Time());
+  ros::Time arrived;  // while simulated time stands: the joint state that decided the arrival
+  const bool ok = waitArrival(u, res, arrived);
+  if (run.time_stands) res.estimated_tip.header.stamp = arrived;
+  if (!ok) return false;
+  std::lock_guard<std::mutex> lock(mutex_);
+  failures_.success();
+  return true;
+}
+
+void ToolTipController::finishGoal(const GoalRun& run, bool executed, Result& res) {
+  const OptimizerResult& r = run.plan.r;
+  const bool reached = r.tip_error <= opts_.goal_tolerance;
   res.success = reached;
   res.error_code = reached ? Result::SUCCESS : Result::UNREACHABLE;
   char msg[240];
-  char executed[96] = "";
-  if (goal->execute) {
-    std::snprintf(executed, sizeof(executed), ", executed in %.2f s (%s; the tip's estimated path %.0f mm)",
-                  timing.duration, timing.limited_by, 1e3 * timing.tip_travel);
+  char motion[96] = "";
+  if (executed) {
+    std::snprintf(motion, sizeof(motion), ", executed in %.2f s (%s; the tip's estimated path %.0f mm)",
+                  run.timing.duration, run.timing.limited_by, 1e3 * run.timing.tip_travel);
   }
   std::snprintf(msg, sizeof(msg), "%s: estimated tip error %.1f mm after %d iterations (%s)%s",
-                reached ? "reached" : "best effort", 1e3 * r.tip_error, r.iterations, stopped.c_str(), executed);
+                reached ? "reached" : "best effort", 1e3 * r.tip_error, r.iterations, run.plan.stopped.c_str(), motion);
   res.message = msg;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -653,26 +553,49 @@ void ToolTipController::execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal
   } else {
     server_->setAborted(res, res.message);
   }
-  if (lock_step && goal->execute) joint_state_ack_.ack(arrived, {result_input_});
+}
+
+void ToolTipController::abort(Result& res, const Refusal& refusal) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++(goals_.*refusal.counter);
+    last_refusal_ = refusal.why;
+  }
+  res.success = false;
+  res.error_code = refusal.code;
+  res.message = refusal.why;
+  ROS_WARN("tool_tip_controller: goal aborted: %s", refusal.why.c_str());
+  server_->setAborted(res, refusal.why);
+}
+
+void ToolTipController::endPreempted(Result& res) {
+  res.success = false;
+  res.error_code = Result::PREEMPTED;
+  res.message = "preempted after " + std::to_string(res.iterations) + " iterations";
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++goals_.preempted;
+  }
+  server_->setPreempted(res, res.message);
 }
 
 bool ToolTipController::workspaceIn(const std::string& frame, bool wait, Workspace& w, std::string& why) {
   w = workspace_;
   w.keep_out.clear();
-  if (keep_out_frame_.empty()) return true;
+  if (opts_.keep_out_frame.empty()) return true;
   try {
     geometry_msgs::TransformStamped tf;
     try {
-      tf = tf_.lookupTransform(frame, keep_out_frame_, ros::Time(0));
+      tf = tf_.lookupTransform(frame, opts_.keep_out_frame, ros::Time(0));
     } catch (const tf2::TransformException&) {
       if (!wait) throw;  // (lock step: simulated time may stand while the node waits)
-      tf = tf_.lookupTransform(frame, keep_out_frame_, ros::Time(0), ros::Duration(0.5));
+      tf = tf_.lookupTransform(frame, opts_.keep_out_frame, ros::Time(0), ros::Duration(0.5));
     }
     const auto& o = tf.transform.translation;
-    w.keep_out.push_back({keep_out_frame_, Eigen::Vector3d(o.x, o.y, o.z), keep_out_radius_});
+    w.keep_out.push_back({opts_.keep_out_frame, Eigen::Vector3d(o.x, o.y, o.z), opts_.keep_out_radius});
     return true;
   } catch (const tf2::TransformException& e) {
-    why = "cannot place the keep-out about '" + keep_out_frame_ + "' in '" + frame + "' (set ~keep_out_frame to " +
+    why = "cannot place the keep-out about '" + opts_.keep_out_frame + "' in '" + frame + "' (set ~keep_out_frame to " +
           "a frame of the robot, or empty for none): " + e.what();
     return false;
   }
@@ -704,26 +627,26 @@ void ToolTipController::hold(const std::string& why, bool posture_known, const r
       trajectory_msgs::JointTrajectoryPoint pt;
       pt.positions.assign(u_cur_.data(), u_cur_.data() + u_cur_.size());
       pt.velocities.assign(static_cast<size_t>(u_cur_.size()), 0.0);
-      pt.time_from_start = ros::Duration(hold_duration_);
+      pt.time_from_start = ros::Duration(opts_.hold_duration);
       traj.points.push_back(pt);
     }
     traj.header.stamp = stamp;
     ++holds_;
     last_hold_ = why;
   }
-  command_pub_.publish(traj);
+  command_pub_.plain().publish(traj);  // (not passed on: the simulator does not wait for it)
   ROS_WARN("tool_tip_controller: holding the arm where it is (%s)", why.c_str());
 }
 
 bool ToolTipController::waitArrival(const VectorD& u, Result& res, ros::Time& at) {
-  bool lock_step;
+  bool by_joint_states;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    lock_step = awaiting_arrival_;
+    by_joint_states = awaiting_arrival_;
   }
-  if (lock_step) return waitArrivalInLockStep(u, res, at);
+  if (by_joint_states) return waitArrivalByJointStates(u, res, at);
   at = ros::Time::now();
-  const ros::Time deadline = ros::Time::now() + ros::Duration(last_duration_ + arrival_timeout_);
+  const ros::Time deadline = ros::Time::now() + ros::Duration(last_duration_ + opts_.arrival_timeout);
   ros::Rate rate(50);
   std::string fault;
   while (ros::ok() && ros::Time::now() < deadline) {
@@ -749,9 +672,10 @@ bool ToolTipController::waitArrival(const VectorD& u, Result& res, ros::Time& at
   }
   res.success = false;
   res.error_code = Result::EXECUTION_FAILED;
-  res.message = fault.empty() ? "the arm did not reach the command within " +
-                                    std::to_string(last_duration_ + arrival_timeout_) + " s; holding it where it is"
-                              : "stopped while moving: " + fault + "; holding the arm";
+  res.message = fault.empty()
+                    ? "the arm did not reach the command within " +
+                          std::to_string(last_duration_ + opts_.arrival_timeout) + " s; holding it where it is"
+                    : "stopped while moving: " + fault + "; holding the arm";
   hold(fault.empty() ? "arrival timeout" : fault, fault.find("joint state") == std::string::npos);
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -768,47 +692,48 @@ bool ToolTipController::arrivedAt(const ros::Time& now, const VectorD& u) const 
   // the trajectory's time is over, every joint is within arrival_tolerance of the command (the
   // shortest angle on continuous joints) and, where the joint states give velocities, the arm is
   // at rest (slower than rest_velocity on every joint; 0 turns that test off)
-  const bool at_rest = rest_velocity_ <= 0 || speed_ < 0 || speed_ < rest_velocity_;
+  const bool at_rest = opts_.rest_velocity <= 0 || speed_ < 0 || speed_ < opts_.rest_velocity;
   return have_u_ && now >= last_sent_ + ros::Duration(last_duration_) &&
-         wrap_.difference(u_cur_, u).cwiseAbs().maxCoeff() < arrival_tolerance_ && at_rest;
+         wrap_.difference(u_cur_, u).cwiseAbs().maxCoeff() < opts_.arrival_tolerance && at_rest;
 }
 
-bool ToolTipController::waitArrivalInLockStep(const VectorD& u, Result& res, ros::Time& at) {
-  // waitArrival's test on each joint state, timed by their stamps; each is acknowledged once
-  // tested, but the one that decides, which simulated time waits on until the result is out
-  const ros::Time deadline = last_sent_ + ros::Duration(last_duration_ + arrival_timeout_);
+bool ToolTipController::waitArrivalByJointStates(const VectorD& u, Result& res, ros::Time& at) {
+  // waitArrival's test on each joint state, timed by their stamps (simulated time stands while
+  // the goal waits); the goal goes on with the one that decides
+  const ros::Time deadline = last_sent_ + ros::Duration(last_duration_ + opts_.arrival_timeout);
   enum class Outcome { kArrived, kPreempted, kTimedOut, kHalted, kStopped } outcome = Outcome::kStopped;
-  {
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (ros::ok()) {
-      // (a wall-clock bound, so that a preemption or a halt is seen while the simulator stands)
-      if (!joint_state_cv_.wait_for(lock, std::chrono::milliseconds(200), [&] { return !arrival_tests_.empty(); })) {
-        if (!server_->isPreemptRequested() && !motors_halted_) continue;
-        at = joint_state_stamp_;
-        outcome = motors_halted_ ? Outcome::kHalted : Outcome::kPreempted;
-        break;
-      }
-      at = arrival_tests_.front();
-      arrival_tests_.pop_front();
-      if (server_->isPreemptRequested()) {
-        outcome = Outcome::kPreempted;
-      } else if (motors_halted_) {
-        outcome = Outcome::kHalted;
-      } else if (arrivedAt(at, u)) {
-        outcome = Outcome::kArrived;
-      } else if (at > deadline) {
-        outcome = Outcome::kTimedOut;
-      } else {
-        lock.unlock();
-        joint_state_ack_.ack(at);
-        lock.lock();
-        continue;
-      }
+  std::unique_lock<std::mutex> lock(mutex_, std::defer_lock);
+  while (ros::ok()) {
+    if (lock.owns_lock()) lock.unlock();
+    ros::Time next;
+    // (a wall-clock bound, so that a preemption or a halt is seen while the simulator stands)
+    const bool tested = arrival_tests_.take(next, std::chrono::milliseconds(200));
+    lock.lock();
+    if (!tested) {
+      if (!server_->isPreemptRequested() && !motors_halted_) continue;
+      at = joint_state_stamp_;
+      arrival_tests_.takeAgain(at);  // the outcome goes with the last joint state
+      outcome = motors_halted_ ? Outcome::kHalted : Outcome::kPreempted;
       break;
     }
+    at = next;
+    if (server_->isPreemptRequested()) {
+      outcome = Outcome::kPreempted;
+    } else if (motors_halted_) {
+      outcome = Outcome::kHalted;
+    } else if (arrivedAt(at, u)) {
+      outcome = Outcome::kArrived;
+    } else if (at > deadline) {
+      outcome = Outcome::kTimedOut;
+    } else {
+      continue;
+    }
+    break;
+  }
+  {
+    if (!lock.owns_lock()) lock.lock();
     awaiting_arrival_ = false;
-    for (const ros::Time& t : arrival_tests_) joint_state_ack_.ack(t);  // none while the simulator waits for `at`
-    arrival_tests_.clear();
+    arrival_tests_.clear();  // (none while the simulator waits for `at`)
     switch (outcome) {
       case Outcome::kArrived:
         return true;
@@ -826,11 +751,12 @@ bool ToolTipController::waitArrivalInLockStep(const VectorD& u, Result& res, ros
       case Outcome::kStopped:
         ++goals_.execution_failed;
         failures_.failure();
-        res.message = "the arm did not reach the command within " + std::to_string(last_duration_ + arrival_timeout_) +
-                      " s; holding it where it is";
+        res.message = "the arm did not reach the command within " +
+                      std::to_string(last_duration_ + opts_.arrival_timeout) + " s; holding it where it is";
         last_refusal_ = res.message;
         break;
     }
+    lock.unlock();
   }
   // stamped with the deciding joint state's time (in lock step the simulator counts commands by stamp)
   hold(outcome == Outcome::kPreempted ? "preempted" : res.message, true, at);
@@ -854,7 +780,7 @@ void ToolTipController::onStream(const ros::TimerEvent&) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!enable_streaming_ || !have_stream_target_ || !have_u_ || !have_p_ || server_->isActive()) return;
     // a target no longer streamed is dropped: it must not pull the arm back after a goal
-    if ((ros::Time::now() - stream_target_received_).toSec() > target_timeout_) return;
+    if ((ros::Time::now() - stream_target_received_).toSec() > opts_.target_timeout) return;
     if (failures_.tripped()) {
       ROS_WARN_THROTTLE(10.0,
                         "tool_tip_controller: streamed target not tracked: %d executed goals in a row failed "
@@ -884,21 +810,15 @@ void ToolTipController::onStream(const ros::TimerEvent&) {
     c.lower = lower_;
     c.upper = upper_;
     if (c.lower.size() != model->dimU()) c.lower = c.upper = VectorD();
-    const OptimizerResult r = ToolTipOptimizer(*model).solve(u_cur, p, x_ref, c);
-    why = trust.violation(r.u, model->joint_names);
+    const TbnpbSolver solver(model, trust, kTipPathSegments);  // (streaming plans with the network in both modes)
+    const TipPlan plan = solver.solve(u_cur, p, x_ref, c, nullptr);
+    why = solver.untrusted(plan.r.u, model->joint_names);
     if (!why.empty()) throw std::runtime_error("the plan leaves the trust region: " + why);
-    const MatrixD path = tipPath(*model, p, u_cur, r.u - u_cur, kTipPathSegments);
-    why = workspace.violation(r.tip, "the planned tip");
-    for (Eigen::Index i = 1; why.empty() && i < path.cols(); ++i) {
-      why = workspace.violation(path.col(i), "the planned tip's path");
-    }
+    why = planOutside(workspace, plan);
     if (!why.empty()) throw std::runtime_error(why);
-    send(model->joint_names, r.u, trajectoryTiming(r.u - u_cur, pathLength(path), timing_).duration);
+    send(model->joint_names, plan.r.u, trajectoryTiming(plan.r.u - u_cur, pathLength(plan.path), timing_).duration);
   } catch (const std::exception& e) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      ++inputs_.targets_refused;
-    }
+    targets_.refused(kNotTracked, e.what());
     ROS_WARN_THROTTLE(5.0, "tool_tip_controller: streaming target ignored: %s", e.what());
   }
 }
@@ -938,41 +858,42 @@ void ToolTipController::diagnoseGoals(diagnostic_updater::DiagnosticStatusWrappe
 
 void ToolTipController::diagnoseInputs(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const ros::WallTime now = ros::WallTime::now();
-  const double period = std::max(1e-3, (now - diag_last_).toSec());
-  const double js_rate = static_cast<double>(inputs_.joint_states - inputs_reported_.joint_states) / period;
-  const double js_age = wallAge(last_joint_state_wall_), gs_age = wallAge(last_grasping_state_wall_);
-  const uint64_t nan = inputs_.joint_states_nan - inputs_reported_.joint_states_nan;
-  const uint64_t refused_gs = inputs_.grasping_states_refused - inputs_reported_.grasping_states_refused;
-  const uint64_t refused_targets = inputs_.targets_refused - inputs_reported_.targets_refused;
+  const tbnpb_common::InputStats::Window js = joint_states_.window(), gs = grasping_states_.window(),
+                                         targets = targets_.window();
+  const auto total = [](const tbnpb_common::InputStats::Window& w, const char* reason) {
+    const auto it = w.refused_by_reason.find(reason);
+    return it == w.refused_by_reason.end() ? uint64_t{0} : it->second;
+  };
+  const uint64_t nan_total = total(js, kNaN);
+  const uint64_t nan = nan_total - joint_states_nan_reported_;
+  joint_states_nan_reported_ = nan_total;
+  // (rates and ages of the joint and grasping states count the ones used)
   if (!have_u_) {
     stat.summaryf(DiagnosticStatus::ERROR, "no joint states with the model's %zu joints yet",
                   model_ ? model_->joint_names.size() : size_t{0});
-  } else if (js_age > stale_after_) {
-    stat.summaryf(DiagnosticStatus::ERROR, "stale: the last joint state is %.2f s old", js_age);
+  } else if (js.used_age > opts_.diagnostic_stale_after) {
+    stat.summaryf(DiagnosticStatus::ERROR, "stale: the last joint state is %.2f s old", js.used_age);
   } else if (!have_p_ && !geometric_) {
     stat.summary(DiagnosticStatus::WARN, "no grasping state yet (is the learning node running?)");
-  } else if (nan + refused_gs + refused_targets > 0) {
+  } else if (nan + gs.refused + targets.refused > 0) {
     stat.summaryf(DiagnosticStatus::WARN,
                   "refused since the last report: %llu joint states with NaN, %llu grasping states of the wrong size "
                   "or with NaN, %llu streaming targets",
-                  static_cast<unsigned long long>(nan), static_cast<unsigned long long>(refused_gs),
-                  static_cast<unsigned long long>(refused_targets));
+                  static_cast<unsigned long long>(nan), static_cast<unsigned long long>(gs.refused),
+                  static_cast<unsigned long long>(targets.refused));
   } else {
-    stat.summaryf(DiagnosticStatus::OK, "joint states at %.0f Hz", js_rate);
+    stat.summaryf(DiagnosticStatus::OK, "joint states at %.0f Hz", js.used_rate);
   }
-  stat.add("joint states rate [Hz, wall clock]", js_rate);
-  stat.add("joint state age [s]", js_age);
-  stat.add("joint states used", inputs_.joint_states);
-  stat.add("joint states without the model's joints", inputs_.joint_states_other);
-  stat.add("joint states refused (NaN)", inputs_.joint_states_nan);
-  stat.add("grasping state age [s]", gs_age);
-  stat.add("grasping states used", inputs_.grasping_states);
-  stat.add("grasping states refused (size, NaN)", inputs_.grasping_states_refused);
-  stat.add("streaming targets received", inputs_.targets);
-  stat.add("streaming targets refused", inputs_.targets_refused);
-  inputs_reported_ = inputs_;
-  diag_last_ = now;
+  stat.add("joint states rate [Hz, wall clock]", js.used_rate);
+  stat.add("joint state age [s]", js.used_age);
+  stat.add("joint states used", js.total_used);
+  stat.add("joint states without the model's joints", total(js, kOtherJoints));
+  stat.add("joint states refused (NaN)", nan_total);
+  stat.add("grasping state age [s]", gs.used_age);
+  stat.add("grasping states used", gs.total_used);
+  stat.add("grasping states refused (size, NaN)", gs.total_refused);
+  stat.add("streaming targets received", targets.total_received);
+  stat.add("streaming targets refused", targets.total_refused);
 }
 
 void ToolTipController::diagnoseSafety(diagnostic_updater::DiagnosticStatusWrapper& stat) {
@@ -988,10 +909,11 @@ void ToolTipController::diagnoseSafety(diagnostic_updater::DiagnosticStatusWrapp
     stat.summaryf(DiagnosticStatus::WARN, "the arm was held %llu times since the last report (last: %s)",
                   static_cast<unsigned long long>(holds_ - holds_reported_), last_hold_.c_str());
   } else {
-    stat.summaryf(DiagnosticStatus::OK, "%s limits; %d of %d failures in a row; streaming %s", joint_limits_.c_str(),
-                  failures_.consecutive(), failures_.max(), enable_streaming_ ? "on" : "off");
+    stat.summaryf(DiagnosticStatus::OK, "%s limits; %d of %d failures in a row; streaming %s",
+                  opts_.joint_limits.c_str(), failures_.consecutive(), failures_.max(),
+                  enable_streaming_ ? "on" : "off");
   }
-  stat.add("joint limits", joint_limits_);
+  stat.add("joint limits", opts_.joint_limits);
   stat.add("motors halted", motors_halted_);
   stat.add("motors_halted received", have_motors_halted_);
   stat.add("failures in a row", failures_.consecutive());
@@ -1002,14 +924,16 @@ void ToolTipController::diagnoseSafety(diagnostic_updater::DiagnosticStatusWrapp
   stat.add("joint state timeout [s]", input_limits_.joint_state_timeout);
   stat.add("grasping state timeout [s]", input_limits_.grasping_state_timeout);
   stat.add("max tip speed [m/s]", timing_.tip_speed);
-  stat.add("max joint speed fraction", max_joint_speed_fraction_);
+  stat.add("max joint speed fraction", opts_.max_joint_speed_fraction);
   char box[160];
   std::snprintf(box, sizeof(box), "(%.3f, %.3f, %.3f) .. (%.3f, %.3f, %.3f)", workspace_.min[0], workspace_.min[1],
                 workspace_.min[2], workspace_.max[0], workspace_.max[1], workspace_.max[2]);
   stat.add("workspace [m]", box);
-  stat.add("keep-out", keep_out_frame_.empty() ? std::string("none")
-                                               : keep_out_frame_ + ", radius " + std::to_string(keep_out_radius_));
-  stat.add("trust region", "mean +- " + std::to_string(trust_k_) + " std + " + std::to_string(trust_margin_) + " rad");
+  stat.add("keep-out", opts_.keep_out_frame.empty()
+                           ? std::string("none")
+                           : opts_.keep_out_frame + ", radius " + std::to_string(opts_.keep_out_radius));
+  stat.add("trust region",
+           "mean +- " + std::to_string(opts_.trust_region_k) + " std + " + std::to_string(opts_.trust_region) + " rad");
   holds_reported_ = holds_;
 }
 
@@ -1017,18 +941,18 @@ void ToolTipController::diagnoseModel(diagnostic_updater::DiagnosticStatusWrappe
   std::lock_guard<std::mutex> lock(mutex_);
   const double age = model_ ? fileAge(model_mtime_ns_) : -1.0;
   if (!model_) {
-    stat.summaryf(DiagnosticStatus::ERROR, "no model loaded from %s", model_path_.c_str());
+    stat.summaryf(DiagnosticStatus::ERROR, "no model loaded from %s", opts_.model_path.c_str());
   } else if (!reload_error_.empty()) {
     stat.summaryf(DiagnosticStatus::WARN, "keeping the loaded model: %s", reload_error_.c_str());
   } else {
-    stat.summaryf(DiagnosticStatus::OK, "%s loaded, the file is %.0f s old", model_path_.c_str(), age);
+    stat.summaryf(DiagnosticStatus::OK, "%s loaded, the file is %.0f s old", opts_.model_path.c_str(), age);
   }
-  stat.add("path", model_path_);
+  stat.add("path", opts_.model_path);
   stat.add("file age [s]", age);
   stat.add("dim(u)", model_ ? model_->dimU() : 0);
   stat.add("dim(p)", model_ ? model_->dimP() : 0);
   stat.add("frame", model_ ? model_->frame_id : std::string());
-  stat.add("mode", mode_);
+  stat.add("mode", opts_.mode);
   stat.add("reloads", reloads_);
   stat.add("reload failures", reload_failures_);
   stat.add("last reload error", reload_error_);

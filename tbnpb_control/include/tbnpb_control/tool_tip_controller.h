@@ -20,7 +20,13 @@
 // ~mode geometric solves with the geometric baseline instead: a rigid tool of ~geometric_l_tool /
 // ~geometric_phi_tool / ~geometric_psi_tool in ~tool_frame (r_gripper_tool_frame) on the URDF's
 // chain from the model frame; joints of that chain that are not in u follow their measured
-// position (the PR2's torso) unless ~geometric_fixed_joints (name: position) holds them.
+// position (the PR2's torso) unless ~geometric_fixed_joints (name: position) holds them. The
+// solver is a TipSolver (tbnpb_control/tip_solver.h) chosen once by ~mode.
+// Parameters: ControllerOptions (tbnpb_control/controller_options.h), read and validated once.
+// Lock step (tbnpb_common/lock_step.h): the joint states, the grasping state and the goals come
+// through the layer's subscriptions and goal wrapper, the command goes out through a
+// PassOnPublisher, and while a goal waits for the arm in lock step its joint states are handed
+// to its arrival test (HandOff); the logic below makes no acknowledgement itself.
 #pragma once
 
 #include <actionlib/server/simple_action_server.h>
@@ -31,24 +37,26 @@
 #include <std_msgs/Bool.h>
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
+#include <tbnpb_common/input_stats.h>
 #include <tbnpb_common/lock_step.h>
 #include <tbnpb_msgs/GraspingState.h>
 #include <tbnpb_msgs/ReachToolTipAction.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
-#include <condition_variable>
 #include <cstdint>
-#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "tbnpb_control/controller_options.h"
 #include "tbnpb_control/geometric_model.h"
 #include "tbnpb_control/optimizer.h"
 #include "tbnpb_control/safety.h"
+#include "tbnpb_control/tip_solver.h"
 #include "tbnpb_core/model.h"
 #include "tbnpb_core/tip_pairing.h"
 
@@ -63,6 +71,57 @@ class ToolTipController {
 
  private:
   using Result = tbnpb_msgs::ReachToolTipResult;
+  using Goal = tbnpb_msgs::ReachToolTipGoal;
+
+  // ---- diagnostics' goal counters (guarded by mutex_) ----
+  struct GoalCounts {
+    uint64_t received = 0, succeeded = 0, nan_target = 0, bad_settings = 0, unknown_frame = 0, no_input = 0,
+             unreachable = 0, preempted = 0, execution_failed = 0;
+    // the safety's: stale inputs or halted motors (before or during the move), too many failures in
+    // a row, a target or plan outside the workspace, a plan outside the trust region
+    uint64_t input_fault = 0, failures_in_a_row = 0, workspace = 0, trust_region = 0;
+    uint64_t refused() const {
+      return nan_target + bad_settings + unknown_frame + no_input + input_fault + failures_in_a_row + workspace +
+             trust_region;
+    }
+  };
+
+  // ---- a goal, step by step (execute) ----
+  // Why a goal ends unsuccessfully: the result's code and message, and the counter it goes under.
+  struct Refusal {
+    int code;
+    std::string why;
+    uint64_t GoalCounts::*counter;
+  };
+  using Step = std::optional<Refusal>;  // empty: go on
+  // What a goal works with, taken when it starts (the callbacks go on changing the node's state).
+  struct GoalRun {
+    ros::Time sent;            // the goal's time: its target's stamp
+    bool time_stands = false;  // simulated time stands at `sent` until the goal is processed (lock step)
+    std::shared_ptr<const tbnpb::TbnpbModel> model;
+    std::unique_ptr<TipSolver> solver;
+    VectorD u_cur, p;
+    tbnpb::JointWrap wrap;
+    OptimizerConfig config;
+    Eigen::Vector3d x_ref;
+    Workspace workspace;  // with the keep-out placed
+    TipPlan plan;
+    Timing timing;
+  };
+
+  void execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal);
+  Step checkGoal(const Goal& goal);                         // a finite target
+  Step startFrom(const Goal& goal, GoalRun& run);           // the model and state now; inputs, safety, settings
+  Step targetInModelFrame(const Goal& goal, GoalRun& run);  // through tf; the target in the workspace
+  Step solve(GoalRun& run);                                 // the solver, with feedback and preemption
+  Step checkPlan(const GoalRun& run) const;                 // trusted, and in the workspace
+  bool executeMotion(GoalRun& run, Result& res);            // send, wait for the arm; false: ended (res set)
+  void fillResult(const GoalRun& run, Result& res) const;
+  void finishGoal(const GoalRun& run, bool executed, Result& res);  // reached, or best effort
+  void abort(Result& res, const Refusal& refusal);
+  void endPreempted(Result& res);
+  // The solver ~mode chose, over the loaded model (caller holds mutex_).
+  std::unique_ptr<TipSolver> makeSolver() const;
 
   // Joint limits of the model's joints from the URDF on robot_description (continuous joints
   // unbounded; the soft limits where the URDF has them with ~joint_limits soft), their velocity
@@ -80,12 +139,14 @@ class ToolTipController {
   void onTarget(const geometry_msgs::PointStamped::ConstPtr& msg);
   void onMotorsHalted(const std_msgs::Bool::ConstPtr& msg);
   // Empty when the inputs let the arm move (fresh joint states, and p with needs_p, the motors not
-  // halted with `motors`); else why not. In lock step (the goal's, or the graph's: /tbnpb/lock_step)
-  // the wall-clock ages are not checked (the simulator stands while the nodes work).
-  std::string inputFaultNow(bool lock_step, bool needs_p, bool motors);
+  // halted with `motors`); else why not. While simulated time stands (`time_stands`: the goal's;
+  // or a lock-step graph) the wall-clock ages are not checked (the simulator stands while the
+  // nodes work).
+  std::string inputFaultNow(bool time_stands, bool needs_p, bool motors);
   // Sends the hold: the current posture as a one-point trajectory ending at rest in
   // ~hold_duration (an empty trajectory, a PR2 controller's stop, unless posture_known), so that
-  // the arm stops where it is; `why` is logged and counted. `stamp`: the trajectory's.
+  // the arm stops where it is; `why` is logged and counted. `stamp`: the trajectory's. (Not
+  // passed on in lock step: the simulator does not wait for it.)
   void hold(const std::string& why, bool posture_known, const ros::Time& stamp = ros::Time());
   // The workspace in `frame`: the box, and the keep-out sphere about ~keep_out_frame's origin
   // through tf (waiting up to 0.5 s with `wait`); false and why when that frame is not known.
@@ -93,20 +154,16 @@ class ToolTipController {
   // The goal's optimiser settings, checked against the model's dim(u); false and why when they
   // are invalid.
   bool configure(const tbnpb_msgs::ReachToolTipGoal& g, int dim_u, OptimizerConfig& c, std::string& why) const;
-  void execute(const tbnpb_msgs::ReachToolTipGoalConstPtr& goal);
   // `stamp`: the trajectory's (zero: start now; a goal's time in lock step).
-  // The trajectory's timing comes from timing(); its last point ends at rest (velocities 0).
+  // The trajectory's timing comes from trajectoryTiming(); its last point ends at rest (velocities 0).
   void send(const std::vector<std::string>& names, const VectorD& u, double duration,
             const ros::Time& stamp = ros::Time());
-  // The duration of a move from `from` to `u` with p (the estimated tip's path sampled along the
-  // straight joint path; in the geometric mode the model's estimate too, as a bound on speed).
-  Timing timing(const tbnpb::TbnpbModel& model, const VectorD& from, const VectorD& u, const VectorD& p) const;
   // Waits for the arm to reach u; false when it did not (the goal is then aborted or preempted
-  // with the reason in res, and the hold sent). In lock step the test runs on each joint state and `at` is the
-  // stamp of the one that decided it, not yet acknowledged (the caller acknowledges it, passing
-  // on the result); otherwise it polls at 50 Hz and `at` is the time it decided.
+  // with the reason in res, and the hold sent). While simulated time stands the test runs on each
+  // joint state (handed over by onJointState) and `at` is the stamp of the one that decided it;
+  // otherwise it polls at 50 Hz and `at` is the time it decided.
   bool waitArrival(const VectorD& u, Result& res, ros::Time& at);
-  bool waitArrivalInLockStep(const VectorD& u, Result& res, ros::Time& at);
+  bool waitArrivalByJointStates(const VectorD& u, Result& res, ros::Time& at);
   // The arm has arrived at u by `now` (caller holds mutex_).
   bool arrivedAt(const ros::Time& now, const VectorD& u) const;
   // Streaming: the latest ~target is tracked at ~stream_rate while no goal is active.
@@ -120,82 +177,60 @@ class ToolTipController {
   void diagnoseSafety(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   ros::NodeHandle nh_, pnh_;
+  const ControllerOptions opts_;  // the parameters, validated in the constructor
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;
   diagnostic_updater::Updater diag_;  // hardware id: the node's name
-  std::string model_path_;
-  int64_t model_mtime_ns_ = 0;  // of the loaded file [ns]
+  tbnpb_common::LockStep lock_step_;  // /tbnpb/lock_step
+  int64_t model_mtime_ns_ = 0;        // of the loaded file [ns]
   std::shared_ptr<const tbnpb::TbnpbModel> model_;
   OptimizerConfig defaults_;
   VectorD lower_, upper_;  // what the optimiser plans within: soft or hard limits (~joint_limits)
   VectorD hard_lower_, hard_upper_;
-  std::string joint_limits_ = "soft";
   std::vector<bool> continuous_;  // per joint of u, from the URDF
   VectorD joint_speed_;           // [rad/s] the URDF's velocity limits x ~max_joint_speed_fraction
   TimingLimits timing_;
-  double max_joint_speed_fraction_ = 0.5;
-  double hold_duration_ = 0.25;  // [s] of the hold's one point
   static constexpr int kTipPathSegments = 8;
   tbnpb::JointWrap wrap_;  // the continuous joints about the model's training mean (guarded by mutex_)
-  double trust_k_ = 2.0, trust_margin_ = 0.1;
-  TrustRegion trust_;  // the loaded model's (guarded by mutex_)
-  Workspace workspace_;
-  std::string keep_out_frame_;
-  double keep_out_radius_ = 0.25;
+  TrustRegion trust_;      // the loaded model's (guarded by mutex_)
+  Workspace workspace_;    // the box (~workspace_min, ~workspace_max)
   InputLimits input_limits_;
   bool motors_halted_ = false, have_motors_halted_ = false;
   FailureGuard failures_;
   bool enable_streaming_ = false;
-  double trajectory_duration_ = 2.0, goal_tolerance_ = 0.03, arrival_tolerance_ = 0.01, arrival_timeout_ = 5.0;
-  double rest_velocity_ = 0.02;  // [rad/s]
-  double target_timeout_ = 1.0;  // [s] a streamed target older than this is no longer tracked
-  double speed_ = -1;            // the model joints' largest speed [rad/s]; -1 when not known
-  ros::Time last_sent_;          // when the last trajectory went out
+  double speed_ = -1;    // the model joints' largest speed [rad/s]; -1 when not known
+  ros::Time last_sent_;  // when the last trajectory went out
   double last_duration_ = 2.0;
   std::mutex mutex_;  // guards everything the callbacks, the timers and execute() share
   VectorD u_cur_, p_;
   bool have_u_ = false, have_p_ = false, have_stream_target_ = false;
   geometry_msgs::PointStamped stream_target_;
   ros::Time stream_target_received_;
-  std::string mode_ = "tbnpb", tool_frame_ = "r_gripper_tool_frame";
   RigidTool tool_;
-  std::map<std::string, double> fixed_joints_;  // ~geometric_fixed_joints
   std::unique_ptr<GeometricModel> geometric_;
-  ros::Publisher command_pub_;
+  tbnpb_common::PassOnPublisher command_pub_;  // "command": passed on with the goal that sends it
   ros::Subscriber js_sub_, state_sub_, target_sub_, halted_sub_;
   ros::ServiceServer streaming_srv_, reset_srv_;
-  // Lock-step simulation (/tbnpb/lock_step): the joint states, the grasping state, and the goals
-  // an experiment passes on (input "<action>/goal"; the result is passed on as "<action>/result").
-  tbnpb_common::LockStepAcker joint_state_ack_, grasping_state_ack_, goal_ack_;
-  std::string result_input_;
-  std::condition_variable joint_state_cv_;
   ros::Time joint_state_stamp_;          // of the last joint state of the model's joints
-  bool awaiting_arrival_ = false;        // lock step: the joint states go to waitArrivalInLockStep
-  std::deque<ros::Time> arrival_tests_;  // the joint states it has yet to test and acknowledge
+  bool awaiting_arrival_ = false;        // the joint states go to waitArrivalByJointStates
+  tbnpb_common::HandOff arrival_tests_;  // the joint states it has yet to test
   ros::WallTimer reload_timer_, diag_timer_;
   ros::Timer stream_timer_;
   std::unique_ptr<actionlib::SimpleActionServer<tbnpb_msgs::ReachToolTipAction>> server_;
 
-  // ---- diagnostics' counters (guarded by mutex_) ----
-  double stale_after_ = 1.0;  // ~diagnostic_stale_after [s, wall clock]
-  struct GoalCounts {
-    uint64_t received = 0, succeeded = 0, nan_target = 0, bad_settings = 0, unknown_frame = 0, no_input = 0,
-             unreachable = 0, preempted = 0, execution_failed = 0;
-    // the safety's: stale inputs or halted motors (before or during the move), too many failures in
-    // a row, a target or plan outside the workspace, a plan outside the trust region
-    uint64_t input_fault = 0, failures_in_a_row = 0, workspace = 0, trust_region = 0;
-    uint64_t refused() const {
-      return nan_target + bad_settings + unknown_frame + no_input + input_fault + failures_in_a_row + workspace +
-             trust_region;
-    }
-  } goals_, goals_reported_;
+  // ---- diagnostics' counters ----
+  GoalCounts goals_, goals_reported_;  // guarded by mutex_
   std::string last_refusal_;
-  struct InputCounts {
-    uint64_t joint_states = 0, joint_states_other = 0, joint_states_nan = 0, grasping_states = 0,
-             grasping_states_refused = 0, targets = 0, targets_refused = 0;
-  } inputs_, inputs_reported_;
-  ros::WallTime last_joint_state_wall_, last_grasping_state_wall_;  // of arrival (zero: never)
-  ros::WallTime diag_last_;
+  // what comes in (InputStats: thread-safe; the rates and ages over the used ones)
+  tbnpb_common::InputStats joint_states_{"joint state", {kNaN, kOtherJoints}};
+  tbnpb_common::InputStats grasping_states_{"grasping state", {kSizeOrNaN}};
+  tbnpb_common::InputStats targets_{"streaming target", {kStreamingOff, kNotTracked}};
+  static constexpr const char* kNaN = "NaN";
+  static constexpr const char* kOtherJoints = "without the model's joints";
+  static constexpr const char* kSizeOrNaN = "size or NaN";
+  static constexpr const char* kStreamingOff = "streaming off";
+  static constexpr const char* kNotTracked = "not tracked";
+  uint64_t joint_states_nan_reported_ = 0;
   uint64_t reload_failures_ = 0, reloads_ = 0;
   uint64_t holds_ = 0, holds_reported_ = 0;  // holds sent
   std::string last_hold_;                    // why the last one
