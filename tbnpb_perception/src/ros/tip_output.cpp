@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbnpb_common/lock_step.h>
 #include <tf2/exceptions.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
@@ -32,13 +33,8 @@ std::unique_ptr<TipOutput> TipOutput::fromParams(const ros::NodeHandle& pnh, con
     surface_offset = 0.0;
   }
   auto out = std::make_unique<TipOutput>(target_frame, tf_timeout, surface_offset);
-  bool lock_step = false;
-  pnh.param("/tbnpb/lock_step", lock_step, false);
-  if (lock_step) {
-    double wall = 1.0;
-    pnh.param("lock_step_tf_timeout", wall, 1.0);
-    out->waitInWallTime(wall);
-  }
+  // simulated time stands until the frame is processed: tf is waited for on the wall clock
+  if (tbnpb_common::LockStep::enabledIn(pnh)) out->waitInWallTime(pnh.param("lock_step_tf_timeout", 1.0));
   return out;
 }
 
@@ -53,15 +49,6 @@ void TipOutput::transform(const geometry_msgs::PointStamped& in, geometry_msgs::
     ros::WallDuration(0.0005).sleep();
   }
   *out = buffer_->transform(in, target_frame_, ros::Duration(0));  // throws with the reason if it never came
-}
-
-bool TipOutput::publish(const std_msgs::Header& cloud_header, const TipResult& result, const ros::Publisher& tip_pub,
-                        const ros::Publisher& marker_pub, const std::string& ns, std::string* why) {
-  geometry_msgs::PointStamped tip;
-  if (!toTarget(cloud_header, result, &tip, why)) return false;
-  tip_pub.publish(tip);
-  if (marker_pub.getNumSubscribers() > 0) marker_pub.publish(tipMarker(tip, result, ns));
-  return true;
 }
 
 bool TipOutput::toTarget(const std_msgs::Header& cloud_header, const TipResult& result,

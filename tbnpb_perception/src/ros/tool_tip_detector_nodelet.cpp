@@ -32,17 +32,20 @@ class ToolTipDetectorNodelet : public LazyNodelet {
     NodeletLazy::onInit();
     diag_ = std::make_unique<InputDiagnostics>(*nh_, *pnh_, getName(), "tip");
     output_ = TipOutput::fromParams(*pnh_, getName());
-    pub_ = advertise<geometry_msgs::PointStamped>(*pnh_, "output", 1);
+    lock_step_ = tbnpb_common::LockStep(*nh_, getName());
+    // the tip goes to the learning node: in lock step passed on with the frame that gave it
+    pub_ = tbnpb_common::PassOnPublisher(advertise<geometry_msgs::PointStamped>(*pnh_, "output", 1), "tip");
     marker_pub_ = advertise<visualization_msgs::Marker>(*pnh_, "marker", 1);
     num_pub_ = advertise<std_msgs::Int32>(*pnh_, "cluster_num", 1);
-    cloud_ack_ = tbnpb_common::LockStepAcker(*nh_, "cloud", getName());
     server_ = std::make_shared<dynamic_reconfigure::Server<ToolTipDetectorConfig>>(*pnh_);
     server_->setCallback([this](ToolTipDetectorConfig& c, std::uint32_t) { configure(c); });
     onInitPostProcess();
   }
 
   void subscribe() override {
-    sub_ = pnh_->subscribe("input", 1, &ToolTipDetectorNodelet::callback, this, ros::TransportHints().tcpNoDelay());
+    // each frame acknowledged as "cloud" when the callback returns (in lock step)
+    sub_ = lock_step_.subscribe(*pnh_, "input", 1, "cloud", &ToolTipDetectorNodelet::callback, this,
+                                ros::TransportHints().tcpNoDelay());
     diag_->setSubscribed(true);
   }
   void unsubscribe() override {
@@ -66,8 +69,6 @@ class ToolTipDetectorNodelet : public LazyNodelet {
   }
 
   void callback(const sensor_msgs::PointCloud2::ConstPtr& msg) {
-    // lock step: the frame is acknowledged on every way out, with the tip when one went out
-    tbnpb_common::LockStepAcker::Scope processed(cloud_ack_, msg->header.stamp);
     diag_->received();
     TipResult result;
     {
@@ -116,7 +117,6 @@ class ToolTipDetectorNodelet : public LazyNodelet {
       return;
     }
     diag_->published();
-    processed.passOn("tip");
     if (num_pub_.getNumSubscribers() > 0) publishNum(result);
   }
 
@@ -131,9 +131,10 @@ class ToolTipDetectorNodelet : public LazyNodelet {
   ToolTipDetector detector_;
   std::string invalid_;
   std::unique_ptr<TipOutput> output_;
-  ros::Publisher pub_, marker_pub_, num_pub_;
+  tbnpb_common::PassOnPublisher pub_;
+  ros::Publisher marker_pub_, num_pub_;
   ros::Subscriber sub_;
-  tbnpb_common::LockStepAcker cloud_ack_;  // lock-step simulation (/tbnpb/lock_step)
+  tbnpb_common::LockStep lock_step_;  // /tbnpb/lock_step
   std::shared_ptr<dynamic_reconfigure::Server<ToolTipDetectorConfig>> server_;
 };
 

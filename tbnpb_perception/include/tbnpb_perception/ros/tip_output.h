@@ -33,9 +33,10 @@ class TipOutput {
   bool toTarget(const std_msgs::Header& cloud_header, const TipResult& result, geometry_msgs::PointStamped* out,
                 std::string* why);
 
-  /// toTarget, then publish the tip on tip_pub and, when someone listens, its marker (namespace ns) on marker_pub.
-  /// False, with why, when nothing was published.
-  bool publish(const std_msgs::Header& cloud_header, const TipResult& result, const ros::Publisher& tip_pub,
+  /// toTarget, then publish the tip on tip_pub (a ros::Publisher, or a tbnpb_common::PassOnPublisher) and, when
+  /// someone listens, its marker (namespace ns) on marker_pub. False, with why, when nothing was published.
+  template <class TipPublisher>
+  bool publish(const std_msgs::Header& cloud_header, const TipResult& result, const TipPublisher& tip_pub,
                const ros::Publisher& marker_pub, const std::string& ns, std::string* why);
 
   const std::string& targetFrame() const { return target_frame_; }
@@ -59,5 +60,15 @@ class TipOutput {
 /// A sphere at the tip, as wide as the cluster's largest extent (at least 1 cm), shown for one second.
 visualization_msgs::Marker tipMarker(const geometry_msgs::PointStamped& tip, const TipResult& result,
                                      const std::string& ns);
+
+template <class TipPublisher>
+bool TipOutput::publish(const std_msgs::Header& cloud_header, const TipResult& result, const TipPublisher& tip_pub,
+                        const ros::Publisher& marker_pub, const std::string& ns, std::string* why) {
+  geometry_msgs::PointStamped tip;
+  if (!toTarget(cloud_header, result, &tip, why)) return false;
+  tip_pub.publish(tip);
+  if (marker_pub.getNumSubscribers() > 0) marker_pub.publish(tipMarker(tip, result, ns));
+  return true;
+}
 
 }  // namespace tbnpb_perception
