@@ -187,14 +187,13 @@ TEST(LockStep, AHandOffDecidedWithoutANewMessageGoesOnWithTheLastAgain) {
   auto execute = ls.goals<Goal>("/c/reach", goalStamp, [&](const GoalPtr&) {
     ros::Time at;
     EXPECT_FALSE(arrivals.take(at, milliseconds(10)));  // none came (the simulator stands)
-    arrivals.takeAgain(ros::Time(3.5));                  // preempted: with the last joint state
+    arrivals.takeAgain(ros::Time(3.5));                 // preempted: with the last joint state
     arrivals.clear();
   });
   auto g = boost::make_shared<Goal>();
   g->sent = 4.0;
   execute(g);
-  EXPECT_EQ(rec.acks(),
-            (std::vector<Ack>{{"/c/reach/goal", 4.0, {}}, {"joint_states", 3.5, {"/c/reach/result"}}}));
+  EXPECT_EQ(rec.acks(), (std::vector<Ack>{{"/c/reach/goal", 4.0, {}}, {"joint_states", 3.5, {"/c/reach/result"}}}));
 }
 
 TEST(LockStep, AHandOffOutsideAScopeAcknowledgesWhatItTookAtTheNextTake) {
@@ -234,3 +233,8 @@ TEST(LockStepAcker, TheOlderWayStillWorks) {
 
 }  // namespace
 }  // namespace tbnpb_common
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

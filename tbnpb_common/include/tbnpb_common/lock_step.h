@@ -60,9 +60,9 @@
 #include <utility>
 #include <vector>
 
+#include <ros/ros.h>
 #include <boost/function.hpp>
 #include <boost/shared_ptr.hpp>
-#include <ros/ros.h>
 
 #include "tbnpb_msgs/LockStepAck.h"
 
