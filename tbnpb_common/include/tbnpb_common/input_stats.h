@@ -29,6 +29,10 @@ class InputStats {
     double rate = 0;                                 // [Hz] received in the window
     double age = -1;                                 // [s] since the last one; -1: none yet
     std::string last_refusal;                        // "reason: why" of the last refusal, ever
+    // (for a node that reports them by keys of its own)
+    double period = 0;                          // [s] the window's length (at least 1 ms): rate = received / period
+    std::string last_why;                       // the why alone of the last refusal, ever
+    std::map<std::string, uint64_t> by_reason;  // refusals since the start, by reason
   };
 
   // `noun`: what is counted ("arm command"); `reasons`: the refusal reasons, each reported from
@@ -50,6 +54,7 @@ class InputStats {
     ++refused_;
     ++by_reason_[reason];
     last_refusal_ = reason + ": " + why;
+    last_why_ = why;
   }
 
   // Closes the window: what came since the last call.
@@ -61,9 +66,12 @@ class InputStats {
     w.refused = refused_ - reported_refused_;
     w.total_received = received_;
     w.total_refused = refused_;
-    w.rate = static_cast<double>(w.received) / std::max(1e-3, seconds(now - window_start_));
+    w.period = std::max(1e-3, seconds(now - window_start_));
+    w.rate = static_cast<double>(w.received) / w.period;
     w.age = received_ > 0 ? seconds(now - last_) : -1;
     w.last_refusal = last_refusal_;
+    w.last_why = last_why_;
+    w.by_reason = by_reason_;
     reported_received_ = received_;
     reported_refused_ = refused_;
     window_start_ = now;
@@ -101,7 +109,7 @@ class InputStats {
   mutable std::mutex mutex_;
   uint64_t received_ = 0, refused_ = 0, reported_received_ = 0, reported_refused_ = 0;
   std::map<std::string, uint64_t> by_reason_;
-  std::string last_refusal_;
+  std::string last_refusal_, last_why_;
   Clock::time_point last_, window_start_;
 };
 
