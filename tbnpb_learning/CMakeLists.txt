@@ -4,7 +4,7 @@ project(tbnpb_learning)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-set(ROS_DEPS roscpp rosbag actionlib dynamic_reconfigure tf2 tf2_msgs tf2_ros tf2_geometry_msgs geometry_msgs
+set(ROS_DEPS roscpp rosbag dynamic_reconfigure tf2 tf2_msgs tf2_ros tf2_geometry_msgs geometry_msgs
              sensor_msgs trajectory_msgs visualization_msgs std_srvs diagnostic_updater tbnpb_msgs tbnpb_common tbnpb_core)
 find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -26,8 +26,10 @@ catkin_package(
   LIBRARIES tbnpb_learning_ros
   CATKIN_DEPENDS ${ROS_DEPS})
 
-# The ROS side: bag I/O, plots, the learning node and the command-line tools.
-add_library(tbnpb_learning_ros src/bag_io.cpp src/plot.cpp src/learning_node.cpp)
+# The ROS side: bag I/O, plots, the learning node and its parts, and the command-line tools.
+add_library(tbnpb_learning_ros src/bag_io.cpp src/plot.cpp src/learning_node.cpp src/learning_options.cpp
+                               src/online_update.cpp src/estimation_services.cpp src/learning_outputs.cpp
+                               src/tip_markers.cpp src/learning_diagnostics.cpp)
 target_include_directories(tbnpb_learning_ros PUBLIC include)
 target_include_directories(tbnpb_learning_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(tbnpb_learning_ros ${catkin_LIBRARIES} ${OpenCV_LIBS})
@@ -96,6 +98,11 @@ install(FILES bench/torch_reference.py DESTINATION ${CATKIN_PACKAGE_SHARE_DESTIN
 catkin_install_python(PROGRAMS scripts/bench DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
+  # The node's parameters, checked without a master.
+  catkin_add_gtest(tbnpb_learning_options_test test/learning_options_test.cpp)
+  target_link_libraries(tbnpb_learning_options_test tbnpb_learning_ros)
+  target_compile_options(tbnpb_learning_options_test PRIVATE ${TBNPB_CORE_FLAGS})
+
   # The replay's core: the node's rules on recorded inputs, its files (no ROS).
   catkin_add_gtest(tbnpb_learning_replay_test test/replay_test.cpp)
   target_link_libraries(tbnpb_learning_replay_test tbnpb_replay)

@@ -12,7 +12,6 @@
   <depend>tbnpb_core</depend>
   <depend>roscpp</depend>
   <depend>rosbag</depend>
-  <depend>actionlib</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>tf2</depend>  <!-- replay: tf2::BufferCore over the bag's transforms -->
   <depend>tf2_msgs</depend>

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The learning node's services, online updater, train action and error handling."""
+"""The learning node's services, online updater and error handling."""
 import csv
 import math
 import os
@@ -8,7 +8,6 @@ import threading
 import unittest
 import zlib
 
-import actionlib
 import numpy as np
 import rospy
 import rostest
@@ -17,8 +16,7 @@ from geometry_msgs.msg import PointStamped
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from tbnpb_common.goal_client import GoalClient
-from tbnpb_msgs.msg import GraspingState, ToolTipSample, TrainAction, TrainGoal
+from tbnpb_msgs.msg import GraspingState, ToolTipSample
 from tbnpb_msgs.srv import EstimateToolTip, GetModelInfo, SetParametricBias, UpdateGraspingState
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -448,47 +446,6 @@ class LearningNode(unittest.TestCase):
         self.assertIn('model_path: %s\n' % os.path.join(self.data, 'small.tbnpb'), text)
         # written to 17 digits: read back exactly
         self.assertEqual(state_file_p(self.state_path), pb_of(self.model, 'l700_phi30'), text)
-
-    def test_8_train_action(self):
-        client = GoalClient(NS + 'train', TrainAction)
-        self.assertTrue(client.wait_for_server(TIMEOUT))
-        out = os.path.join(self.data, 'retrained.tbnpb')
-        feedback = []
-        goal = TrainGoal(dataset_paths=[os.path.join(self.data, 'kinematic.bag')], output_path=out, epochs=4,
-                         batch_size=100, learning_rate=1e-3, seed=2,
-                         fine_tune_from=os.path.join(self.data, 'small.tbnpb'))
-        g = client.send(goal, feedback_cb=feedback.append)
-        # estimates keep being answered while training runs
-        self.assertTrue(self.estimate(u=self.samples[0][1], p=[]).success)
-        self.assertTrue(g.wait(60.0), 'training did not finish')
-        res = g.result
-        self.assertEqual(g.status, actionlib.GoalStatus.SUCCEEDED, g.text)
-        self.assertTrue(res.success, res.message)
-        self.assertTrue(os.path.exists(out))
-        self.assertEqual(len(res.labels), 9)
-        self.assertEqual(len(res.pb_table), 18)
-        self.assertGreater(len(feedback), 0)
-        self.assertEqual(feedback[-1].epochs, 4)
-        # the file written is the model the result describes
-        retrained = read_model(out)
-        self.assertEqual(retrained['labels'], list(res.labels))
-        self.assertEqual(retrained['pb_table'], list(res.pb_table))
-        self.assertEqual(retrained['metadata'].get('fine_tuned_from'), os.path.join(self.data, 'small.tbnpb'))
-        # written elsewhere than ~model_path: the node still answers with the model it loaded
-        u = self.samples[0][1]
-        est = self.estimate(u=u, p=[])
-        self.assertLess(np.abs(np.array([est.tip.x, est.tip.y, est.tip.z]) - predict(self.model, u, est.p)[0]).max(),
-                        TIP_TOLERANCE)
-        # bad goals abort with a reason
-        g = client.call(TrainGoal(dataset_paths=['/nonexistent.csv'], output_path=out), TIMEOUT)
-        self.assertFalse(g.timed_out)
-        self.assertEqual(g.status, actionlib.GoalStatus.ABORTED)
-        self.assertIn('nonexistent', g.text)
-        g = client.call(TrainGoal(dataset_paths=[], output_path=out), TIMEOUT)
-        self.assertFalse(g.timed_out)
-        self.assertEqual(g.status, actionlib.GoalStatus.ABORTED)
-        # the node is still serving
-        self.assertTrue(self.estimate(u=self.samples[0][1], p=[]).success)
 
 
 if __name__ == '__main__':
