@@ -13,7 +13,7 @@ add_message_files(FILES GraspingState.msg GraspRequest.msg GraspState.msg LockSt
 add_service_files(FILES
   ApplyDisturbance.srv EstimateToolTip.srv GetModelInfo.srv JointToMuscle.srv
   MoveAndSettle.srv SetGraspState.srv SetParametricBias.srv UpdateGraspingState.srv)
-add_action_files(FILES ReachToolTip.action Train.action)
+add_action_files(FILES ReachToolTip.action)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
 
 # LCM types (package tbnpb_lcm): C++ headers into the devel include space (already on every

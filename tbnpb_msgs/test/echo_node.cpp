@@ -14,7 +14,6 @@
 #include <tbnpb_msgs/SetGraspState.h>
 #include <tbnpb_msgs/SetParametricBias.h>
 #include <tbnpb_msgs/ToolTipSample.h>
-#include <tbnpb_msgs/TrainAction.h>
 #include <tbnpb_msgs/UpdateGraspingState.h>
 
 #include <memory>
@@ -134,36 +133,8 @@ int main(int argc, char** argv) {
                                               nh.advertiseService("apply_disturbance", disturb),
                                               nh.advertiseService("joint_to_muscle", jointToMuscle)};
 
-  using TrainServer = actionlib::SimpleActionServer<tbnpb_msgs::TrainAction>;
   using ReachServer = actionlib::SimpleActionServer<tbnpb_msgs::ReachToolTipAction>;
-  std::unique_ptr<TrainServer> train;
   std::unique_ptr<ReachServer> reach;
-  train = std::make_unique<TrainServer>(
-      nh, "train",
-      [&train](const tbnpb_msgs::TrainGoalConstPtr& goal) {
-        tbnpb_msgs::TrainFeedback fb;
-        fb.epoch = 1;
-        fb.epochs = goal->epochs;
-        fb.loss = goal->learning_rate;
-        fb.validation_loss = goal->batch_size;
-        fb.eta = goal->seed;
-        // A client's feedback subscription may connect a little after the goal arrives:
-        // publish a few times, as a real trainer would per epoch.
-        for (int i = 0; i < 10; ++i) {
-          train->publishFeedback(fb);
-          ros::Duration(0.02).sleep();
-        }
-        tbnpb_msgs::TrainResult res;
-        res.success = true;
-        res.message = goal->fine_tune_from;
-        res.final_loss = goal->learning_rate;
-        res.dim_p = static_cast<uint32_t>(goal->dataset_paths.size());
-        res.labels = goal->dataset_paths;
-        res.pb_table = {goal->learning_rate, -goal->learning_rate};
-        res.model_path = goal->output_path;
-        train->setSucceeded(res, "echo");
-      },
-      false);
   reach = std::make_unique<ReachServer>(
       nh, "reach",
       [&reach](const tbnpb_msgs::ReachToolTipGoalConstPtr& goal) {
@@ -196,7 +167,6 @@ int main(int argc, char** argv) {
         reach->setSucceeded(res);
       },
       false);
-  train->start();
   reach->start();
   ROS_INFO("tbnpb_msgs echo node ready");
   ros::spin();

@@ -10,7 +10,7 @@ from geometry_msgs.msg import Point, PointStamped, Vector3
 
 from tbnpb_common.goal_client import GoalClient
 from tbnpb_msgs.msg import (GraspingState, GraspRequest, GraspState, ReachToolTipAction, ReachToolTipGoal,
-                            ReachToolTipResult, ToolTipSample, TrainAction, TrainGoal)
+                            ReachToolTipResult, ToolTipSample)
 from tbnpb_msgs.srv import (ApplyDisturbance, EstimateToolTip, GetModelInfo, JointToMuscle,
                             SetGraspState, SetParametricBias, UpdateGraspingState)
 
@@ -152,24 +152,6 @@ class RoundTrip(unittest.TestCase):
         bad = srv(joint_names=['elbow'], joint_angles=[])
         self.assertFalse(bad.success)
         self.assertEqual(len(bad.muscle_names), 0)
-
-    def test_train_action(self):
-        client = GoalClient('echo/train', TrainAction)
-        self.assertTrue(client.wait_for_server(TIMEOUT), 'no echo/train server')
-        feedback = []
-        goal = TrainGoal(dataset_paths=['a.csv', 'b.bag'], output_path='/tmp/m.tbnpb', epochs=600, batch_size=300,
-                         learning_rate=1e-3, seed=7, fine_tune_from='sim.tbnpb')
-        g = client.call(goal, TIMEOUT, feedback_cb=feedback.append)
-        self.assertFalse(g.timed_out, 'no train result')
-        res = g.result
-        self.assertEqual(g.status, actionlib.GoalStatus.SUCCEEDED)
-        self.assertTrue(res.success)
-        self.assertEqual(res.message, 'sim.tbnpb')
-        self.assertEqual(list(res.labels), ['a.csv', 'b.bag'])
-        self.assertEqual(list(res.pb_table), [1e-3, -1e-3])
-        self.assertEqual((res.dim_p, res.model_path, res.final_loss), (2, '/tmp/m.tbnpb', 1e-3))
-        self.assertTrue(arrives(feedback), 'no train feedback')
-        self.assertEqual((feedback[0].epoch, feedback[0].epochs, feedback[0].loss, feedback[0].eta), (1, 600, 1e-3, 7))
 
     def test_reach_action(self):
         client = GoalClient('echo/reach', ReachToolTipAction)

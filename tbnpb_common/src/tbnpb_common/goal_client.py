@@ -1,4 +1,4 @@
-"""A client for tbnpb's actions (ReachToolTip, Train) that never loses a result.
+"""A client for tbnpb's actions (ReachToolTip) that never loses a result.
 
 actionlib's SimpleActionClient, as packaged on Debian 12, drops the transitions of a goal that
 arrive before its send_goal returns ("Got a transition callback on a goal handle that we're not
