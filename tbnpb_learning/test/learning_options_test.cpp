@@ -202,3 +202,8 @@ TEST(LearningOptions, DoesNotFitTheModel) {
 
 }  // namespace
 }  // namespace tbnpb
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
