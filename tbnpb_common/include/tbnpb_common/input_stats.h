@@ -34,7 +34,10 @@ class InputStats {
     uint64_t used = 0, total_used = 0;                  // in the window, since the start
     double used_rate = 0;                               // [Hz] used in the window
     double used_age = -1;                               // [s] since the last one used; -1: none yet
-    std::map<std::string, uint64_t> refused_by_reason;  // since the start, every reason named
+    // (for a node that reports them by keys of its own)
+    double period = 0;                          // [s] the window's length (at least 1 ms): rate = received / period
+    std::string last_why;                       // the why alone of the last refusal, ever
+    std::map<std::string, uint64_t> by_reason;  // refusals since the start, by reason (every reason named)
   };
 
   // `noun`: what is counted ("arm command"); `reasons`: the refusal reasons, each reported from
@@ -56,6 +59,7 @@ class InputStats {
     ++refused_;
     ++by_reason_[reason];
     last_refusal_ = reason + ": " + why;
+    last_why_ = why;
   }
 
   // One input received() counted was used (taken, not refused): for a node whose rate and age of
@@ -81,15 +85,17 @@ class InputStats {
     w.refused = refused_ - reported_refused_;
     w.total_received = received_;
     w.total_refused = refused_;
-    w.rate = static_cast<double>(w.received) / std::max(1e-3, seconds(now - window_start_));
+    w.period = std::max(1e-3, seconds(now - window_start_));
+    w.rate = static_cast<double>(w.received) / w.period;
     w.age = received_ > 0 ? seconds(now - last_) : -1;
     w.last_refusal = last_refusal_;
     w.used = used_ - reported_used_;
     w.total_used = used_;
-    w.used_rate = static_cast<double>(w.used) / std::max(1e-3, seconds(now - window_start_));
+    w.used_rate = static_cast<double>(w.used) / w.period;
     w.used_age = used_ > 0 ? seconds(now - last_used_) : -1;
-    w.refused_by_reason = by_reason_;
     reported_used_ = used_;
+    w.last_why = last_why_;
+    w.by_reason = by_reason_;
     reported_received_ = received_;
     reported_refused_ = refused_;
     window_start_ = now;
@@ -119,12 +125,6 @@ class InputStats {
   }
 
   const std::string& noun() const { return noun_; }
-  // The refusals for `reason` since the start (0 for a reason never given).
-  uint64_t refusedFor(const std::string& reason) const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = by_reason_.find(reason);
-    return it == by_reason_.end() ? 0 : it->second;
-  }
 
  private:
   static double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
@@ -134,7 +134,7 @@ class InputStats {
   uint64_t received_ = 0, refused_ = 0, reported_received_ = 0, reported_refused_ = 0;
   uint64_t used_ = 0, reported_used_ = 0;
   std::map<std::string, uint64_t> by_reason_;
-  std::string last_refusal_;
+  std::string last_refusal_, last_why_;
   Clock::time_point last_, window_start_, last_used_;
 };
 
