@@ -94,9 +94,10 @@ int main(int argc, char** argv) {
   // The forward kinematics of one step: every link's pose at the arm's current joint positions.
   std::vector<double> fk_us;
   size_t links = 0;
+  const JointPositions q = sim.positions();
   for (int run = 0; run < 5; ++run) {
     const auto a = Clock::now();
-    for (int i = 0; i < 2000; ++i) links += model.forwardKinematics(sim.positions()).size();
+    for (int i = 0; i < 2000; ++i) links += model.forwardKinematics(q).size();
     fk_us.push_back(1e6 * std::chrono::duration<double>(Clock::now() - a).count() / 2000);
   }
   std::sort(fk_us.begin(), fk_us.end());

@@ -334,6 +334,12 @@ bool MusashiSim::commandJoints(const std::vector<std::string>& joints, const std
   return true;
 }
 
+bool MusashiSim::moveJoints(const std::vector<std::string>& joints, const std::vector<double>& angles,
+                            double /*move_time*/, std::string& why, bool* clamped) {
+  if (clamped) *clamped = false;
+  return commandJoints(joints, angles, why);
+}
+
 bool MusashiSim::setGrasp(const GraspState& g, std::string& why) {
   if (!duster_) {
     why = "the arm holds no tool";
@@ -459,10 +465,16 @@ void MusashiSim::step() {
   t_ += dt;
 }
 
-bool MusashiSim::settled(double rate) const {
+bool MusashiSim::settled(const RestTolerance& tolerance) const {
   for (dJointID h : hinges_)
-    if (std::abs(dJointGetHingeAngleRate(h)) > rate) return false;
+    if (std::abs(dJointGetHingeAngleRate(h)) > tolerance.velocity) return false;
   return ((wire_ - target_).cwiseAbs().maxCoeff() < 1e-6);
+}
+
+JointPositions MusashiSim::positions() const {
+  JointPositions q;
+  for (size_t j = 0; j < hinges_.size(); ++j) q[kin_->joints()[j].name] = dJointGetHingeAngle(hinges_[j]);
+  return q;
 }
 
 Eigen::VectorXd MusashiSim::jointAngles() const {
@@ -498,6 +510,8 @@ Eigen::Vector3d MusashiSim::tipInModelFrame() const {
   const Eigen::Vector3d tip = duster_ ? duster_->tip() : linkPose(params_.tool_frame).translation();
   return linkPose(params_.model_frame).inverse() * tip;
 }
+
+std::vector<Capsule> MusashiSim::toolShapes() const { return duster_ ? duster_->shapes() : std::vector<Capsule>{}; }
 
 GraspState MusashiSim::grasp() const {
   if (!duster_) return grasp_;

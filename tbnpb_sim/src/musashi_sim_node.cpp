@@ -500,8 +500,8 @@ class MusashiSimNode {
       }
       // Answer once the push is over (the run loop steps it), with the grasp it left.
       if (res.success && waitUntil(
-                             mutex_, [this] { return pushOver(*sim_->duster(), paused_); },
-                             pushWaitTimeout(req.duration, rtf_), [] { return ros::ok(); }) == WaitOutcome::kTimedOut) {
+                             mutex_, [this] { return pushOver(*sim_, paused_); }, pushWaitTimeout(req.duration, rtf_),
+                             [] { return ros::ok(); }) == WaitOutcome::kTimedOut) {
         sim_stats_.pushTimedOut();
         ROS_WARN(
             "musashi_sim: the push of %.2f s is not over after %.1f s of wall time%s; answering with the grasp now",

@@ -216,13 +216,18 @@ Eigen::Isometry3d Pr2Sim::linkPose(const std::string& link) const {
   return it->second;
 }
 
-Eigen::Vector3d Pr2Sim::tipInModelFrame() const { return modelFrame().inverse() * duster_.tip(); }
+Eigen::Vector3d Pr2Sim::tipInModelFrame() const { return modelPose().inverse() * duster_.tip(); }
 
 bool Pr2Sim::setTargets(const std::vector<std::string>& joints, const std::vector<double>& positions, std::string& why,
                         bool* clamped) {
+  return moveJoints(joints, positions, 0.0, why, clamped);
+}
+
+bool Pr2Sim::moveJoints(const std::vector<std::string>& joints, const std::vector<double>& positions, double move_time,
+                        std::string& why, bool* clamped) {
   Trajectory t;
   t.joints = joints;
-  t.times = {0.0};
+  t.times = {move_time};
   t.positions = {positions};
   return setTrajectory(t, why, clamped);
 }
@@ -365,9 +370,10 @@ void Pr2Sim::step() {
   t_ += dt;
 }
 
-bool Pr2Sim::settled(double tol) const {
+bool Pr2Sim::settled(const RestTolerance& tolerance) const {
   for (const auto& name : params_.arm_joints) {
-    if (std::abs(q_.at(name) - target_.at(name)) > tol + 0.5 * params_.backlash || std::abs(qd_.at(name)) > 10 * tol) {
+    if (std::abs(q_.at(name) - target_.at(name)) > tolerance.position + 0.5 * params_.backlash ||
+        std::abs(qd_.at(name)) > tolerance.velocity) {
       return false;
     }
   }

@@ -73,7 +73,7 @@ Settled settleAt(MusashiSim& sim, const std::map<std::string, double>& posture) 
   const int steps = static_cast<int>(std::lround(4.0 / sim.params().dt));
   for (int i = 0; i < steps; ++i) {
     sim.step();
-    if (i > 1500 && sim.settled(1e-3)) break;
+    if (i > 1500 && sim.settled({1e-3, 1e-3})) break;
   }
   return {sim.commandedAngles(), sim.jointAngles()};
 }

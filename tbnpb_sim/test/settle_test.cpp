@@ -55,7 +55,7 @@ TEST(Settle, SettlesWithinTheBound) {
   ASSERT_EQ(tips.size(), 5000u);
   EXPECT_TRUE(r.settled) << "still moved " << r.residual_motion << " m in the last 0.1 s";
   EXPECT_LT(r.residual_motion, kSettled);
-  EXPECT_TRUE(sim.settled(2e-3)) << "the arm at its targets, not moving";
+  EXPECT_TRUE(sim.settled({2e-3, 2e-2})) << "the arm at its targets, not moving";
   EXPECT_EQ(r.tip, tips.back());
   // the residual motion is over the last 0.1 s: from the tip 100 steps before the end
   EXPECT_NEAR(r.residual_motion, (tips.back() - tips[tips.size() - 101]).norm(), 1e-12);
@@ -72,7 +72,7 @@ TEST(Settle, ReportsNotSettledWhenTheBoundIsHit) {
   EXPECT_FALSE(r.settled) << "settled " << r.residual_motion << " m after a 0.3 s move";
   EXPECT_GT(r.residual_motion, 10 * kSettled);
   EXPECT_GT((r.tip - start).norm(), 0.1) << "the tip moved with the arm";
-  EXPECT_FALSE(sim.settled(2e-3));
+  EXPECT_FALSE(sim.settled({2e-3, 2e-2}));
   EXPECT_EQ(settleMessage(r).rfind("not settled after 0.300000 s: the tip still moved ", 0), 0u) << settleMessage(r);
   // the same bound with a looser tolerance counts as settled only if the motion is within it
   Pr2Sim again(pr2Model(), armParams(), {}, GraspState());
@@ -127,7 +127,7 @@ class PushWait : public ::testing::Test {
     EXPECT_TRUE(sim_->push({0, 0, -8.0}, duration, why)) << why;
     return sim_->time();
   }
-  bool over() const { return pushOver(sim_->duster(), paused_); }
+  bool over() const { return pushOver(*sim_, paused_); }
 
   std::unique_ptr<Pr2Sim> sim_;
   std::mutex mutex_;
@@ -168,7 +168,7 @@ TEST_F(PushWait, APausedSimulationTimesOut) {
   EXPECT_DOUBLE_EQ(sim_->time(), t0);
   // a push that has ended with the simulation paused is not over yet either (the node answers
   // once the simulation runs again)
-  const DusterWorld idle;
+  const Pr2Sim idle(pr2Model(), armParams(), {}, GraspState());
   EXPECT_TRUE(pushOver(idle, false));
   EXPECT_FALSE(pushOver(idle, true));
 }

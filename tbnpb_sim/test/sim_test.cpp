@@ -243,7 +243,7 @@ TEST(Arm, FollowsTrajectoriesWithinLimits) {
     run(sim, 3.0);
     EXPECT_NEAR(sim.positions().at("r_shoulder_pan_joint"), -0.5, 2e-3) << mode;
     EXPECT_NEAR(sim.positions().at("r_elbow_flex_joint"), -1.0, 2e-3) << mode;
-    EXPECT_TRUE(sim.settled(2e-3)) << mode;
+    EXPECT_TRUE(sim.settled({2e-3, 2e-2})) << mode;
     bool clamped = false;
     ASSERT_TRUE(sim.setTargets({"r_elbow_flex_joint"}, {1.0}, why, &clamped));
     EXPECT_TRUE(clamped);
@@ -297,7 +297,7 @@ TEST(Arm, AHoldStopsTheArmWhereItIs) {
   // it stops within the distance its PD loop brakes over (25 rad/s: a few hundredths of a rad
   // at this speed), far from the command it had
   EXPECT_NEAR(sim.positions().at("r_shoulder_pan_joint"), moving, 0.15);
-  EXPECT_TRUE(sim.settled(2e-3));
+  EXPECT_TRUE(sim.settled({2e-3, 2e-2}));
 }
 
 TEST(Arm, RealProfileOffsetsTheJoints) {

@@ -20,6 +20,7 @@
 #include "tbnpb_sim/camera.h"
 #include "tbnpb_sim/duster.h"
 #include "tbnpb_sim/robot_model.h"
+#include "tbnpb_sim/simulation.h"
 
 namespace tbnpb_sim {
 
@@ -63,13 +64,13 @@ extern const char* const kFreeGraspNames[4];
 // The Astra S: 640x480, about 60 x 49.5 deg, 0.4-2 m.
 CameraParams astraSCamera();
 
-class MusashiSim {
+class MusashiSim final : public Simulation {
  public:
   // Throws std::invalid_argument / std::runtime_error with the reason (bad URDF, unknown joints
   // or frames, bad parameters or grasp).
   MusashiSim(const std::string& urdf_xml, const MusashiParams& params,
              const DusterParams& duster = musashiDusterParams(), const GraspState& grasp = {});
-  ~MusashiSim();
+  ~MusashiSim() override;
   MusashiSim(const MusashiSim&) = delete;
   MusashiSim& operator=(const MusashiSim&) = delete;
 
@@ -85,18 +86,26 @@ class MusashiSim {
   void setMuscleTargets(const Eigen::VectorXd& lengths);
   // Joint angles through the mapping (validated as JointMuscleMapping::convert).
   bool commandJoints(const std::vector<std::string>& joints, const std::vector<double>& angles, std::string& why);
+  // commandJoints: the muscles' motors set the pace, not move_time; beyond the limits is refused,
+  // never clamped.
+  bool moveJoints(const std::vector<std::string>& joints, const std::vector<double>& angles, double move_time,
+                  std::string& why, bool* clamped) override;
 
   // A geometric grasp (l_tool, phi_tool, psi_tool: the hand's rest angles) or a free one.
-  bool setGrasp(const GraspState& g, std::string& why);
+  bool setGrasp(const GraspState& g, std::string& why) override;
   bool setFreeGrasp(const std::string& name, std::string& why);
-  bool push(const Eigen::Vector3d& force_world, double duration, std::string& why);
-  void reset();  // the initial posture, muscles and grasp, time 0
+  bool push(const Eigen::Vector3d& force_world, double duration, std::string& why) override;
+  bool pushing() const override { return duster_ && duster_->pushing(); }
+  void reset() override;  // the initial posture, muscles and grasp, time 0
 
-  void step();
-  double time() const { return t_; }
-  // Arm at rest (every joint slower than `rate` [rad/s]) and every motor at its target.
-  bool settled(double rate = 0.01) const;
+  void step() override;
+  double time() const override { return t_; }
+  double dt() const override { return params_.dt; }
+  // Arm at rest (every joint slower than tolerance.velocity) and every motor within 1 um of its
+  // target (tolerance.position is the PR2's: no joint here has a target of its own).
+  bool settled(const RestTolerance& tolerance = {}) const override;
 
+  JointPositions positions() const override;  // measured, by name
   // Measured angles [rad] and rates of every movable joint (kinematics().joints() order).
   Eigen::VectorXd jointAngles() const;
   Eigen::VectorXd jointVelocities() const;
@@ -107,13 +116,18 @@ class MusashiSim {
   // The muscles' paths (world points of origin, via points, insertion).
   std::vector<std::vector<Eigen::Vector3d>> musclePaths() const;
 
-  Eigen::Isometry3d linkPose(const std::string& link) const;  // in the root frame (base_link)
-  Eigen::Vector3d tipInModelFrame() const;
-  GraspState grasp() const;
+  const std::string& rootFrame() const override { return kin_->rootLink(); }  // base_link
+  const std::string& modelFrame() const override { return params_.model_frame; }
+  const std::string& cameraFrame() const override { return params_.camera_frame; }
+  bool hasLink(const std::string& link) const override { return kin_->linkIndex(link) >= 0; }
+  Eigen::Isometry3d linkPose(const std::string& link) const override;  // in the root frame (base_link)
+  Eigen::Vector3d tipInModelFrame() const override;
+  GraspState grasp() const override;
   const DusterWorld* duster() const { return duster_.get(); }
+  std::vector<Capsule> toolShapes() const override;
 
-  std::vector<Primitive> scene() const;
-  void render(DepthCamera& camera, DepthImage& out, bool noise = true) const;
+  std::vector<Primitive> scene() const override;
+  void render(DepthCamera& camera, DepthImage& out, bool noise = true) const override;
 
  private:
   struct Body;

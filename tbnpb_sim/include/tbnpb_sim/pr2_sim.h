@@ -12,6 +12,7 @@
 #include "tbnpb_sim/camera.h"
 #include "tbnpb_sim/duster.h"
 #include "tbnpb_sim/robot_model.h"
+#include "tbnpb_sim/simulation.h"
 
 namespace tbnpb_sim {
 
@@ -66,7 +67,7 @@ struct Trajectory {
   std::vector<std::vector<double>> positions;
 };
 
-class Pr2Sim {
+class Pr2Sim final : public Simulation {
  public:
   Pr2Sim(const RobotModel& model, const SimParams& params, const DusterParams& duster = {},
          const GraspState& grasp = {});
@@ -79,31 +80,44 @@ class Pr2Sim {
   void hold();
   bool setTargets(const std::vector<std::string>& joints, const std::vector<double>& positions, std::string& why,
                   bool* clamped = nullptr);
-  bool setGrasp(const GraspState& g, std::string& why);
-  bool push(const Eigen::Vector3d& force_world, double duration, std::string& why);
-  void reset();
+  // A trajectory of one point at move_time (setTargets: at once).
+  bool moveJoints(const std::vector<std::string>& joints, const std::vector<double>& positions, double move_time,
+                  std::string& why, bool* clamped) override;
+  bool setGrasp(const GraspState& g, std::string& why) override;
+  bool push(const Eigen::Vector3d& force_world, double duration, std::string& why) override;
+  bool pushing() const override { return duster_.pushing(); }
+  void reset() override;
 
-  void step();
-  double time() const { return t_; }
-  bool settled(double tol = 1e-3) const;  // arm at its targets, not moving
+  void step() override;
+  double time() const override { return t_; }
+  double dt() const override { return params_.dt; }
+  // The arm at its targets (within tolerance.position, and half the backlash), every arm joint
+  // slower than tolerance.velocity, the trajectory over.
+  bool settled(const RestTolerance& tolerance = {}) const override;
 
   // The measured joint positions (with the load's deflection) and velocities.
-  const std::map<std::string, double>& positions() const { return measured(); }
+  JointPositions positions() const override { return measured(); }
   // What the joint encoders report: positions() with joint_noise (draws one number per joint
   // from the noise stream when joint_noise > 0).
   std::map<std::string, double> jointReadings();
   const std::map<std::string, double>& velocities() const { return qd_; }
-  Eigen::Isometry3d linkPose(const std::string& link) const;  // in the URDF root (base_footprint)
-  Eigen::Isometry3d modelFrame() const { return linkPose(params_.model_frame); }
-  Eigen::Vector3d tipInModelFrame() const;
-  GraspState grasp() const { return duster_.grasp(); }
+
+  const std::string& rootFrame() const override { return model_.rootLink(); }  // base_footprint
+  const std::string& modelFrame() const override { return params_.model_frame; }
+  const std::string& cameraFrame() const override { return params_.camera_frame; }
+  bool hasLink(const std::string& link) const override { return model_.hasLink(link); }
+  Eigen::Isometry3d linkPose(const std::string& link) const override;  // in the URDF root (base_footprint)
+  Eigen::Isometry3d modelPose() const { return linkPose(params_.model_frame); }
+  Eigen::Vector3d tipInModelFrame() const override;
+  GraspState grasp() const override { return duster_.grasp(); }
   const DusterWorld& duster() const { return duster_; }
+  std::vector<Capsule> toolShapes() const override { return duster_.shapes(); }
   const RobotModel& model() const { return model_; }
   const SimParams& params() const { return params_; }
 
-  std::vector<Primitive> scene() const;  // world + robot + tool, in the root frame
+  std::vector<Primitive> scene() const override;  // world + robot + tool, in the root frame
   // What the head camera sees, from where the camera is (cameraPose()).
-  void render(DepthCamera& camera, DepthImage& out, bool noise = true) const;
+  void render(DepthCamera& camera, DepthImage& out, bool noise = true) const override;
   // The camera's optical frame where it is (camera_mount_*) and where the URDF puts it.
   Eigen::Isometry3d cameraPose() const { return linkPose(params_.camera_frame) * camera_error_; }
   // The load torque on each joint with gains [N m] and its deflection [rad] (SimParams::pid).

@@ -1,4 +1,5 @@
-// The two waits of the simulators' services, without ROS (pr2_sim and musashi_sim share them):
+// The two waits of the simulators' services, without ROS (SimNode runs them for pr2_sim and
+// musashi_sim, over the simulators' one API, simulation.h):
 //  - stepAndSettle: ~move_and_settle's synchronous run. The caller has commanded the move; the
 //    simulation is stepped for the move and the wait after it (the bound: move_time +
 //    settle_time of simulated time, in whole steps), and the report says where the tip came to
@@ -19,6 +20,8 @@
 #include <string>
 #include <thread>
 
+#include "tbnpb_sim/simulation.h"
+
 namespace tbnpb_sim {
 
 struct SettleOptions {
@@ -35,15 +38,13 @@ struct SettleReport {
   bool settled = false;    // residual_motion <= tolerance
 };
 
-// Steps `sim` (step(), tipInModelFrame(), params().dt) for `duration` seconds of simulated time,
-// rounded to whole steps; after_step() runs after every step (publishing on the way) and stops the
-// run when it returns false. Throws std::invalid_argument for a duration that is negative or not
-// finite.
-template <class Sim>
-SettleReport stepAndSettle(Sim& sim, double duration, const std::function<bool()>& after_step = {},
-                           const SettleOptions& options = {}) {
+// Steps `sim` for `duration` seconds of simulated time, rounded to whole steps; after_step() runs
+// after every step (publishing on the way) and stops the run when it returns false. Throws
+// std::invalid_argument for a duration that is negative or not finite.
+inline SettleReport stepAndSettle(Simulation& sim, double duration, const std::function<bool()>& after_step = {},
+                                  const SettleOptions& options = {}) {
   if (!(std::isfinite(duration) && duration >= 0)) throw std::invalid_argument("the settle duration must be >= 0");
-  const double dt = sim.params().dt;
+  const double dt = sim.dt();
   const long steps = std::lround(duration / dt);
   const long last = std::max(0L, steps - std::lround(options.window / dt));  // the window's first step
   SettleReport r;
@@ -79,12 +80,9 @@ inline std::string settleMessage(const SettleReport& r, const SettleOptions& opt
   return buf;
 }
 
-// What the push wait waits for: the push's force no longer applied (Duster: pushing()) and the
-// simulation not paused (a paused simulation would never end the push).
-template <class Duster>
-bool pushOver(const Duster& duster, bool paused) {
-  return !duster.pushing() && !paused;
-}
+// What the push wait waits for: the push's force no longer applied and the simulation not paused
+// (a paused simulation would never end the push).
+inline bool pushOver(const Simulation& sim, bool paused) { return !sim.pushing() && !paused; }
 
 // The wall-clock time-out of the push wait [s]: the push's simulated duration at the real-time
 // factor (as if at 0.1x when faster: 0 = as fast as possible), and 5 s more.
