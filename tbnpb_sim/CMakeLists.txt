@@ -25,9 +25,10 @@ catkin_package(
   DEPENDS EIGEN3)
 
 # libtbnpb_sim_core: robot model (urdfdom, its kinematics through tbnpb_kinematics), ODE duster, ray-cast
-# depth camera, the PR2 simulator, the MusashiLarm (muscles, joint-muscle mapping, ODE arm).
-# No ROS (kdl_parser, under tbnpb_kinematics, links rosconsole, not roscpp).
-add_library(tbnpb_sim_core src/robot_model.cpp src/duster.cpp src/camera.cpp src/pr2_sim.cpp
+# depth camera (and its thread), the simulators' one API (simulation.h), the PR2 simulator, the MusashiLarm
+# (muscles, joint-muscle mapping, ODE arm). No ROS (kdl_parser, under tbnpb_kinematics, links rosconsole,
+# not roscpp).
+add_library(tbnpb_sim_core src/robot_model.cpp src/duster.cpp src/camera.cpp src/camera_thread.cpp src/pr2_sim.cpp
                            src/scene.cpp src/kinematic_tool.cpp src/musashi_sim.cpp)
 target_include_directories(tbnpb_sim_core PUBLIC include)
 target_include_directories(tbnpb_sim_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS}
@@ -37,9 +38,10 @@ target_link_libraries(tbnpb_sim_core PUBLIC ${ODE_LIBRARIES} ${URDFDOM_LIBRARIES
                       ${tbnpb_musashi_LIBRARIES} OpenMP::OpenMP_CXX)
 target_compile_options(tbnpb_sim_core PRIVATE -Wall -Wextra)
 
-# libtbnpb_sim_ros: what both simulator nodes share: the conversions (grasp, cloud, tool markers)
-# (their side of lock step over ROS is tbnpb_common's LockStepLink, in catkin_LIBRARIES).
-add_library(tbnpb_sim_ros src/sim_ros.cpp)
+# libtbnpb_sim_ros: the simulator nodes' ROS side: SimNode (the one node over the simulators' API: loop,
+# pacing, publishing, lock step through tbnpb_common's LockStepLink, services, diagnostics), the
+# simulators' configurations from parameters, the conversions (grasp, cloud, tool and muscle markers).
+add_library(tbnpb_sim_ros src/sim_node.cpp src/sim_params.cpp src/sim_ros.cpp)
 target_include_directories(tbnpb_sim_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(tbnpb_sim_ros PUBLIC tbnpb_sim_core ${catkin_LIBRARIES})
 target_compile_options(tbnpb_sim_ros PRIVATE -Wall -Wextra)

@@ -46,6 +46,13 @@ std::string GraspState::label() const {
   return tbnpb_msgs::graspLabel(l_tool, phi_tool, psi_tool);
 }
 
+std::string GraspState::describe() const {
+  char buf[96];
+  std::snprintf(buf, sizeof(buf), " (l %.3f m, phi %.1f deg, psi %.1f deg)", l_tool, phi_tool * 180.0 / M_PI,
+                psi_tool * 180.0 / M_PI);
+  return label() + buf;
+}
+
 DusterWorld::DusterWorld(const DusterParams& params) : params_(params) {
   ensureOde();
   world_ = dWorldCreate();

@@ -1,6 +1,7 @@
 #include "tbnpb_sim/sim_ros.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstring>
 
 namespace tbnpb_sim {
@@ -75,6 +76,54 @@ visualization_msgs::MarkerArray toolMarkers(const std::vector<Capsule>& shapes, 
     arr.markers.push_back(m);
   }
   return arr;
+}
+
+visualization_msgs::MarkerArray muscleMarkers(const std::vector<std::vector<Eigen::Vector3d>>& paths,
+                                              const Eigen::VectorXd& tensions, double red_at, const std::string& frame,
+                                              const ros::Time& stamp) {
+  visualization_msgs::MarkerArray arr;
+  for (size_t m = 0; m < paths.size(); ++m) {
+    visualization_msgs::Marker mk;
+    mk.header.stamp = stamp;
+    mk.header.frame_id = frame;
+    mk.ns = "tbnpb_sim_muscles";
+    mk.id = static_cast<int>(m);
+    mk.type = visualization_msgs::Marker::LINE_STRIP;
+    mk.pose.orientation.w = 1.0;
+    mk.scale.x = 0.008;
+    const double a = std::min(1.0, tensions[static_cast<Eigen::Index>(m)] / red_at);
+    mk.color.r = 1.0f;
+    mk.color.g = static_cast<float>(1 - a);
+    mk.color.b = 0.0f;
+    mk.color.a = 1.0f;
+    mk.lifetime = ros::Duration(0.5);
+    for (const Eigen::Vector3d& p : paths[m]) {
+      geometry_msgs::Point g;
+      g.x = p.x();
+      g.y = p.y();
+      g.z = p.z();
+      mk.points.push_back(g);
+    }
+    arr.markers.push_back(mk);
+  }
+  return arr;
+}
+
+tbnpb_lcm::muscle_state_t muscleState(const MusashiSim& sim, int64_t utime) {
+  tbnpb_lcm::muscle_state_t s;
+  s.utime = utime;
+  const Eigen::VectorXd& l = sim.wireLengths();
+  const Eigen::VectorXd& f = sim.tensions();
+  s.n = static_cast<int32_t>(l.size());
+  s.lengths.assign(l.data(), l.data() + l.size());
+  s.tensions.assign(f.data(), f.data() + f.size());
+  const Eigen::VectorXd q = sim.jointAngles();
+  for (size_t j = 0; j < sim.kinematics().joints().size(); ++j) {
+    s.joint_names.push_back(sim.kinematics().joints()[j].name);
+    s.joint_angles.push_back(q[static_cast<Eigen::Index>(j)]);
+  }
+  s.n_joints = static_cast<int32_t>(s.joint_names.size());
+  return s;
 }
 
 }  // namespace tbnpb_sim

@@ -28,6 +28,8 @@ struct GraspState {
   std::string name;                  // a named (free) grasp, e.g. "grasp1"; empty for a geometric one
   // l500_phi30 ("_psi-30" appended when psi_tool rounds to a non-zero degree), or the name.
   std::string label() const;
+  // "grasp1 (l 0.512 m, phi 31.0 deg, psi -4.2 deg)": the label with the measured geometry.
+  std::string describe() const;
 };
 
 struct DusterParams {
