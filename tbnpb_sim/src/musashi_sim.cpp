@@ -384,18 +384,7 @@ bool MusashiSim::push(const Eigen::Vector3d& f, double duration, std::string& wh
     why = "the arm holds no tool";
     return false;
   }
-  if (!f.allFinite() || !std::isfinite(duration)) {
-    why = "NaN in the push";
-    return false;
-  }
-  if (duration <= 0 || duration > 10) {
-    why = "duration must be within (0, 10] s";
-    return false;
-  }
-  if (f.norm() > 200) {
-    why = "a push of more than 200 N is not a person's hand";
-    return false;
-  }
+  if (!checkPush(f, duration, why)) return false;
   duster_->push(f, duration);
   return true;
 }

@@ -288,18 +288,7 @@ bool Pr2Sim::setGrasp(const GraspState& g, std::string& why) {
 }
 
 bool Pr2Sim::push(const Eigen::Vector3d& f, double duration, std::string& why) {
-  if (!f.allFinite() || !std::isfinite(duration)) {
-    why = "NaN in the push";
-    return false;
-  }
-  if (duration <= 0 || duration > 10) {
-    why = "duration must be within (0, 10] s";
-    return false;
-  }
-  if (f.norm() > 200) {
-    why = "a push of more than 200 N is not a person's hand";
-    return false;
-  }
+  if (!checkPush(f, duration, why)) return false;
   duster_.push(f, duration);
   return true;
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -24,6 +25,24 @@ struct RestTolerance {
   double position = 1e-3;
   double velocity = 1e-2;  // [rad/s] of every joint
 };
+
+// What a push may be, on either simulator: finite, for (0, 10] s, at most 200 N (a person's
+// hand). false and why otherwise.
+inline bool checkPush(const Eigen::Vector3d& force, double duration, std::string& why) {
+  if (!force.allFinite() || !std::isfinite(duration)) {
+    why = "NaN in the push";
+    return false;
+  }
+  if (duration <= 0 || duration > 10) {
+    why = "duration must be within (0, 10] s";
+    return false;
+  }
+  if (force.norm() > 200) {
+    why = "a push of more than 200 N is not a person's hand";
+    return false;
+  }
+  return true;
+}
 
 class Simulation {
  public:
