@@ -82,7 +82,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(tbnpb_sim_test test/sim_test.cpp test/settle_test.cpp test/real_profile_test.cpp)
+  catkin_add_gtest(tbnpb_sim_test test/sim_test.cpp test/settle_test.cpp test/real_profile_test.cpp test/camera_thread_test.cpp)
   target_link_libraries(tbnpb_sim_test tbnpb_sim_core)
   target_include_directories(tbnpb_sim_test SYSTEM PRIVATE ${tbnpb_kinematics_SOURCE_PREFIX}/test/include)
   target_compile_options(tbnpb_sim_test PRIVATE -Wall -Wextra)

@@ -45,7 +45,8 @@ namespace tbnpb_sim {
 
 class SimNode {
  public:
-  // What differs between the robots beyond the adapters' hooks.
+  // What differs between the robots beyond the adapters' hooks (the defaults are pr2_sim's; the
+  // adapters give them by name: designated initializers, which GCC and Clang take in C++17).
   struct Options {
     std::string name;              // the node's, in its logs ("pr2_sim")
     std::string state;             // the state's lock-step input ("joint_states")
