@@ -861,8 +861,8 @@ void ToolTipController::diagnoseInputs(diagnostic_updater::DiagnosticStatusWrapp
   const tbnpb_common::InputStats::Window js = joint_states_.window(), gs = grasping_states_.window(),
                                          targets = targets_.window();
   const auto total = [](const tbnpb_common::InputStats::Window& w, const char* reason) {
-    const auto it = w.refused_by_reason.find(reason);
-    return it == w.refused_by_reason.end() ? uint64_t{0} : it->second;
+    const auto it = w.by_reason.find(reason);
+    return it == w.by_reason.end() ? uint64_t{0} : it->second;
   };
   const uint64_t nan_total = total(js, kNaN);
   const uint64_t nan = nan_total - joint_states_nan_reported_;

@@ -30,11 +30,12 @@ class InputStats {
     double rate = 0;                                 // [Hz] received in the window
     double age = -1;                                 // [s] since the last one; -1: none yet
     std::string last_refusal;                        // "reason: why" of the last refusal, ever
-    // What used() counted (a node that tells which inputs it took; 0 and -1 otherwise):
-    uint64_t used = 0, total_used = 0;                  // in the window, since the start
-    double used_rate = 0;                               // [Hz] used in the window
-    double used_age = -1;                               // [s] since the last one used; -1: none yet
-    std::map<std::string, uint64_t> refused_by_reason;  // since the start, every reason named
+    // (for a node that reports them by keys of its own) what used() counted (0 and -1 without it),
+    // and the refusals since the start by reason
+    uint64_t used = 0, total_used = 0;          // in the window, since the start
+    double used_rate = 0;                       // [Hz] used in the window
+    double used_age = -1;                       // [s] since the last one used; -1: none yet
+    std::map<std::string, uint64_t> by_reason;  // every reason named, from the start
   };
 
   // `noun`: what is counted ("arm command"); `reasons`: the refusal reasons, each reported from
@@ -88,7 +89,7 @@ class InputStats {
     w.total_used = used_;
     w.used_rate = static_cast<double>(w.used) / std::max(1e-3, seconds(now - window_start_));
     w.used_age = used_ > 0 ? seconds(now - last_used_) : -1;
-    w.refused_by_reason = by_reason_;
+    w.by_reason = by_reason_;
     reported_used_ = used_;
     reported_received_ = received_;
     reported_refused_ = refused_;
