@@ -39,18 +39,7 @@ namespace tbnpb_sim {
 
 class MusashiSimNode : public SimNode {
  public:
-  MusashiSimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : SimNode(nh, pnh,
-                {.name = "musashi_sim",
-                 .state = "muscle_state",
-                 .state_rate_param = "state_rate",
-                 .state_rate = 200.0,
-                 .state_early = 1e-9,
-                 .cloud_topic = "head_camera/depth_registered/points",
-                 .takes = {"muscle_command", "push"},
-                 .slip_phi = 0.02,
-                 .slip_psi = 0.02,
-                 .publish_after_move = true}) {
+  MusashiSimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : SimNode(nh, pnh, options()) {
     const MusashiSimConfig config = readMusashiSimConfig(pnh);
     grasp_name_ = config.grasp_name;
     try {
@@ -91,6 +80,18 @@ class MusashiSimNode : public SimNode {
   }
 
  private:
+  // Its state is the muscle state on LCM, at 200 Hz, due from 1 ns before its time; a push
+  // slips the grasp by 0.02 rad about either axis; every move_and_settle ends with the state.
+  static Options options() {
+    Options o("musashi_sim", "muscle_state", "state_rate", "head_camera/depth_registered/points",
+              {"muscle_command", "push"});
+    o.state_rate = 200;
+    o.state_early = 1e-9;
+    o.slip_phi = o.slip_psi = 0.02;
+    o.publish_after_move = true;
+    return o;
+  }
+
   static ros::Time fromMicroseconds(int64_t utime) { return ros::Time().fromNSec(static_cast<uint64_t>(utime) * 1000); }
 
   // LCM thread: a muscle command, decoded from the raw bytes without trusting their counts (the

@@ -34,11 +34,8 @@ class Pr2SimNode : public SimNode {
  public:
   Pr2SimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : SimNode(nh, pnh,
-                {.name = "pr2_sim",
-                 .state = "joint_states",
-                 .state_rate_param = "joint_state_rate",
-                 .cloud_topic = "kinect_head/depth_registered/points",
-                 .takes = {"command", "push"}}) {
+                Options("pr2_sim", "joint_states", "joint_state_rate", "kinect_head/depth_registered/points",
+                        {"command", "push"})) {
     const Pr2SimConfig config = readPr2SimConfig(pnh, seed());
     if (config.camera_thread && simTime()) {
       throw std::runtime_error("'~camera_thread' is for the wall clock (no /use_sim_time)");

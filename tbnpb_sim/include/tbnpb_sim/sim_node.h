@@ -34,6 +34,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tbnpb_common/lock_step_link.h"
@@ -45,17 +46,23 @@ namespace tbnpb_sim {
 
 class SimNode {
  public:
-  // What differs between the robots beyond the adapters' hooks (the defaults are pr2_sim's; the
-  // adapters give them by name: designated initializers, which GCC and Clang take in C++17).
+  // What differs between the robots beyond the adapters' hooks (the defaults are pr2_sim's).
   struct Options {
-    std::string name;              // the node's, in its logs ("pr2_sim")
-    std::string state;             // the state's lock-step input ("joint_states")
-    std::string state_rate_param;  // the parameter of its rate ("joint_state_rate")
-    double state_rate = 100;       // [Hz] its default
-    // [s] how early a state counts as due (each node's schedule as the lock-step baselines have it)
-    double state_early = 0;
+    Options(std::string name, std::string state, std::string state_rate_param, std::string cloud_topic,
+            std::vector<std::string> takes)
+        : name(std::move(name)),
+          state(std::move(state)),
+          state_rate_param(std::move(state_rate_param)),
+          cloud_topic(std::move(cloud_topic)),
+          takes(std::move(takes)) {}
+    std::string name;                // the node's, in its logs ("pr2_sim")
+    std::string state;               // the state's lock-step input ("joint_states")
+    std::string state_rate_param;    // the parameter of its rate ("joint_state_rate")
     std::string cloud_topic;         // the head camera's cloud
     std::vector<std::string> takes;  // lock step: what the graph passes on to it (its commands, "push")
+    double state_rate = 100;         // [Hz] the state's default rate
+    // [s] how early a state counts as due (each node's schedule as the lock-step baselines have it)
+    double state_early = 0;
     // a push slipped the grasp when it moved l_tool [m], phi_tool or psi_tool [rad] by more than these
     double slip_l = 0.005, slip_phi = 0.01, slip_psi = std::numeric_limits<double>::infinity();
     bool publish_after_move = false;  // the state at the end of every move_and_settle, not only of a quiet one
