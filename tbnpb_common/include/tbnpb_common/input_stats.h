@@ -31,9 +31,9 @@ class InputStats {
     double age = -1;                                 // [s] since the last one; -1: none yet
     std::string last_refusal;                        // "reason: why" of the last refusal, ever
     // What used() counted (a node that tells which inputs it took; 0 and -1 otherwise):
-    uint64_t used = 0, total_used = 0;                  // in the window, since the start
-    double used_rate = 0;                               // [Hz] used in the window
-    double used_age = -1;                               // [s] since the last one used; -1: none yet
+    uint64_t used = 0, total_used = 0;  // in the window, since the start
+    double used_rate = 0;               // [Hz] used in the window
+    double used_age = -1;               // [s] since the last one used; -1: none yet
     // (for a node that reports them by keys of its own)
     double period = 0;                          // [s] the window's length (at least 1 ms): rate = received / period
     std::string last_why;                       // the why alone of the last refusal, ever

@@ -109,8 +109,7 @@ void InputDiagnostics::diagnose(diagnostic_updater::DiagnosticStatusWrapper& sta
   stat.add("output rate [Hz, wall clock]", out.rate);
   stat.add("age of the last " + output_ + " [s]", out.age);
   for (int r = 0; r < kRefusals; ++r) {
-    stat.add(std::string("refused: ") + name(static_cast<Refusal>(r)),
-             in.by_reason.at(name(static_cast<Refusal>(r))));
+    stat.add(std::string("refused: ") + name(static_cast<Refusal>(r)), in.by_reason.at(name(static_cast<Refusal>(r))));
   }
   stat.add("last refusal", in.last_refusal);
   stat.add("nothing found", nothing_);
