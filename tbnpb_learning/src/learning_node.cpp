@@ -29,17 +29,16 @@ LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh) {
   update_ = std::make_unique<OnlineUpdate>(pnh, options_, *state_, *outputs_, p0);
   estimation_ = std::make_unique<EstimationServices>(options_, *state_, *outputs_);
 
-  joint_state_ack_ = tbnpb_common::LockStepAcker(nh, "joint_states");
-  tip_ack_ = tbnpb_common::LockStepAcker(nh, "tip");
+  lock_step_ = tbnpb_common::LockStep(nh);
   // no Nagle delay: in lock step the simulator waits for each joint state and tip to be processed
+  const ros::TransportHints no_delay = ros::TransportHints().tcpNoDelay();
   if (options_.source() == CommandSource::kJointStates) {
-    command_sub_ =
-        nh.subscribe("joint_states", 10, &LearningNode::onJointState, this, ros::TransportHints().tcpNoDelay());
+    command_sub_ = lock_step_.subscribe(nh, "joint_states", 10, "joint_states", &LearningNode::onJointState, this,
+                                        no_delay);
   } else {
-    command_ack_ = tbnpb_common::LockStepAcker(nh, "command");
-    command_sub_ = nh.subscribe("command", 10, &LearningNode::onCommand, this, ros::TransportHints().tcpNoDelay());
+    command_sub_ = lock_step_.subscribe(nh, "command", 10, "command", &LearningNode::onCommand, this, no_delay);
   }
-  tip_sub_ = nh.subscribe("tool_tip/measured", 10, &LearningNode::onTip, this, ros::TransportHints().tcpNoDelay());
+  tip_sub_ = lock_step_.subscribe(nh, "tool_tip/measured", 10, "tip", &LearningNode::onTip, this, no_delay);
   estimate_srv_ = pnh.advertiseService("estimate", &EstimationServices::estimate, estimation_.get());
   update_srv_ = pnh.advertiseService("update", &OnlineUpdate::update, update_.get());
   set_pb_srv_ = pnh.advertiseService("set_parametric_bias", &EstimationServices::setParametricBias, estimation_.get());
@@ -58,21 +57,13 @@ LearningNode::~LearningNode() {
   if (outputs_) outputs_->persist();
 }
 
-void LearningNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
-  tbnpb_common::LockStepAcker::Scope processed(joint_state_ack_, msg->header.stamp);
-  if (update_->jointState(*msg)) processed.passOn("estimated_tip");
-}
+void LearningNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) { update_->jointState(*msg); }
 
 void LearningNode::onCommand(const trajectory_msgs::JointTrajectory::ConstPtr& msg) {
-  // lock step: a command passed on by the controller is paired before simulated time goes on
-  tbnpb_common::LockStepAcker::Scope processed(command_ack_, msg->header.stamp);
-  if (update_->command(*msg, command_ack_.enabled())) processed.passOn("estimated_tip");
+  // a command stamped with the experiment's time starts at its stamp (simulated time stands there)
+  update_->command(*msg, lock_step_.enabled());
 }
 
-void LearningNode::onTip(const geometry_msgs::PointStamped::ConstPtr& msg) {
-  // acknowledged once the sample is in the buffer and p updated, or the tip refused
-  tbnpb_common::LockStepAcker::Scope processed(tip_ack_, msg->header.stamp);
-  if (update_->tip(*msg)) processed.passOn("grasping_state");
-}
+void LearningNode::onTip(const geometry_msgs::PointStamped::ConstPtr& msg) { update_->tip(*msg); }
 
 }  // namespace tbnpb

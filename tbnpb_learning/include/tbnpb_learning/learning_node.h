@@ -3,8 +3,10 @@
 // OnlineUpdate (the pairing of tips with joint states or commands, the updater, ~update,
 // dynamic_reconfigure), EstimationServices (~estimate, ~get_model_info, ~set_parametric_bias),
 // LearningOutputs (grasping_state, estimated_tool_tip, markers, the state file, ~save_state) and
-// LearningDiagnostics (/diagnostics). Its own are the subscriptions and their lock-step
-// acknowledgements (tbnpb_common::LockStepAcker, with /tbnpb/lock_step).
+// LearningDiagnostics (/diagnostics). Its own are the subscriptions, made through lock step's
+// layer (tbnpb_common::LockStep, with /tbnpb/lock_step): each input is acknowledged when its
+// callback returns, with the estimate or grasping state it published (LearningOutputs'
+// PassOnPublishers) passed on.
 #pragma once
 
 #include <geometry_msgs/PointStamped.h>
@@ -32,7 +34,7 @@ class LearningNode {
   ~LearningNode();  // saves p to the state file
 
  private:
-  // The inputs, each acknowledged in lock step once processed, naming what it passed on.
+  // The inputs.
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg);
   void onCommand(const trajectory_msgs::JointTrajectory::ConstPtr& msg);
   void onTip(const geometry_msgs::PointStamped::ConstPtr& msg);
@@ -43,8 +45,7 @@ class LearningNode {
   std::unique_ptr<OnlineUpdate> update_;
   std::unique_ptr<EstimationServices> estimation_;
   std::unique_ptr<LearningDiagnostics> diagnostics_;
-  // lock-step simulation (/tbnpb/lock_step); command_ack_ with ~command_source command only
-  tbnpb_common::LockStepAcker joint_state_ack_, tip_ack_, command_ack_;
+  tbnpb_common::LockStep lock_step_;  // /tbnpb/lock_step
   ros::Subscriber command_sub_, tip_sub_;
   ros::ServiceServer estimate_srv_, update_srv_, set_pb_srv_, info_srv_, save_srv_;
 };

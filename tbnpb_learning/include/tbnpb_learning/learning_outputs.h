@@ -6,6 +6,7 @@
 
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
+#include <tbnpb_common/lock_step.h>
 
 #include <string>
 
@@ -52,7 +53,8 @@ class LearningOutputs {
   std::string state_save_error_;  // of the last save, empty when it went through
   ros::Time last_estimate_pub_;
   double estimate_period_;  // [s]
-  ros::Publisher state_pub_, estimate_pub_, marker_pub_;
+  tbnpb_common::PassOnPublisher state_pub_, estimate_pub_;
+  ros::Publisher marker_pub_;
 };
 
 }  // namespace tbnpb
