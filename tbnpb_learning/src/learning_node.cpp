@@ -33,8 +33,8 @@ LearningNode::LearningNode(ros::NodeHandle nh, ros::NodeHandle pnh) {
   // no Nagle delay: in lock step the simulator waits for each joint state and tip to be processed
   const ros::TransportHints no_delay = ros::TransportHints().tcpNoDelay();
   if (options_.source() == CommandSource::kJointStates) {
-    command_sub_ = lock_step_.subscribe(nh, "joint_states", 10, "joint_states", &LearningNode::onJointState, this,
-                                        no_delay);
+    command_sub_ =
+        lock_step_.subscribe(nh, "joint_states", 10, "joint_states", &LearningNode::onJointState, this, no_delay);
   } else {
     command_sub_ = lock_step_.subscribe(nh, "command", 10, "command", &LearningNode::onCommand, this, no_delay);
   }

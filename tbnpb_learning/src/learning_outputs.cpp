@@ -33,8 +33,8 @@ LearningOutputs::LearningOutputs(ros::NodeHandle nh, const LearningOptions& opti
   // published in an input's callback: passed on with it in lock step (tbnpb_common::LockStep)
   state_pub_ = tbnpb_common::PassOnPublisher(nh.advertise<tbnpb_msgs::GraspingState>("grasping_state", 1, true),
                                              "grasping_state");
-  estimate_pub_ =
-      tbnpb_common::PassOnPublisher(nh.advertise<geometry_msgs::PointStamped>("estimated_tool_tip", 10), "estimated_tip");
+  estimate_pub_ = tbnpb_common::PassOnPublisher(nh.advertise<geometry_msgs::PointStamped>("estimated_tool_tip", 10),
+                                                "estimated_tip");
   marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("markers", 1);
 }
 
