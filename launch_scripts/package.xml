@@ -8,6 +8,9 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>tbnpb_msgs</exec_depend>
+  <exec_depend>tbnpb_common</exec_depend>
+  <exec_depend>tbnpb_description</exec_depend>
+  <exec_depend>tbnpb_musashi</exec_depend>
   <exec_depend>tbnpb_sim</exec_depend>
   <exec_depend>tbnpb_perception</exec_depend>
   <exec_depend>tbnpb_learning</exec_depend>

@@ -14,6 +14,8 @@
   <test_depend>tbnpb_learning</test_depend>
   <test_depend>tbnpb_control</test_depend>
   <test_depend>tbnpb_msgs</test_depend>
+  <test_depend>tbnpb_common</test_depend>
+  <test_depend>tbnpb_description</test_depend>
   <test_depend>actionlib</test_depend>
   <test_depend>rosnode</test_depend>
   <test_depend>rospy</test_depend>
