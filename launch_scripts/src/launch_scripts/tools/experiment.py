@@ -23,10 +23,10 @@ import os
 import subprocess
 import sys
 import time
-import traceback
 
 from launch_scripts.experiments import common
 from launch_scripts.files import write_json
+from launch_scripts.tools import run_tool
 
 EXPERIMENTS = ('pb_map', 'online_update', 'control_update_p_vs_w', 'connected_duster', 'real_duster', 'musashi_duster')
 
@@ -173,9 +173,4 @@ def main(argv):
 
 def run():
     """The entry point of scripts/experiment."""
-    try:
-        sys.exit(main(sys.argv[1:]))
-    except (ValueError, RuntimeError) as e:
-        print('experiment: error: %s' % e, file=sys.stderr)
-        traceback.print_exc()
-        sys.exit(1)
+    run_tool('experiment', main, trace=True)

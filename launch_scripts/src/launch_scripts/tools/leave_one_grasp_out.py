@@ -18,10 +18,10 @@ import argparse
 import csv
 import os
 import shlex
-import sys
 import tempfile
 
 from launch_scripts.experiments import common
+from launch_scripts.tools import run_tool
 
 
 def split(rows, label):
@@ -98,8 +98,4 @@ def main(argv):
 
 def run():
     """The entry point of scripts/leave_one_grasp_out."""
-    try:
-        sys.exit(main(sys.argv[1:]))
-    except (ValueError, RuntimeError, OSError) as e:
-        print('leave_one_grasp_out: error: %s' % e, file=sys.stderr)
-        sys.exit(1)
+    run_tool('leave_one_grasp_out', main, errors=(ValueError, RuntimeError, OSError))

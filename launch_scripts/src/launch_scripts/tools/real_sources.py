@@ -25,6 +25,7 @@ import yaml
 from launch_scripts.experiments import adapt_push, common
 from launch_scripts.experiments.real_duster import SOURCES, profile_of, real_profile
 from launch_scripts.files import write_json
+from launch_scripts.tools import run_tool
 
 
 def main(argv):
@@ -99,8 +100,4 @@ def main(argv):
 
 def run():
     """The entry point of scripts/real_sources."""
-    try:
-        sys.exit(main(sys.argv[1:]))
-    except (ValueError, RuntimeError) as e:
-        print('real_sources: error: %s' % e, file=sys.stderr)
-        sys.exit(1)
+    run_tool('real_sources', main)

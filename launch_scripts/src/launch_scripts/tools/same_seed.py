@@ -25,6 +25,7 @@ import time
 
 from launch_scripts.experiments import common
 from launch_scripts.files import write_json
+from launch_scripts.tools import run_tool
 
 
 def hog():
@@ -137,8 +138,4 @@ def main(argv):
 
 def run():
     """The entry point of scripts/same_seed."""
-    try:
-        sys.exit(main(sys.argv[1:]))
-    except (ValueError, RuntimeError) as e:
-        print('same_seed: error: %s' % e, file=sys.stderr)
-        sys.exit(1)
+    run_tool('same_seed', main)
