@@ -96,21 +96,19 @@ if(CATKIN_ENABLE_TESTING)
             --hidden-units 64 --hidden-layers 3 --lr 3e-3 --batch 100 --quiet
     DEPENDS make_kinematic_dataset train ${tbnpb_description_SOURCE_PREFIX}/urdf/pr2_arm.urdf)
   # A model of the MusashiLarm with the duster (l 0.5 m, phi 0 and 30 deg, psi 0) on its geometric
-  # model (wrist at 0) within +-0.35 rad of the working posture, for tbnpb_test's
-  # musashi_perception.test: the learning node and the controller need a model file even where
-  # the test runs the geometric baseline.
-  add_executable(make_geometric_data test/make_geometric_data.cpp)
-  target_link_libraries(make_geometric_data tbnpb_control_core)
-  target_compile_options(make_geometric_data PRIVATE -Wall -Wextra)
+  # model (wrist at 0) within +-0.35 rad of the working posture, made with the same tool as the
+  # PR2's, for tbnpb_test's musashi_perception.test: the learning node and the controller need a
+  # model file even where the test runs the geometric baseline.
   set(MUSASHI_JOINTS l_shoulder_p_joint,l_shoulder_r_joint,l_shoulder_y_joint,l_elbow_p_joint,l_elbow_y_joint)
   add_custom_command(
     OUTPUT ${TD}/musashi_test.tbnpb
     COMMAND ${CMAKE_COMMAND} -E make_directory ${TD}
-    COMMAND make_geometric_data --urdf ${tbnpb_description_SOURCE_PREFIX}/urdf/musashi_larm.urdf --joints ${MUSASHI_JOINTS}
-            --centre -0.6,0.15,0,-0.9,0 --spread 0.35 --phi 0,30 --per-state 1500 --seed 4 --out ${TD}/musashi_test.csv
-    COMMAND ${LEARN}/train --data ${TD}/musashi_test.csv --joint-names ${MUSASHI_JOINTS} --frame base_link
-            --out ${TD}/musashi_test.tbnpb --epochs 300 --hidden-units 64 --hidden-layers 3 --lr 3e-3 --batch 100 --quiet
-    DEPENDS make_geometric_data train ${tbnpb_description_SOURCE_PREFIX}/urdf/musashi_larm.urdf)
+    COMMAND ${LEARN}/make_kinematic_dataset --urdf ${tbnpb_description_SOURCE_PREFIX}/urdf/musashi_larm.urdf
+            --joints ${MUSASHI_JOINTS} --tool-frame l_hand_tool_frame --centre -0.6,0.15,0,-0.9,0 --spread 0.35
+            --l 0.5 --phi 0,30 --per-state 1500 --seed 4 --out ${TD}/musashi_test.bag
+    COMMAND ${LEARN}/train --data ${TD}/musashi_test.bag --out ${TD}/musashi_test.tbnpb --epochs 300
+            --hidden-units 64 --hidden-layers 3 --lr 3e-3 --batch 100 --quiet
+    DEPENDS make_kinematic_dataset train ${tbnpb_description_SOURCE_PREFIX}/urdf/musashi_larm.urdf)
   add_custom_target(tbnpb_control_test_data DEPENDS ${TD}/controller_test.tbnpb ${TD}/musashi_test.tbnpb)
   add_dependencies(tests tbnpb_control_test_data)
   find_package(rostest REQUIRED)

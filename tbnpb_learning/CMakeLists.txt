@@ -115,7 +115,8 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(tbnpb_learning_bag_io_test SYSTEM PRIVATE ${TBNPB_TEST_SUPPORT_INCLUDE})
   target_compile_options(tbnpb_learning_bag_io_test PRIVATE ${TBNPB_CORE_FLAGS})
 
-  # The dataset's arm from the URDF against the analytic PR2 (tbnpb_description: a test dependency).
+  # The dataset's arm from the URDF against the analytic PR2, and the MusashiLarm's through the
+  # same rule (tbnpb_description: a test dependency).
   find_package(tbnpb_description REQUIRED)
   set(PR2_URDF ${tbnpb_description_SOURCE_PREFIX}/urdf/pr2_arm.urdf)
   catkin_add_gtest(tbnpb_learning_urdf_arm_test test/urdf_duster_arm_test.cpp)
@@ -123,7 +124,8 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(tbnpb_learning_urdf_arm_test SYSTEM PRIVATE ${TBNPB_TEST_SUPPORT_INCLUDE}
                              ${tbnpb_kinematics_INCLUDE_DIRS})
   target_compile_options(tbnpb_learning_urdf_arm_test PRIVATE ${TBNPB_CORE_FLAGS})
-  target_compile_definitions(tbnpb_learning_urdf_arm_test PRIVATE TBNPB_PR2_URDF="${PR2_URDF}")
+  target_compile_definitions(tbnpb_learning_urdf_arm_test PRIVATE TBNPB_PR2_URDF="${PR2_URDF}"
+                             TBNPB_MUSASHI_URDF="${tbnpb_description_SOURCE_PREFIX}/urdf/musashi_larm.urdf")
 
   # Test data built with the package's own tools: a kinematic-duster dataset (CSV and bag) and a
   # small model trained on it, for the node's rostest.

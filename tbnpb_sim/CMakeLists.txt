@@ -29,7 +29,7 @@ catkin_package(
 # (muscles, joint-muscle mapping, ODE arm). No ROS (kdl_parser, under tbnpb_kinematics, links rosconsole,
 # not roscpp).
 add_library(tbnpb_sim_core src/robot_model.cpp src/duster.cpp src/camera.cpp src/camera_thread.cpp src/pr2_sim.cpp
-                           src/scene.cpp src/kinematic_tool.cpp src/musashi_sim.cpp)
+                           src/scene.cpp src/musashi_sim.cpp)
 target_include_directories(tbnpb_sim_core PUBLIC include)
 target_include_directories(tbnpb_sim_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS}
                            ${tbnpb_kinematics_INCLUDE_DIRS} ${tbnpb_msgs_INCLUDE_DIRS} ${tbnpb_musashi_INCLUDE_DIRS})

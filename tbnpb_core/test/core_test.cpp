@@ -117,8 +117,16 @@ TEST(KinematicDuster, DatasetWithinLimits) {
   for (int k = 0; k < d.size(); k += 37) {
     const int state = d.state[k];  // the labels' order above: l outer, phi inner
     const double l = state < 2 ? 0.3 : 0.7, phi = state % 2 ? M_PI / 3 : 0.0;
-    EXPECT_NEAR((d.X.col(k) - arm.tip(d.U.col(k), l, phi)).norm(), 0.0, 1e-12) << "sample " << k;
+    EXPECT_NEAR((d.X.col(k) - arm.tip(d.U.col(k), l, phi, 0.0)).norm(), 0.0, 1e-12) << "sample " << k;
   }
+  // a psi grid: labels with _psi where it is not zero, nested innermost, each tip the arm's at its psi
+  const Dataset p = kinematicDusterDataset(arm, {0.5}, {M_PI / 6}, 20, 7, 1.0, {}, 0.3, {-M_PI / 6, 0.0, M_PI / 6});
+  EXPECT_EQ(p.labels, (std::vector<std::string>{"l500_phi30_psi-30", "l500_phi30", "l500_phi30_psi30"}));
+  for (int k = 0; k < p.size(); k += 7) {
+    const double psi = (p.state[k] - 1) * M_PI / 6;
+    EXPECT_NEAR((p.X.col(k) - arm.tip(p.U.col(k), 0.5, M_PI / 6, psi)).norm(), 0.0, 1e-12) << "sample " << k;
+  }
+  EXPECT_GT((arm.tip(p.U.col(0), 0.5, M_PI / 6, M_PI / 6) - arm.tip(p.U.col(0), 0.5, M_PI / 6, 0.0)).norm(), 0.1);
   // an arm without ranges, or a centre of the wrong size
   DusterArm bad = arm;
   bad.upper.pop_back();

@@ -9,16 +9,19 @@
 
 namespace tbnpb {
 
-DusterArm urdfDusterArm(const std::string& urdf_xml, const std::string& base_frame, const std::string& arm_root,
-                        const std::string& tool_frame, const std::map<std::string, double>& held) {
-  // the joints of u: every movable joint from arm_root down to the tool frame, in chain order
-  const std::vector<std::string> joints =
-      tbnpb_kinematics::ChainKinematics(urdf_xml, arm_root, tool_frame, {}).heldJoints();
+std::vector<std::string> chainJoints(const std::string& urdf_xml, const std::string& from_frame,
+                                     const std::string& tool_frame) {
+  // with no joint in u, every movable joint of the chain is a held one
+  return tbnpb_kinematics::ChainKinematics(urdf_xml, from_frame, tool_frame, {}).heldJoints();
+}
+
+DusterArm urdfDusterArm(const std::string& urdf_xml, const std::string& base_frame, const std::string& tool_frame,
+                        const std::vector<std::string>& joints, const std::map<std::string, double>& held) {
   auto chain = std::make_shared<tbnpb_kinematics::ChainKinematics>(urdf_xml, base_frame, tool_frame, joints);
   for (const auto& [name, position] : held) {
     if (!chain->setHeldJoint(name, position)) {
       throw std::runtime_error("joint " + name + " is not a joint of the chain " + base_frame + " -> " + tool_frame +
-                               " outside the arm");
+                               " outside u");
     }
   }
   DusterArm arm;
@@ -29,17 +32,19 @@ DusterArm urdfDusterArm(const std::string& urdf_xml, const std::string& base_fra
     arm.lower.push_back(std::isinf(lo) ? -M_PI : lo);
     arm.upper.push_back(std::isinf(hi) ? M_PI : hi);
   }
-  arm.tip = [chain](const Eigen::Ref<const VectorD>& q, double l_tool, double phi_tool) {
+  arm.tip = [chain](const Eigen::Ref<const VectorD>& q, double l_tool, double phi_tool, double psi_tool) {
     tbnpb_kinematics::RigidTool tool;
     tool.l_tool = l_tool;
     tool.phi_tool = phi_tool;
+    tool.psi_tool = psi_tool;
     return tbnpb_kinematics::rigidToolTip(chain->pose(q), tool);
   };
   return arm;
 }
 
 DusterArm pr2DusterArm(const std::string& urdf_xml, double torso_lift) {
-  return urdfDusterArm(urdf_xml, "base_link", "torso_lift_link", "r_gripper_tool_frame",
+  return urdfDusterArm(urdf_xml, "base_link", "r_gripper_tool_frame",
+                       chainJoints(urdf_xml, "torso_lift_link", "r_gripper_tool_frame"),
                        {{"torso_lift_joint", torso_lift}});
 }
 

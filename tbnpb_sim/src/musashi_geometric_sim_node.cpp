@@ -1,8 +1,10 @@
-// musashi_geometric_sim: the MusashiLarm's geometric simulator, stage 1 of the method (a thin
-// shell over tbnpb_sim::KinematicTool): the kinematic arm from the URDF through KDL, a rigid stick
-// at (l_tool, phi_tool, psi_tool) in l_hand_tool_frame, the tip 0.1 m below its end. It has the
-// services of the physical simulators that collect_data uses, so that the same collection runs
-// on it; moves are instantaneous and exact (no muscles, no sag, no time).
+// musashi_geometric_sim: the MusashiLarm's geometric simulator, stage 1 of the method, as a node:
+// the method's one geometric simulator (the chain model_frame -> tool_frame of the URDF through
+// tbnpb_kinematics' KDL chain, the rigid tool of tbnpb_kinematics/rigid_tool.h: a stick at
+// (l_tool, phi_tool, psi_tool) in l_hand_tool_frame, the tip 0.1 m below its end; the same two
+// pieces make_kinematic_dataset samples and the controller's geometric model plans with). It has
+// the services of the physical simulators that collect_data uses, so that the same collection
+// runs on it; moves are instantaneous and exact (no muscles, no sag, no time).
 //
 // Publishes   joint_states (sensor_msgs/JointState, every movable joint; remap to
 //             /musashi/joint_states) and tbnpb_sim/ground_truth/tool_tip at ~publish_rate, and
@@ -30,7 +32,10 @@
 #include <mutex>
 
 #include "tbnpb_common/input_stats.h"
-#include "tbnpb_sim/kinematic_tool.h"
+#include "tbnpb_kinematics/chain_kinematics.h"
+#include "tbnpb_kinematics/rigid_tool.h"
+#include "tbnpb_kinematics/tree_kinematics.h"
+#include "tbnpb_sim/duster.h"
 #include "tbnpb_sim/sim_diagnostics.h"
 #include "tbnpb_sim/sim_ros.h"
 
@@ -44,14 +49,22 @@ class GeometricSimNode {
       throw std::runtime_error("need the URDF on 'robot_description' (or '~robot_description')");
     }
     kin_ = std::make_unique<tbnpb_kinematics::TreeKinematics>(urdf);
-    std::string tool_frame, model_frame;
-    double hang = 0.1, rate = 10.0;
+    std::string tool_frame;
+    double rate = 10.0;
     pnh_.param<std::string>("tool_frame", tool_frame, "l_hand_tool_frame");
     pnh_.param<std::string>("model_frame", model_frame_, "base_link");
-    pnh_.param("hang", hang, 0.1);
+    pnh_.param("hang", hang_, 0.1);
     pnh_.param("publish_rate", rate, 10.0);
     if (!(rate > 0)) throw std::runtime_error("'~publish_rate' must be > 0");
-    tool_ = std::make_unique<KinematicTool>(*kin_, tool_frame, model_frame_, hang);
+    if (!(std::isfinite(hang_) && hang_ >= 0)) throw std::runtime_error("'~hang' must be a length >= 0 [m]");
+    // the tip's chain: every movable joint between the two frames, read from the arm's posture
+    const std::vector<std::string> chain_joints =
+        tbnpb_kinematics::ChainKinematics(urdf, model_frame_, tool_frame, {}).heldJoints();
+    chain_ = std::make_unique<tbnpb_kinematics::ChainKinematics>(urdf, model_frame_, tool_frame, chain_joints);
+    for (const auto& name : chain_joints) {
+      chain_of_q_.push_back(kin_->jointIndex(name));
+      if (chain_of_q_.back() < 0) throw std::runtime_error("the chain's joint " + name + " is not a joint of the tree");
+    }
     initial_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(kin_->joints().size()));
     std::map<std::string, double> init;
     pnh_.getParam("initial_positions", init);
@@ -88,7 +101,16 @@ class GeometricSimNode {
   }
 
  private:
-  Eigen::Vector3d tip() const { return tool_->tip(q_, grasp_); }
+  Eigen::Vector3d tip() const {
+    Eigen::VectorXd u(static_cast<Eigen::Index>(chain_of_q_.size()));
+    for (size_t i = 0; i < chain_of_q_.size(); ++i) u[static_cast<Eigen::Index>(i)] = q_[chain_of_q_[i]];
+    tbnpb_kinematics::RigidTool tool;
+    tool.l_tool = grasp_.l_tool;
+    tool.phi_tool = grasp_.phi_tool;
+    tool.psi_tool = grasp_.psi_tool;
+    tool.hang = hang_;
+    return tbnpb_kinematics::rigidToolTip(*chain_, u, tool);
+  }
 
   void publish() {
     const ros::Time now = ros::Time::now();
@@ -232,7 +254,9 @@ class GeometricSimNode {
   tbnpb_common::InputStats calls_{"service call", {"set_grasp_state", "move_and_settle"}};
   std::atomic<uint64_t> moves_{0}, joint_states_sent_{0};
   std::unique_ptr<tbnpb_kinematics::TreeKinematics> kin_;
-  std::unique_ptr<KinematicTool> tool_;
+  std::unique_ptr<tbnpb_kinematics::ChainKinematics> chain_;
+  std::vector<int> chain_of_q_;  // per joint of the chain: its index in q_
+  double hang_ = 0.1;
   std::string model_frame_;
   Eigen::VectorXd initial_, q_;
   GraspState initial_grasp_, grasp_;

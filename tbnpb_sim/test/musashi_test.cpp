@@ -8,7 +8,8 @@
 #include <random>
 #include <sstream>
 
-#include "tbnpb_sim/kinematic_tool.h"
+#include "tbnpb_kinematics/chain_kinematics.h"
+#include "tbnpb_kinematics/rigid_tool.h"
 #include "tbnpb_sim/musashi_sim.h"
 
 using namespace tbnpb_sim;
@@ -117,10 +118,31 @@ TEST(MusashiGrasp, LabelsWithPsi) {
   EXPECT_EQ(g.label(), "grasp2");
 }
 
+// The geometric simulator's rule (musashi_geometric_sim: the chain base_link -> l_hand_tool_frame
+// with every movable joint on it, the rigid tool of rigid_tool.h) on the MusashiLarm's URDF,
+// against the arm's geometry written out, and against the whole tree's poses.
 TEST(MusashiKinematics, GeometricSimulatorTip) {
   tbnpb_kinematics::TreeKinematics kin(urdf());
-  KinematicTool tool(kin, "l_hand_tool_frame", "base_link");
-  EXPECT_THROW(KinematicTool(kin, "no_frame", "base_link"), std::invalid_argument);
+  const std::vector<std::string> joints =
+      tbnpb_kinematics::ChainKinematics(urdf(), "base_link", "l_hand_tool_frame", {}).heldJoints();
+  const tbnpb_kinematics::ChainKinematics chain(urdf(), "base_link", "l_hand_tool_frame", joints);
+  EXPECT_EQ(chain.dimU(), 7) << "shoulder 3, elbow 2, wrist 2";
+  EXPECT_THROW(tbnpb_kinematics::ChainKinematics(urdf(), "base_link", "no_frame", {}), std::runtime_error);
+  const auto tip = [&](const Eigen::VectorXd& q, double phi, double psi) {
+    Eigen::VectorXd u(chain.dimU());
+    for (int i = 0; i < chain.dimU(); ++i) u[i] = q[kin.jointIndex(joints[static_cast<size_t>(i)])];
+    tbnpb_kinematics::RigidTool tool;
+    tool.phi_tool = phi;
+    tool.psi_tool = psi;
+    const Eigen::Vector3d x = tbnpb_kinematics::rigidToolTip(chain, u, tool);
+    // the tree's poses give the same tip (KDL's chain against the tree's own walk)
+    std::vector<Eigen::Isometry3d> poses;
+    kin.forward(q, poses);
+    const Eigen::Vector3d y = tbnpb_kinematics::rigidToolTip(
+        poses[kin.linkIndex("base_link")].inverse() * poses[kin.linkIndex("l_hand_tool_frame")], tool);
+    EXPECT_LT((x - y).norm(), 1e-12);
+    return x;
+  };
   // The arm hanging: the tool frame 0.61 m below the shoulder (0, 0.22, 0.25), its x pointing
   // down and its z forward. A straight stick continues down; phi 90 deg turns it to -z (back),
   // psi 90 deg to +y; the tip 0.1 m below the stick's end.
@@ -128,22 +150,17 @@ TEST(MusashiKinematics, GeometricSimulatorTip) {
   const double kTol = 1e-7;
   const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(7);
   const Eigen::Vector3d hand(0, 0.22, -0.36);
-  GraspState g;
-  g.l_tool = 0.5;
-  EXPECT_LT((tool.tip(q0, g) - (hand + Eigen::Vector3d(0, 0, -0.6))).norm(), kTol);
-  g.phi_tool = M_PI / 2;
-  EXPECT_LT((tool.tip(q0, g) - (hand + Eigen::Vector3d(-0.5, 0, -0.1))).norm(), kTol);
-  g.phi_tool = 0;
-  g.psi_tool = M_PI / 2;
-  EXPECT_LT((tool.tip(q0, g) - (hand + Eigen::Vector3d(0, 0.5, -0.1))).norm(), kTol);
+  EXPECT_LT((tip(q0, 0, 0) - (hand + Eigen::Vector3d(0, 0, -0.6))).norm(), kTol);
+  EXPECT_LT((tip(q0, M_PI / 2, 0) - (hand + Eigen::Vector3d(-0.5, 0, -0.1))).norm(), kTol);
+  EXPECT_LT((tip(q0, 0, M_PI / 2) - (hand + Eigen::Vector3d(0, 0.5, -0.1))).norm(), kTol);
   // Elbow at -90 deg: the forearm and the stick point forward (+x), phi 30 deg tilts it down.
   Eigen::VectorXd q = q0;
   q[kin.jointIndex("l_elbow_p_joint")] = -M_PI / 2;
-  g.psi_tool = 0;
-  g.phi_tool = M_PI / 6;
   const Eigen::Vector3d elbow(0, 0.22, 0.25 - 0.28);
   const Eigen::Vector3d expect = elbow + Eigen::Vector3d(0.33 + 0.5 * std::cos(M_PI / 6), 0, -0.5 * 0.5 - 0.1);
-  EXPECT_LT((tool.tip(q, g) - expect).norm(), kTol);
+  EXPECT_LT((tip(q, M_PI / 6, 0) - expect).norm(), kTol);
+  // and a random posture, where only the tree comparison inside tip() checks
+  for (const Eigen::VectorXd& r : randomPostures(kin, 5, 3)) tip(r, 0.4, -0.3);
 }
 
 TEST(MusashiMuscles, MomentArmsAreTheFiniteDifferenceOfPathLengths) {

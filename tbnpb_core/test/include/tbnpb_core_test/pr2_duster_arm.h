@@ -18,8 +18,8 @@ inline tbnpb::DusterArm analyticPr2DusterArm(double torso_lift = 0.3) {
   arm.frame_id = "base_link";
   Pr2ArmGeometry g;
   g.torso_lift = torso_lift;
-  arm.tip = [g](const Eigen::Ref<const tbnpb::VectorD>& q, double l_tool, double phi_tool) {
-    return g.dusterTip(q, l_tool, phi_tool);
+  arm.tip = [g](const Eigen::Ref<const tbnpb::VectorD>& q, double l_tool, double phi_tool, double psi_tool) {
+    return g.dusterTip(q, l_tool, phi_tool, psi_tool);
   };
   return arm;
 }

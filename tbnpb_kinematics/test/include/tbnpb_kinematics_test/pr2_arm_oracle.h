@@ -50,9 +50,12 @@ struct Pr2ArmGeometry {
     return T;
   }
 
-  // Tip of a rigid duster held at (l_tool [m], phi_tool [rad]) in base_link [m].
-  Eigen::Vector3d dusterTip(const Eigen::Ref<const Eigen::VectorXd>& q, double l_tool, double phi_tool) const {
-    const Eigen::Vector3d dir(std::cos(phi_tool), 0.0, -std::sin(phi_tool));
+  // Tip of a rigid duster held at (l_tool [m], phi_tool [rad], psi_tool [rad]) in base_link [m]:
+  // the stick along R_z(psi) R_y(phi) x of the gripper frame.
+  Eigen::Vector3d dusterTip(const Eigen::Ref<const Eigen::VectorXd>& q, double l_tool, double phi_tool,
+                            double psi_tool = 0.0) const {
+    const Eigen::Vector3d dir(std::cos(psi_tool) * std::cos(phi_tool), std::sin(psi_tool) * std::cos(phi_tool),
+                              -std::sin(phi_tool));
     Eigen::Vector3d tip = toolFrame(q) * (l_tool * dir);
     tip.z() -= kClothHang;
     return tip;
