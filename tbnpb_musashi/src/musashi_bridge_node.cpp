@@ -144,17 +144,21 @@ class MusashiBridge {
     if (!lcm_->good()) throw std::runtime_error("cannot open LCM at '" + lcm_url_ + "'");
     lcm_->subscribe(state_channel_, &MusashiBridge::onState, this);
 
-    js_pub_ = nh_.advertise<sensor_msgs::JointState>("musashi/joint_states", 10);
+    js_pub_ = tbnpb_common::PassOnPublisher(nh_.advertise<sensor_msgs::JointState>("musashi/joint_states", 10),
+                                            "joint_states");
     ms_pub_ = nh_.advertise<tbnpb_msgs::MuscleStates>("musashi/muscle_states", 10);
     command_period_ = 1.0 / command_rate;
     bool sim_time = false;
     nh_.param("/use_sim_time", sim_time, false);
-    state_ack_ = tbnpb_common::LockStepAcker(nh_, "muscle_state");
-    lock_step_ = state_ack_.enabled() && sim_time;
-    if (lock_step_) command_ack_ = tbnpb_common::LockStepAcker(nh_, "command");
-    traj_sub_ =
-        nh_.subscribe("musashi/command", 10, &MusashiBridge::onTrajectory, this, ros::TransportHints().tcpNoDelay());
-    if (!lock_step_) {
+    const tbnpb_common::LockStep lock_step(nh_);
+    state_ack_ = lock_step.acker("muscle_state");  // the LCM thread's input
+    // in lock step the simulator's states pace the commands, not timers
+    on_states_ = lock_step.enabled() && sim_time;
+    // a trajectory the controller passed on (stamped with the goal's time) is acknowledged on receipt
+    traj_sub_ = (on_states_ ? lock_step : tbnpb_common::LockStep())
+                    .subscribe(nh_, "musashi/command", 10, "command", &MusashiBridge::onTrajectory, this,
+                               ros::TransportHints().tcpNoDelay());
+    if (!on_states_) {
       command_timer_ = nh_.createTimer(ros::Duration(command_period_), &MusashiBridge::onCommandTimer, this);
     }
     resend_timer_ = nh_.createWallTimer(ros::WallDuration(resend_period_), &MusashiBridge::onResendTimer, this);
@@ -171,7 +175,7 @@ class MusashiBridge {
     lcm_thread_ = std::thread(&MusashiBridge::lcmLoop, this);
     ROS_INFO("musashi_bridge: %zu commanded joints, LCM %s (command %s, state %s), conversion %s, %.0f Hz%s",
              joints_.size(), lcm_url_.c_str(), command_channel_.c_str(), state_channel_.c_str(),
-             nh_.resolveName(service_).c_str(), command_rate, lock_step_ ? ", in lock step" : "");
+             nh_.resolveName(service_).c_str(), command_rate, on_states_ ? ", in lock step" : "");
   }
 
   ~MusashiBridge() {
@@ -183,8 +187,6 @@ class MusashiBridge {
   // ---- ROS side (ros::spin's thread) ----
 
   void onTrajectory(const trajectory_msgs::JointTrajectory::ConstPtr& msg) {
-    // lock step: a command passed on by the controller (stamped with the goal's time) has arrived
-    tbnpb_common::LockStepAcker::Scope received(command_ack_, msg->header.stamp);
     const ros::Time now = ros::Time::now();
     if (now.isZero()) {  // with /use_sim_time before the first /clock: no time base to run it on
       std::lock_guard<std::mutex> lock(mutex_);
@@ -204,7 +206,7 @@ class MusashiBridge {
     std::vector<double> start;  // the posture commanded now, or else the measured one
     if (!trajectory_.empty()) {
       // (lock step: at the trajectory's stamp, as /clock may lag the steps)
-      start = trajectory_.at(lock_step_ ? start_time : now.toSec());
+      start = trajectory_.at(on_states_ ? start_time : now.toSec());
     } else if (!commanded_.empty()) {
       start = commanded_;
     } else if (!measured_.empty()) {
@@ -331,7 +333,7 @@ class MusashiBridge {
     std::vector<double> posture;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (!lock_step_ && has_command_ && seconds(Clock::now() - last_send_) >= 0.9 * resend_period_) sendLocked();
+      if (!on_states_ && has_command_ && seconds(Clock::now() - last_send_) >= 0.9 * resend_period_) sendLocked();
       ask = names_.empty();
       // any posture within the limits gives the names: the measured one, else the limits' centre
       posture = measured_;
@@ -366,6 +368,7 @@ class MusashiBridge {
     ++commands_sent_;
     last_send_ = Clock::now();
     if (last_command_.names == names_) commanded_lengths_ = last_command_.lengths;
+    tbnpb_common::passedOn("muscle_command");  // with the muscle state being processed, if any
     return true;
   }
 
@@ -400,12 +403,12 @@ class MusashiBridge {
       // a gap or the sender's clock going back: a restarted simulator, which has not heard the last command
       // (in lock step the states pause while the graph works: only time going back counts)
       const bool resumed =
-          states_ > 0 && ((!lock_step_ && seconds(t - last_state_) > stale_after_) || s.utime < last_utime_);
+          states_ > 0 && ((!on_states_ && seconds(t - last_state_) > stale_after_) || s.utime < last_utime_);
       if (resumed) {
         ++resumes_;
         ROS_INFO_THROTTLE(1.0, "musashi_bridge: the muscle state resumed after %.2f s%s", seconds(t - last_state_),
                           has_command_ ? "; sending the last command again" : "");
-        if (has_command_ && !lock_step_) sendLocked();
+        if (has_command_ && !on_states_) sendLocked();
       }
       ++states_;
       last_state_ = t;
@@ -428,13 +431,13 @@ class MusashiBridge {
     js.header.stamp = measured;
     js.name = s.joint_names;
     js.position = s.joint_angles;
-    // lock step: acknowledged once the joint state is out and the step's command sent
+    // the state is processed (in lock step: acknowledged on return) with the joint state and
+    // the step's command passed on
     tbnpb_common::LockStepAcker::Scope processed(state_ack_, measured);
     js_pub_.publish(js);
-    processed.passOn("joint_states");
-    if (lock_step_ && measured.toSec() >= next_sample_ - 1e-9) {
+    if (on_states_ && measured.toSec() >= next_sample_ - 1e-9) {
       next_sample_ = measured.toSec() + command_period_;
-      if (sample(measured.toSec(), s.utime)) processed.passOn("muscle_command");
+      sample(measured.toSec(), s.utime);
     }
     if (ms.name.empty()) {
       ROS_INFO_THROTTLE(5.0, "musashi_bridge: no muscle_states until the conversion service has named the muscles");
@@ -512,9 +515,9 @@ class MusashiBridge {
   std::vector<JointRange> limits_;
   std::string lcm_url_, command_channel_, state_channel_, service_;
   double stale_after_ = 0.5, resend_period_ = 0.1, command_period_ = 0.01;
-  bool lock_step_ = false;
-  tbnpb_common::LockStepAcker state_ack_, command_ack_;  // lock step (they do nothing otherwise)
-  double next_sample_ = 0;  // lock step: the state's time of the next sample [s] (LCM thread)
+  bool on_states_ = false;  // lock step: commands sampled on each muscle state, nothing sent on the wall clock
+  tbnpb_common::LockStepAcker state_ack_;  // the muscle states' (does nothing outside lock step)
+  double next_sample_ = 0;                 // lock step: the state's time of the next sample [s] (LCM thread)
 
   std::unique_ptr<lcm::LCM> lcm_;
   std::thread lcm_thread_;
@@ -544,7 +547,8 @@ class MusashiBridge {
   uint64_t diag_states_ = 0, diag_dropped_states_ = 0, diag_failures_ = 0, diag_dropped_trajectories_ = 0;
   std::string last_state_drop_, last_trajectory_drop_, last_conversion_failure_;
 
-  ros::Publisher js_pub_, ms_pub_;
+  tbnpb_common::PassOnPublisher js_pub_;
+  ros::Publisher ms_pub_;
   ros::Subscriber traj_sub_;
   ros::Timer command_timer_;
   ros::WallTimer resend_timer_, diag_timer_;
