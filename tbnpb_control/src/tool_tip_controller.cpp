@@ -841,6 +841,8 @@ void ToolTipController::diagnoseGoals(diagnostic_updater::DiagnosticStatusWrappe
   }
   stat.add("goals received", g.received);
   stat.add("reached", g.succeeded);
+  stat.add("refused since the last report", refused);
+  stat.add("not executed since the last report", failed);
   stat.add("refused: NaN target", g.nan_target);
   stat.add("refused: bad settings or sizes", g.bad_settings);
   stat.add("refused: unknown frame", g.unknown_frame);

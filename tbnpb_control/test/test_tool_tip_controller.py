@@ -353,7 +353,8 @@ class Controller(unittest.TestCase):
         status, values = self.wait_status('goals', lambda s, v: int(v['refused: NaN target']) > refused, sent)
         self.assertEqual(int(values['refused: NaN target']), refused + 1, values)
         self.assertEqual(status.level, DiagnosticStatus.WARN, status.message)
-        self.assertIn('1 goals refused', status.message)
+        self.assertEqual(int(values['refused since the last report']), 1, values)
+        self.assertEqual(int(values['not executed since the last report']), 0, values)
         self.assertIn('NaN', values['last refusal'])
         self.assertEqual(status.hardware_id, NODE)
         # nothing refused since: the next report is OK again, the count stays
@@ -361,6 +362,7 @@ class Controller(unittest.TestCase):
         status, values = self.wait_status('goals', lambda s, v: True, after + 0.1)
         self.assertEqual(status.level, DiagnosticStatus.OK, status.message)
         self.assertEqual(int(values['refused: NaN target']), refused + 1, values)
+        self.assertEqual(int(values['refused since the last report']), 0, values)
         # the inputs: joint states arriving and fresh, a grasping state received
         status, values = self.wait_status('inputs', lambda s, v: True, after)
         self.assertEqual(status.level, DiagnosticStatus.OK, status.message)

@@ -136,6 +136,8 @@ void LearningDiagnostics::diagnoseModel(diagnostic_updater::DiagnosticStatusWrap
   stat.add("mean residual [m]", updater.meanResidual());
   stat.add("state file", options_.state_path);
   stat.add("state file at start-up", outputs_.stateFileStatus());
+  stat.add("state file outcome at start-up", outputs_.stateFileOutcome());  // none, resumed, absent, refused
+  stat.add("state file refusal at start-up", outputs_.stateFileRefusal());
   stat.add("last state save error", save_error);
   stat.add("refused service calls", calls.total_refused);
   stat.add("last refused call", calls.last_refusal);

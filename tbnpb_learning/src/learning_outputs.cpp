@@ -15,18 +15,23 @@ LearningOutputs::LearningOutputs(ros::NodeHandle nh, const LearningOptions& opti
   const std::string& path = options_.state_path;
   if (path.empty()) {
     state_file_status_ = "no ~state_path: p is not kept across restarts";
+    state_file_outcome_ = "none";
   } else {
     const StateFile::Loaded saved = StateFile(path).load(state_.model->dimP());
     if (saved.status == StateFile::Status::kLoaded) {
       resumed_p_ = saved.record.p;
       resumed_ = true;
       state_file_status_ = "p resumed from " + path;
+      state_file_outcome_ = "resumed";
       ROS_INFO_NAMED("tbnpb_learning", "resuming p from %s", path.c_str());
     } else if (saved.status == StateFile::Status::kAbsent) {
       state_file_status_ = "no state file yet at " + path + ": p started afresh";
+      state_file_outcome_ = "absent";
     } else {
       state_file_refused_ = true;
       state_file_status_ = "refused at start-up (" + saved.why + "): p started afresh";
+      state_file_outcome_ = "refused";
+      state_file_refusal_ = saved.why;
       ROS_WARN_NAMED("tbnpb_learning", "ignoring the state file: %s; starting afresh", saved.why.c_str());
     }
   }

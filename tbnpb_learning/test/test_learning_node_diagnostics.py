@@ -288,10 +288,10 @@ class LearningNodeDiagnostics(unittest.TestCase):
         s = self.startup_model
         self.assertIsNotNone(s, 'no report of %r at start-up' % self.MODEL)
         self.assertEqual(s.level, WARN, s.message)
-        at_start = self.diag.value(s, 'state file at start-up')
-        self.assertIn('refused at start-up', at_start)
-        self.assertIn('cut short', at_start)
-        self.assertIn(self.state_path, at_start)
+        self.assertEqual(self.diag.value(s, 'state file outcome at start-up'), 'refused')
+        self.assertEqual(self.diag.value(s, 'state file'), self.state_path)
+        # the reason names what is wrong with the file (StateFile's sentence for a truncated one)
+        self.assertIn('cut short', self.diag.value(s, 'state file refusal at start-up'))
         # p started from the initial label (setUp's answer), not from the file's 0.25, -0.7...
         self.assertIsNotNone(self.first_state)
         self.assertEqual(list(self.first_state.p), self.p)
@@ -306,7 +306,7 @@ class LearningNodeDiagnostics(unittest.TestCase):
         # and the model's status no longer reports the refused file
         after = self.diag.expect(self, self.MODEL, lambda r: r.level == OK, 'the refusal cleared (level OK)',
                                  after=time.monotonic())
-        self.assertIn('refused at start-up', self.diag.value(after, 'state file at start-up'), 'kept for the record')
+        self.assertEqual(self.diag.value(after, 'state file outcome at start-up'), 'refused', 'kept for the record')
 
 
 if __name__ == '__main__':

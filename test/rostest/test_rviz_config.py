@@ -24,6 +24,7 @@ import rostest
 from geometry_msgs.msg import PointStamped
 from tbnpb_msgs.msg import GraspingState
 from tbnpb_msgs.srv import GetModelInfo, SetParametricBias
+from tbnpb_common.diagnostics_reader import DiagnosticsReader
 from visualization_msgs.msg import Marker
 
 import rviz_shot  # test/rostest/rviz_shot.py
@@ -50,6 +51,7 @@ class RvizConfig(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node('test_rviz_config')
         cls.markers = StateMarkers()
+        cls.diag = DiagnosticsReader(wait=WAIT)
 
     def wait_markers(self, what, cond):
         """The first MarkerArray after now that satisfies cond; fails after WAIT."""
@@ -116,18 +118,24 @@ class RvizConfig(unittest.TestCase):
         self.assertEqual(len(label), 1)
         self.assertGreater(label[0].color.r, 0.9)
         self.assertLess(label[0].color.b, 0.1)
-        # the estimated tip against the simulator's ground truth, as the text shows it (state_display
-        # reports it nowhere else: no diagnostics value), is the distance of the two tips the test
+        # the estimated tip against the simulator's ground truth, as state_display reports it (its
+        # diagnostics' value, the number the text shows), is the distance of the two tips the test
         # reads itself: the arm rests at the simulator's initial posture, so both stand still; to
-        # 1 mm (the text's 0.1 mm and the cloth's last sway)
+        # 1 mm (the cloth's last sway)
         estimated = rospy.wait_for_message('/tbnpb/estimated_tool_tip', PointStamped, WAIT).point
         truth = rospy.wait_for_message('/tbnpb_sim/ground_truth/tool_tip', PointStamped, WAIT).point
         mine = 1e3 * math.dist((estimated.x, estimated.y, estimated.z), (truth.x, truth.y, truth.z))
-        arr = self.wait_markers('a tip error', lambda a: 'vs ground truth' in text_of(a))
-        err = float(re.search(r'tip error ([0-9.]+) mm vs ground truth', text_of(arr)).group(1))
-        rospy.loginfo('rviz_config: tip error %.1f mm shown, %.1f mm from the two topics', err, mine)
+        key = 'tip error vs ground truth [mm]'
+        s = self.diag.expect(self, 'state_display: inputs', lambda s: float(self.diag.value(s, key)) >= 0,
+                             'a tip error', after=time.monotonic())
+        err = float(self.diag.value(s, key))
+        rospy.loginfo('rviz_config: tip error %.1f mm reported, %.1f mm from the two topics', err, mine)
         self.assertAlmostEqual(err, mine, delta=1.0)
         self.assertLess(err, TIP_ERROR_BOUND, 'the estimated tip %.1f mm from the true one' % err)
+        # and the text shows that number (to its 0.1 mm)
+        arr = self.wait_markers('a tip error', lambda a: 'vs ground truth' in text_of(a))
+        shown = float(re.search(r'tip error ([0-9.]+) mm vs ground truth', text_of(arr)).group(1))
+        self.assertAlmostEqual(shown, err, delta=1.0)
 
     def test_2_bad_grasping_states_are_skipped(self):
         self.model_info()

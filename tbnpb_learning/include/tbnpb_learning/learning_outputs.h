@@ -40,6 +40,9 @@ class LearningOutputs {
   // For /diagnostics: how p started ("resumed from ...", "refused at start-up (...)", ...), whether
   // the state file was refused (until a good one is written), and the last save's error.
   const std::string& stateFileStatus() const { return state_file_status_; }
+  // The same as values: none (no ~state_path), resumed, absent or refused, and why it was refused.
+  const std::string& stateFileOutcome() const { return state_file_outcome_; }
+  const std::string& stateFileRefusal() const { return state_file_refusal_; }
   bool stateFileRefused() const { return state_file_refused_; }
   const std::string& saveError() const { return state_save_error_; }
 
@@ -48,7 +51,7 @@ class LearningOutputs {
   LearningState& state_;
   VectorD resumed_p_;
   bool resumed_ = false;
-  std::string state_file_status_;
+  std::string state_file_status_, state_file_outcome_, state_file_refusal_;
   bool state_file_refused_ = false;
   std::string state_save_error_;  // of the last save, empty when it went through
   ros::Time last_estimate_pub_;

@@ -32,7 +32,9 @@ called once for the PB table and labels; retried every second in the background 
 answers with success, the display works without the table meanwhile.
 Diagnostics (/diagnostics every ~diagnostic_period s of wall time): "state_display: inputs" (the
 grasping states shown and skipped, WARN with the reason when one was skipped since the last
-report, the age of the last one) and "state_display: model" (WARN until the PB table is in).
+report, the age of the last one, the estimated tip's error against the ground truth and the
+measured tip [mm], as the text shows them, -1 without tips to compare) and "state_display: model"
+(WARN until the PB table is in).
 
 Other parameters:
   ~panel_frame        frame of the panel (default base_link)
@@ -378,6 +380,9 @@ class StateDisplay:
             stat.add('last skipped', self.last_skip)
             stat.add('grasping state age [s]',
                      time.monotonic() - self.last_state_wall if self.last_state_wall is not None else -1.0)
+            # what the text shows, as values: -1 where there are no tips to compare
+            for name, e in self.tip_errors():
+                stat.add('tip error vs %s [mm]' % name, 1000.0 * e if e is not None else -1.0)
         return stat
 
     def diagnose_model(self, stat):
