@@ -36,16 +36,22 @@ class Recorder {
       std::lock_guard<std::mutex> lock(mutex_);
       EXPECT_EQ(m.node, "/test_node");
       acks_.push_back({m.input, m.stamp.toSec(), m.passed_on});
+      processing_.push_back(m.processing);
     };
   }
   std::vector<Ack> acks() {
     std::lock_guard<std::mutex> lock(mutex_);
     return acks_;
   }
+  std::vector<double> processing() {  // [s, wall] each acknowledgement's
+    std::lock_guard<std::mutex> lock(mutex_);
+    return processing_;
+  }
 
  private:
   std::mutex mutex_;
   std::vector<Ack> acks_;
+  std::vector<double> processing_;
 };
 
 // A message with a header, as the subscriptions deliver it.
@@ -84,6 +90,42 @@ TEST(LockStep, AcknowledgesEachMessageWhenTheCallbackReturns) {
   passedOn("tip");
   EXPECT_EQ(rec.acks().size(), 2u);
   EXPECT_EQ(LockStepAcker::Scope::current(), nullptr);
+}
+
+// Each acknowledgement carries the wall time its input took (LockStepAck.processing): the
+// callback's, and with a hand-off each message's own stretch, not the wait before it.
+TEST(LockStep, AcknowledgementsCarryTheProcessingTime) {
+  Recorder rec;
+  const LockStep ls(rec.sink(), "/test_node");
+  auto cb = ls.acknowledged<Msg>("cloud", [&](const MsgPtr&) { std::this_thread::sleep_for(milliseconds(30)); });
+  cb(msgAt(1.0));
+  ASSERT_EQ(rec.processing().size(), 1u);
+  EXPECT_GE(rec.processing()[0], 0.030);
+  EXPECT_LT(rec.processing()[0], 5.0);  // (a loaded machine's scheduling, far below a test's bound)
+  HandOff states(ls.acker("joint_states"));
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point pushed;
+  std::thread feeder([&] {
+    std::this_thread::sleep_for(milliseconds(100));  // the wait in take(): not the state's processing
+    pushed = Clock::now();
+    states.push(ros::Time(2.0));
+  });
+  {
+    LockStepAcker goal = ls.acker("goal");
+    LockStepAcker::Scope processing(goal, ros::Time(1.5));
+    ros::Time at;
+    ASSERT_TRUE(states.take(at, milliseconds(5000)));  // "goal" acknowledged before the wait
+    std::this_thread::sleep_for(milliseconds(20));
+  }  // joint_states at 2.0: its own 20 ms, from its taking on, not the 100 ms waited for it
+  const double since_push = std::chrono::duration<double>(Clock::now() - pushed).count();
+  feeder.join();
+  const std::vector<Ack> acks = rec.acks();
+  ASSERT_EQ(acks.size(), 3u);
+  EXPECT_EQ(acks[1], (Ack{"goal", 1.5, {}}));
+  EXPECT_LT(rec.processing()[1], 0.100) << "the goal was acknowledged before the wait";
+  EXPECT_EQ(acks[2], (Ack{"joint_states", 2.0, {}}));
+  EXPECT_GE(rec.processing()[2], 0.020);
+  EXPECT_LE(rec.processing()[2], since_push) << "the wait before the message is not its processing";
 }
 
 TEST(LockStep, OffPassesStraightThrough) {

@@ -2,6 +2,7 @@
 import os
 import sys
 import threading
+import time
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -14,9 +15,13 @@ class LockStepClockTest(unittest.TestCase):
 
     def setUp(self):
         self.acks = []
+        self.processing = []  # each acknowledgement's processing time [s, wall]
+
+        def publish(name, stamp, passed_on, processing):
+            self.acks.append((name, stamp, passed_on))
+            self.processing.append(processing)
         # a timeout far above the tests' own delays: only the silent simulator's case waits it out
-        self.clock = LockStepClock(lambda name, stamp, passed_on: self.acks.append((name, stamp, passed_on)),
-                                   timeout=30.0)
+        self.clock = LockStepClock(publish, timeout=30.0)
 
     def test_free_until_held_from_a_stamp(self):
         self.clock.announce(('ground_truth', 'tip'))
@@ -55,6 +60,19 @@ class LockStepClockTest(unittest.TestCase):
                                      ('ground_truth', 3.02, ()), ('ground_truth', 3.04, ()),
                                      ('/tbnpb/controller/reach/result', 3.05, ())])
         self.assertEqual(self.clock.now(), 3.06)
+
+    def test_a_held_stamp_carries_its_processing_time(self):
+        # from the stamp's arrival to its release: the experiment's share of the step
+        self.clock.on_input('tip', 0.5)
+        self.assertEqual(self.processing, [0.0])  # taken on receipt: nothing measured
+        self.clock.hold()
+        self.clock.on_clock(5.0)
+        self.assertEqual(self.clock.now(), 5.0)
+        time.sleep(0.05)
+        self.clock.release()
+        self.assertEqual(self.acks[-1], ('ground_truth', 5.0, ()))
+        self.assertGreaterEqual(self.processing[-1], 0.05)
+        self.assertLess(self.processing[-1], 5.0, 'the time of this stamp, not since the clock began')
 
     def test_a_silent_simulator_is_an_error_not_a_freeze(self):
         self.clock.timeout = 0.5

@@ -17,3 +17,9 @@ time stamp
 # Inputs this one gave other nodes, stamped like it (the detector: "tip" when the frame gave a
 # tip). The simulator also waits for their acknowledgements before its next message of `input`.
 string[] passed_on
+
+# [s, wall] how long the node spent on the input: from the start of its processing (its callback,
+# a goal's execute, the experiment's look at a ground-truth stamp) to this acknowledgement; 0
+# where it is not measured. For profiles (launch_scripts' lock_step_profile); the simulator's
+# gate does not read it.
+float64 processing

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 #include <utility>
 
 #include "tbnpb_common/wall_diagnostics.h"
@@ -87,7 +88,10 @@ void SimNode::run() {
       std::lock_guard<std::mutex> lock(mutex_);
       paused = paused_ && pending_steps_ == 0;
       if (!paused) {
-        sim_->step();
+        {
+          tbnpb_common::WallProfile::Section s(profile_, kPhysics);
+          sim_->step();
+        }
         sim_stats_.setTime(sim_->time());
         if (pending_steps_ > 0) --pending_steps_;
         due = dueNow(false, true);
@@ -115,7 +119,10 @@ void SimNode::run() {
         ahead =
             (sim_->time() - pace_sim0_) / rtf_ - std::chrono::duration<double>(PaceClock::now() - pace_wall0_).count();
       }
-      if (ahead > 0.002) std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
+      if (ahead > 0.002) {
+        tbnpb_common::WallProfile::Section s(profile_, kPacing);
+        std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
+      }
     }
   }
 }
@@ -152,6 +159,7 @@ void SimNode::publishInLockStep(const Due& due, bool push_ended) {
       std::lock_guard<std::mutex> lock(mutex_);
       gate_->published("disturbance", stamp());
     }
+    tbnpb_common::WallProfile::Section s(profile_, kWaitDisturbance);
     gate_->wait("disturbance");
   }
   Due state, cloud, truth, markers;
@@ -160,14 +168,18 @@ void SimNode::publishInLockStep(const Due& due, bool push_ended) {
   cloud.cloud = due.cloud;
   truth.ground_truth = due.ground_truth;
   markers.markers = due.markers;
-  const std::pair<const char*, Due> parts[] = {
-      {options_.state.c_str(), state}, {"cloud", cloud}, {"ground_truth", truth}};
-  for (const auto& [input, what] : parts) {
+  const std::tuple<const char*, Due, ProfilePart> parts[] = {{options_.state.c_str(), state, kWaitState},
+                                                              {"cloud", cloud, kWaitCloud},
+                                                              {"ground_truth", truth, kWaitGroundTruth}};
+  for (const auto& [input, what, waiting] : parts) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       publishDue(what);
     }
-    if (what.state || what.cloud || what.ground_truth) gate_->wait(input);
+    if (what.state || what.cloud || what.ground_truth) {
+      tbnpb_common::WallProfile::Section s(profile_, waiting);
+      gate_->wait(input);
+    }
   }
   std::lock_guard<std::mutex> lock(mutex_);
   publishDue(markers);
@@ -208,12 +220,14 @@ void SimNode::publishDue(const Due& due) {
     clock_pub_.publish(c);
   }
   if (due.state) {
+    tbnpb_common::WallProfile::Section s(profile_, kPublishState);
     next_state_ = t + state_period_;
     const ros::Time sent = publishState(now);
     ++states_sent_;
     if (gate_) gate_->published(options_.state, sent);
   }
   if (due.ground_truth) {
+    tbnpb_common::WallProfile::Section s(profile_, kPublishGroundTruth);
     next_gt_ = t + gt_period_;
     geometry_msgs::PointStamped tip;
     tip.header.stamp = now;
@@ -233,6 +247,7 @@ void SimNode::publishDue(const Due& due) {
     }
   }
   if (due.markers) {
+    tbnpb_common::WallProfile::Section s(profile_, kPublishMarkers);
     next_marker_ = t + 1.0 / 30;
     publishMarkers(now);
   }
@@ -251,7 +266,11 @@ void SimNode::publishMarkers(const ros::Time& now) {
 void SimNode::publishCloud(const ros::Time& now) {
   // lock step: frame k's noise whether or not frames went out before the detector subscribed
   if (gate_) camera_->seedFrame(static_cast<uint64_t>(std::llround(sim_->time() / cam_period_)));
-  sim_->render(*camera_, image_, camera_noise_);
+  {
+    tbnpb_common::WallProfile::Section s(profile_, kRender);
+    sim_->render(*camera_, image_, camera_noise_);
+  }
+  tbnpb_common::WallProfile::Section s(profile_, kPublishCloud);
   sensor_msgs::PointCloud2Ptr c = sendCloud(image_, now);
   if (gate_) {
     last_cloud_ = c;
@@ -430,6 +449,11 @@ void SimNode::diagnoseSimulation(Status& stat) {
       [&](Status& s, double wall) {
         simulationValues(s, wall);
         tbnpb_common::addLockStepValues(gate_.get(), s);
+        for (const auto& part : profile_.totals()) {
+          s.add("profile " + part.name + " [s]", part.seconds);
+          s.add("profile " + part.name + " count", part.count);
+        }
+        s.add("profile simulated [s]", static_cast<double>(profile_.totals()[kPhysics].count) * sim_->dt());
       });
   diag_states_ = report_states_;
 }

@@ -127,6 +127,37 @@ class Pr2SimDiagnostics(unittest.TestCase):
         self.assertTrue(math.isfinite(rate) and rate > 0.0, 'joint state rate %r Hz' % rate)
         self.assertEqual(self.diag.value(b, 'paused'), 'False')
 
+    def test_the_loop_profile(self):
+        # the run loop's wall time by part, summed since the start (lock_step_profile reads the
+        # differences): every part there and never decreasing; the loop's steps are the simulated
+        # time that passed between two reports (nothing else steps it meanwhile), to 50 ms (the
+        # diagnostics thread reads the two a moment apart and may be preempted between them; a
+        # miscount would show as the whole window, > 0.5 s); and the parts cannot add up to more
+        # wall time than passed (0.5 s: the reports' transport)
+        parts = ('physics', 'publish state', 'render', 'publish cloud', 'publish ground truth', 'publish markers',
+                 'wait state', 'wait cloud', 'wait ground truth', 'wait disturbance', 'pacing')
+        a = self.diag.first(SIMULATION, lambda s: True, after=time.monotonic())
+        self.assertIsNotNone(a)
+        ta = float(self.diag.value(a, 'simulated time [s]'))
+        b = self.diag.first(SIMULATION, lambda s: float(self.diag.value(s, 'simulated time [s]')) > ta + 0.5,
+                            after=time.monotonic())
+        self.assertIsNotNone(b, 'simulated time stands still at %.3f s' % ta)
+        arrivals = {id(s): t for t, s in list(self.diag.reports[SIMULATION])}
+        wall = arrivals[id(b)] - arrivals[id(a)]
+
+        def profile(s, part, what='[s]'):
+            return float(self.diag.value(s, 'profile %s %s' % (part, what)))
+        spent = 0.0
+        for part in parts:
+            for what in ('[s]', 'count'):
+                self.assertGreaterEqual(profile(b, part, what), profile(a, part, what), part + ' ' + what)
+            spent += profile(b, part) - profile(a, part)
+        self.assertLessEqual(spent, wall + 0.5, 'the parts took %.2f s of %.2f s' % (spent, wall))
+        self.assertGreater(profile(b, 'physics', 'count'), profile(a, 'physics', 'count'))
+        self.assertGreater(profile(b, 'publish state', 'count'), profile(a, 'publish state', 'count'))
+        simulated = float(self.diag.value(b, 'simulated time [s]')) - ta
+        self.assertAlmostEqual(profile(b, 'simulated') - profile(a, 'simulated'), simulated, delta=0.05)
+
 
 class Pr2SimRates(unittest.TestCase):
     """The timing tests' part (launch_scripts/timing_tests, pr2_sim_diagnostics_rate.test: ~timing

@@ -93,11 +93,13 @@ class LockStepAcker {
   bool enabled() const { return static_cast<bool>(pub_) || static_cast<bool>(sink_); }
   const std::string& input() const { return msg_.input; }
 
-  void ack(const ros::Time& stamp, std::vector<std::string> passed_on = {}) const {
+  // `processing` [s, wall]: how long the input took (LockStepAck.processing; 0: not measured).
+  void ack(const ros::Time& stamp, std::vector<std::string> passed_on = {}, double processing = 0.0) const {
     if (!enabled()) return;
     tbnpb_msgs::LockStepAck m = msg_;
     m.stamp = stamp;
     m.passed_on = std::move(passed_on);
+    m.processing = processing;
     if (sink_) {
       sink_(m);
     } else {
@@ -108,16 +110,18 @@ class LockStepAcker {
   // Acknowledges `stamp` when it goes out of scope, on every path out of a callback; what the
   // callback passed on is added with passOn(); handOver() leaves the acknowledgement to someone
   // else (the end then acknowledges nothing). While it lives it is this thread's current scope
-  // (current()), which PassOnPublisher and HandOff act on.
+  // (current()), which PassOnPublisher and HandOff act on. Each acknowledgement carries the wall
+  // time since the scope began standing for its input (the profile's processing time).
   class Scope {
    public:
-    Scope(const LockStepAcker& acker, const ros::Time& stamp) : acker_(&acker), stamp_(stamp), outer_(current_) {
+    Scope(const LockStepAcker& acker, const ros::Time& stamp)
+        : acker_(&acker), stamp_(stamp), start_(std::chrono::steady_clock::now()), outer_(current_) {
       current_ = this;
     }
     ~Scope() {
       if (!handed_over_) {
         passed_on_.insert(passed_on_.end(), at_end_.begin(), at_end_.end());
-        acker_->ack(stamp_, std::move(passed_on_));
+        acker_->ack(stamp_, std::move(passed_on_), elapsed());
       }
       current_ = outer_;
     }
@@ -139,7 +143,7 @@ class LockStepAcker {
     // Acknowledges now, with what was passed on so far; the end then acknowledges nothing, unless
     // the scope goes on with another input (resume()).
     void finish() {
-      if (!handed_over_) acker_->ack(stamp_, std::move(passed_on_));
+      if (!handed_over_) acker_->ack(stamp_, std::move(passed_on_), elapsed());
       passed_on_.clear();
       handed_over_ = true;
     }
@@ -149,12 +153,16 @@ class LockStepAcker {
       finish();
       acker_ = &acker;
       stamp_ = stamp;
+      start_ = std::chrono::steady_clock::now();
       handed_over_ = false;
     }
 
    private:
+    double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+
     const LockStepAcker* acker_;
     ros::Time stamp_;
+    std::chrono::steady_clock::time_point start_;
     std::vector<std::string> passed_on_, at_end_;
     bool handed_over_ = false;
     Scope* outer_;

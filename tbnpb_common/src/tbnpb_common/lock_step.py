@@ -6,7 +6,7 @@ one of the graph's nodes, with the ground truth (50 Hz) as its clock: simulated 
 each ground-truth stamp until the experiment has looked at it, so that what it decides (a goal
 sent, a rest found, a push) happens at the same simulated time however fast the machine is.
 
-  clock = LockStepClock(publish)      # publish(input, stamp [s], passed_on)
+  clock = LockStepClock(publish)      # publish(input, stamp [s], passed_on, processing [s, wall])
   clock.on_clock(stamp)               # from the ground-truth subscriber, once it recorded it
   clock.on_input('tip', stamp)        # the other inputs: processed when received
   t = clock.now()                     # held: the stamp simulated time stands at
@@ -16,10 +16,12 @@ sent, a rest found, a push) happens at the same simulated time however fast the 
   clock.ack('...', stamp)             # what was passed on to the experiment (an action's result)
 
 It starts free (the graph starting up) until hold() or now(). Wall-clock bounds keep a dead
-simulator from freezing the experiment.
+simulator from freezing the experiment. A held stamp's acknowledgement carries the wall time from
+its arrival to its release (LockStepAck.processing: the experiment's share of a step in a profile).
 """
 import collections
 import threading
+import time
 
 
 class LockStepTimeout(RuntimeError):
@@ -36,27 +38,27 @@ class LockStepClock:
         self._publish = publish
         self.timeout = timeout  # [s] of wall time to wait for the simulator's next stamp
         self._cv = threading.Condition()
-        self._pending = collections.deque()  # stamps received while held, not yet taken
-        self._current = None  # the stamp held: taken by now(), not yet acknowledged
+        self._pending = collections.deque()  # (stamp, arrival [s, monotonic]) received while held, not yet taken
+        self._current = None  # (stamp, arrival) held: taken by now(), not yet acknowledged
         self._held = False
         self._hold_from = None
 
     def announce(self, inputs=INPUTS):
         """Acknowledges stamp 0 of each input: the simulator waits for the experiment from now on."""
         for name in inputs:
-            self._publish(name, 0.0, ())
+            self._publish(name, 0.0, (), 0.0)
 
     def on_clock(self, stamp):
         with self._cv:
             if self._held or (self._hold_from is not None and stamp >= self._hold_from):
                 self._held = True
-                self._pending.append(stamp)
+                self._pending.append((stamp, time.monotonic()))
                 self._cv.notify_all()
                 return
-        self._publish('ground_truth', stamp, ())
+        self._publish('ground_truth', stamp, (), 0.0)
 
     def on_input(self, name, stamp):
-        self._publish(name, stamp, ())
+        self._publish(name, stamp, (), 0.0)
 
     def hold(self, from_stamp=None):
         """From the first stamp at or after `from_stamp` (any, when None) on, simulated time waits for
@@ -79,7 +81,7 @@ class LockStepClock:
                 if not self._cv.wait_for(lambda: self._pending, self.timeout):
                     raise LockStepTimeout('no ground truth from the simulator in %.0f s of wall time' % self.timeout)
                 self._current = self._pending.popleft()
-            return self._current
+            return self._current[0]
 
     def step(self, passed_on=()):
         """Done with the stamp held (what was passed on with it, e.g. a goal sent): the next one."""
@@ -91,7 +93,7 @@ class LockStepClock:
         with self._cv:
             t, self._current = self._current, None
         if t is not None:
-            self._publish('ground_truth', t, tuple(passed_on))
+            self._publish('ground_truth', t[0], tuple(passed_on), time.monotonic() - t[1])
 
     def free(self, passed_on=()):
         """A context: the stamp held is acknowledged (with what was passed on), and so is every
@@ -99,7 +101,7 @@ class LockStepClock:
         return _Free(self, passed_on)
 
     def ack(self, name, stamp, passed_on=()):
-        self._publish(name, stamp, tuple(passed_on))
+        self._publish(name, stamp, tuple(passed_on), 0.0)
 
     def _set_free(self, passed_on):
         with self._cv:
@@ -108,10 +110,11 @@ class LockStepClock:
             t, self._current = self._current, None
             stamps = list(self._pending)
             self._pending.clear()
+        now = time.monotonic()
         if t is not None:
-            self._publish('ground_truth', t, tuple(passed_on))
-        for s in stamps:
-            self._publish('ground_truth', s, ())
+            self._publish('ground_truth', t[0], tuple(passed_on), now - t[1])
+        for s, arrival in stamps:
+            self._publish('ground_truth', s, (), now - arrival)
 
     def _set_held(self):
         with self._cv:

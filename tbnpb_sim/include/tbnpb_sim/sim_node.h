@@ -4,7 +4,8 @@
 // use_sim_time), what is due when and its publishing (the head camera's cloud, the ground truth,
 // the tool's markers), lock step (tbnpb_common/lock_step_link.h), the services ~set_grasp_state,
 // ~apply_disturbance, ~reset, ~pause, ~step and ~move_and_settle (each call counted under its
-// caller), and the "simulation" diagnostics (sim_diagnostics.h). Each robot's node is an adapter
+// caller), and the "simulation" diagnostics (sim_diagnostics.h), with the loop's wall-time profile
+// (tbnpb_common/wall_profile.h: "profile <part> [s]" and "... count", summed since the start). Each robot's node is an adapter
 // deriving from it for what differs: how the state goes out (a JointState, an LCM muscle state)
 // and commands come in, the grasps it takes, its own diagnostics.
 //
@@ -38,6 +39,7 @@
 #include <vector>
 
 #include "tbnpb_common/lock_step_link.h"
+#include "tbnpb_common/wall_profile.h"
 #include "tbnpb_sim/camera.h"
 #include "tbnpb_sim/sim_diagnostics.h"
 #include "tbnpb_sim/simulation.h"
@@ -171,6 +173,15 @@ class SimNode {
   sensor_msgs::PointCloud2Ptr last_cloud_;
   geometry_msgs::PointStamped last_tip_;
   tbnpb_msgs::GraspState last_grasp_;
+
+  // Where the run loop's wall time goes (the diagnostics' "profile" values; lock_step_profile).
+  enum ProfilePart : size_t {
+    kPhysics, kPublishState, kRender, kPublishCloud, kPublishGroundTruth, kPublishMarkers,
+    kWaitState, kWaitCloud, kWaitGroundTruth, kWaitDisturbance, kPacing
+  };
+  tbnpb_common::WallProfile profile_{{"physics", "publish state", "render", "publish cloud", "publish ground truth",
+                                      "publish markers", "wait state", "wait cloud", "wait ground truth",
+                                      "wait disturbance", "pacing"}};
 
   // diagnostics: counted without mutex_ (a synchronous move holds it for seconds)
   diagnostic_updater::Updater diag_;

@@ -72,9 +72,9 @@ class Session:
             self._ack_pub = rospy.Publisher('/lock_step/ack', LockStepAck, queue_size=100, tcp_nodelay=True)
             name = rospy.get_name()
 
-            def publish(input_name, stamp, passed_on):
+            def publish(input_name, stamp, passed_on, processing):
                 self._ack_pub.publish(LockStepAck(node=name, input=input_name, stamp=rospy.Time.from_sec(stamp),
-                                                  passed_on=list(passed_on)))
+                                                  passed_on=list(passed_on), processing=processing))
             self.clock = LockStepClock(publish)
         # the estimates wait for the true tip to pass them by 0.05 s before they are scored
         self._estimates = collections.deque()

@@ -63,6 +63,9 @@ def parse(argv):
     ap.add_argument('--real-profile', help='the simulator\'s real profile file for the runs on it (default '
                     'tbnpb_sim/config/real_profile.yaml; launch_scripts/real_sources gives a part of its errors)')
     ap.add_argument('--out', help='output directory (default results/NAME)')
+    ap.add_argument('--wall-profile', dest='wall_profile', action='store_true',
+                    help='record where the wall time goes (the simulator\'s loop, each node\'s processing: '
+                    'launch_scripts.lock_step_profile) into wall_profile.{json,md} of each run')
     ap.add_argument('--run', help=argparse.SUPPRESS)  # one run of a multi-run experiment (internal)
     return ap.parse_args(argv)
 
@@ -101,11 +104,26 @@ def run_graph(mod, args, profile, out, run=None):
         from launch_scripts.experiments.session import Session
         session = Session(profile, lock_step=joins)
         session.wait_ready()
-        return mod.run(session, args, out) if run is None else mod.run_one(session, args, out, run)
+        if not args.wall_profile:
+            return mod.run(session, args, out) if run is None else mod.run_one(session, args, out, run)
+        from launch_scripts import lock_step_profile
+        recorder = lock_step_profile.LockStepProfile()
+        recorder.start()
+        result = mod.run(session, args, out) if run is None else mod.run_one(session, args, out, run)
+        write_profile(recorder.stop(), out)
+        return result
     finally:
         if graph:
             graph.stop()
         master.stop()
+
+
+def write_profile(p, out):
+    """A run's wall-time profile beside its results: wall_profile.json and the tables in wall_profile.md."""
+    from launch_scripts import lock_step_profile
+    write_json(os.path.join(out, 'wall_profile.json'), p)
+    common.write_atomically(os.path.join(out, 'wall_profile.md'), lambda f: f.write(lock_step_profile.table(p)))
+    print('[experiment] wall-time profile in %s' % os.path.join(out, 'wall_profile.md'), flush=True)
 
 
 def main(argv):
@@ -132,7 +150,8 @@ def main(argv):
                    str(args.seed), '--updater', args.updater, '--out', d, '--run', run,
                    '--lock-step' if args.lock_step else '--free-running', '--controller', args.controller] + (
                        ['--quick'] if args.quick else []) + (
-                           ['--real-profile', args.real_profile] if args.real_profile else [])
+                           ['--real-profile', args.real_profile] if args.real_profile else []) + (
+                               ['--wall-profile'] if args.wall_profile else [])
             print('[experiment] %s: run %s' % (args.name, run), flush=True)
             if subprocess.call(cmd) != 0:
                 raise RuntimeError('run %s failed (logs in %s)' % (run, d))
