@@ -169,8 +169,8 @@ void SimNode::publishInLockStep(const Due& due, bool push_ended) {
   truth.ground_truth = due.ground_truth;
   markers.markers = due.markers;
   const std::tuple<const char*, Due, ProfilePart> parts[] = {{options_.state.c_str(), state, kWaitState},
-                                                              {"cloud", cloud, kWaitCloud},
-                                                              {"ground_truth", truth, kWaitGroundTruth}};
+                                                             {"cloud", cloud, kWaitCloud},
+                                                             {"ground_truth", truth, kWaitGroundTruth}};
   for (const auto& [input, what, waiting] : parts) {
     {
       std::lock_guard<std::mutex> lock(mutex_);

@@ -5,9 +5,9 @@
 // the tool's markers), lock step (tbnpb_common/lock_step_link.h), the services ~set_grasp_state,
 // ~apply_disturbance, ~reset, ~pause, ~step and ~move_and_settle (each call counted under its
 // caller), and the "simulation" diagnostics (sim_diagnostics.h), with the loop's wall-time profile
-// (tbnpb_common/wall_profile.h: "profile <part> [s]" and "... count", summed since the start). Each robot's node is an adapter
-// deriving from it for what differs: how the state goes out (a JointState, an LCM muscle state)
-// and commands come in, the grasps it takes, its own diagnostics.
+// (tbnpb_common/wall_profile.h: "profile <part> [s]" and "... count", summed since the start). Each robot's node is an
+// adapter deriving from it for what differs: how the state goes out (a JointState, an LCM muscle state) and commands
+// come in, the grasps it takes, its own diagnostics.
 //
 // Parameters  ~robot_description (or robot_description), ~real_time_factor (1; 0 = as fast as
 //             possible, with /use_sim_time), ~clock_rate, the state's rate (Options), ~camera_rate,
@@ -176,8 +176,17 @@ class SimNode {
 
   // Where the run loop's wall time goes (the diagnostics' "profile" values; lock_step_profile).
   enum ProfilePart : size_t {
-    kPhysics, kPublishState, kRender, kPublishCloud, kPublishGroundTruth, kPublishMarkers,
-    kWaitState, kWaitCloud, kWaitGroundTruth, kWaitDisturbance, kPacing
+    kPhysics,
+    kPublishState,
+    kRender,
+    kPublishCloud,
+    kPublishGroundTruth,
+    kPublishMarkers,
+    kWaitState,
+    kWaitCloud,
+    kWaitGroundTruth,
+    kWaitDisturbance,
+    kPacing
   };
   tbnpb_common::WallProfile profile_{{"physics", "publish state", "render", "publish cloud", "publish ground truth",
                                       "publish markers", "wait state", "wait cloud", "wait ground truth",
