@@ -55,7 +55,6 @@ class LockStepProfile:
         self._recording = False
         self._reports = []  # (arrival [s, monotonic], status name, values) of the stretch
         self._acks = collections.defaultdict(list)  # (node, input) -> [processing [s]]
-        self._t0 = self._t1 = None
         from tbnpb_msgs.msg import LockStepAck
         self._subs = [rospy.Subscriber('/diagnostics', DiagnosticArray, self._on_diagnostics, queue_size=50),
                       rospy.Subscriber('/lock_step/ack', LockStepAck, self._on_ack, queue_size=1000,
@@ -93,8 +92,8 @@ class LockStepProfile:
         with self._lock:
             self._reports, self._acks = [], collections.defaultdict(list)
             self._recording = True
-            self._t0 = time.monotonic()
-        if not self._wait_report(self._t0):
+            started = time.monotonic()
+        if not self._wait_report(started):
             raise RuntimeError('no simulator profile on /diagnostics within %.0f s (a SimNode reports one)' %
                                self.wait)
 
@@ -103,7 +102,6 @@ class LockStepProfile:
         self._wait_report(time.monotonic())
         with self._lock:
             self._recording = False
-            self._t1 = time.monotonic()
             reports, acks = list(self._reports), dict(self._acks)
         return summarize(reports, acks)
 
