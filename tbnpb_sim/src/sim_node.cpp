@@ -449,11 +449,12 @@ void SimNode::diagnoseSimulation(Status& stat) {
       [&](Status& s, double wall) {
         simulationValues(s, wall);
         tbnpb_common::addLockStepValues(gate_.get(), s);
-        for (const auto& part : profile_.totals()) {
+        const std::vector<tbnpb_common::WallProfile::Part> parts = profile_.totals();  // one snapshot
+        for (const auto& part : parts) {
           s.add("profile " + part.name + " [s]", part.seconds);
           s.add("profile " + part.name + " count", part.count);
         }
-        s.add("profile simulated [s]", static_cast<double>(profile_.totals()[kPhysics].count) * sim_->dt());
+        s.add("profile simulated [s]", static_cast<double>(parts[kPhysics].count) * sim_->dt());
       });
   diag_states_ = report_states_;
 }
