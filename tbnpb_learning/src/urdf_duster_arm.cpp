@@ -11,8 +11,7 @@ namespace tbnpb {
 
 std::vector<std::string> chainJoints(const std::string& urdf_xml, const std::string& from_frame,
                                      const std::string& tool_frame) {
-  // with no joint in u, every movable joint of the chain is a held one
-  return tbnpb_kinematics::ChainKinematics(urdf_xml, from_frame, tool_frame, {}).heldJoints();
+  return tbnpb_kinematics::ChainKinematics::movableJoints(urdf_xml, from_frame, tool_frame);
 }
 
 DusterArm urdfDusterArm(const std::string& urdf_xml, const std::string& base_frame, const std::string& tool_frame,

@@ -59,7 +59,7 @@ class GeometricSimNode {
     if (!(std::isfinite(hang_) && hang_ >= 0)) throw std::runtime_error("'~hang' must be a length >= 0 [m]");
     // the tip's chain: every movable joint between the two frames, read from the arm's posture
     const std::vector<std::string> chain_joints =
-        tbnpb_kinematics::ChainKinematics(urdf, model_frame_, tool_frame, {}).heldJoints();
+        tbnpb_kinematics::ChainKinematics::movableJoints(urdf, model_frame_, tool_frame);
     chain_ = std::make_unique<tbnpb_kinematics::ChainKinematics>(urdf, model_frame_, tool_frame, chain_joints);
     for (const auto& name : chain_joints) {
       chain_of_q_.push_back(kin_->jointIndex(name));

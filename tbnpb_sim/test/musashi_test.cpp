@@ -124,7 +124,7 @@ TEST(MusashiGrasp, LabelsWithPsi) {
 TEST(MusashiKinematics, GeometricSimulatorTip) {
   tbnpb_kinematics::TreeKinematics kin(urdf());
   const std::vector<std::string> joints =
-      tbnpb_kinematics::ChainKinematics(urdf(), "base_link", "l_hand_tool_frame", {}).heldJoints();
+      tbnpb_kinematics::ChainKinematics::movableJoints(urdf(), "base_link", "l_hand_tool_frame");
   const tbnpb_kinematics::ChainKinematics chain(urdf(), "base_link", "l_hand_tool_frame", joints);
   EXPECT_EQ(chain.dimU(), 7) << "shoulder 3, elbow 2, wrist 2";
   EXPECT_THROW(tbnpb_kinematics::ChainKinematics(urdf(), "base_link", "no_frame", {}), std::runtime_error);

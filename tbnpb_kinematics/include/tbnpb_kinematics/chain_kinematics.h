@@ -38,6 +38,11 @@ class ChainKinematics {
 
   // Movable joints on the chain and not in u, base first; holding one not among them returns false.
   const std::vector<std::string>& heldJoints() const { return held_names_; }
+  // Every movable joint of the chain base_frame -> tip_frame, base first (throws as the constructor).
+  static std::vector<std::string> movableJoints(const std::string& urdf_xml, const std::string& base_frame,
+                                                const std::string& tip_frame) {
+    return ChainKinematics(urdf_xml, base_frame, tip_frame, {}).heldJoints();
+  }
   bool setHeldJoint(const std::string& name, double position);
 
   // The tip frame in the base frame at u (size dimU(); std::invalid_argument otherwise).
